@@ -6,8 +6,8 @@ Rows (targets from issue 6; medians of repeated measurements):
   4x4 DH chain (one 4x4 product per joint, as before the kinematics work). Beside it, the
   exact hand Hessian (``fk_hessian``, <= 150 us) against the finite-difference default.
 * posture prediction, seed target (41, -55, 32) cm, santos21 (<= 5 ms): the pipeline's
-  :func:`framework.posture.predict_posture`; baseline: scipy SLSQP on the same problem from
-  the neutral posture, exact gradients, no scaling.
+  :func:`framework.posture.predict_posture` (Newton's method, :mod:`framework.posture_newton`);
+  baseline: scipy SLSQP on the same problem from the neutral posture, exact gradients, no scaling.
 * the seed 21-DOF example (default config: 84 design variables, 43 instants, eps met at
   every instant; <= 20 ms solve): the default solver; baseline ``solver.library=scipy``
   (SLSQP from the seed's initial guess, no scaling).
@@ -231,10 +231,7 @@ def posture_figure(repeats: int) -> Figure:
     eps = float(compose_config([])["eps"])
 
     def predict() -> Any:  # as framework.pipeline.build_problem calls it for the final posture
-        try:
-            return predict_posture(model, SEED_TARGET, eps, aim=END_POSTURE_TIGHTENING)
-        except TypeError:  # an older predict_posture without aim
-            return predict_posture(model, SEED_TARGET, END_POSTURE_TIGHTENING * eps)
+        return predict_posture(model, SEED_TARGET, eps, aim=END_POSTURE_TIGHTENING)
 
     fast_result = predict()
     fast = median_call(predict, repeats, 0.2)

@@ -107,6 +107,9 @@ class Objective(ABC):
     """
 
     plugin_name: str
+    #: True where :meth:`hessian` does not depend on the samples (a term quadratic in the joint
+    #: samples): the problem then pulls it back to the design variables once.
+    constant_hessian: bool = False
 
     def __init__(self, weight: float = 1.0) -> None:
         if not isinstance(weight, (int, float)) or not np.isfinite(weight) or weight < 0:

@@ -10,6 +10,10 @@ import numpy as np
 
 from framework.errors import UserError
 from framework.model import KinematicModel
+from framework.posture_newton import newton_posture
+
+#: Newton's method puts the hand this fraction of eps (squared) inside the tolerance ball.
+BALL_AIM = 0.98
 
 
 @dataclass(frozen=True)
@@ -49,9 +53,12 @@ def predict_posture(
     """The posture of least weighted displacement from neutral with the hand within ``eps`` of ``target``.
 
     Solves ``min sum_i w_i (q_i - qN_i)^2`` subject to ``||x(q) - target||^2 <= eps``
-    and ``lower <= q <= upper`` with nlopt's LD_SLSQP and exact gradients,
-    starting from ``start`` (default: the neutral posture), then from the zero
-    posture and the middle of the limits if that start fails.
+    and ``lower <= q <= upper``. First by Newton's method from ``start`` (default:
+    the neutral posture; :mod:`framework.posture_newton`): the hand on the target,
+    then on the point of the tolerance ball the multipliers point to, where the
+    ball's optimum lies. Where that does not converge, by nlopt's LD_SLSQP with
+    exact gradients from ``start``, then from the zero posture and the middle
+    of the limits.
 
     Parameters
     ----------
@@ -89,18 +96,10 @@ def predict_posture(
     starts = [model.neutral if start is None else np.asarray(start, dtype=float), np.zeros(model.dof),
               0.5 * (model.lower + model.upper)]
     tight = aim * eps
-    evaluations = 0
-    best: np.ndarray | None = None
-    for guess in starts:
-        q, used = _least_displacement(model, target, tight, np.clip(guess, model.lower, model.upper), w,
-                                      max_evaluations)
+    best, evaluations = _newton(model, target, tight, np.clip(starts[0], model.lower, model.upper), w)
+    if best is None:
+        best, used = _slsqp_attempts(model, target, eps, tight, starts, w, max_evaluations)
         evaluations += used
-        reached = _squared_distance(model, q, target)
-        if reached <= tight * (1 + 1e-6):
-            best = q
-            break
-        if reached <= eps and best is None:
-            best = q
     if best is None:
         closest, used = _closest_posture(model, target, starts, max_evaluations)
         evaluations += used
@@ -121,6 +120,46 @@ def predict_posture(
         evaluations=evaluations,
         seconds=time.perf_counter() - began,
     )
+
+
+def _newton(model: KinematicModel, target: np.ndarray, eps: float, start: np.ndarray,
+            w: np.ndarray) -> tuple[np.ndarray | None, int]:
+    """Newton's posture within ``eps`` of ``target`` (None where it does not converge) and the evaluations used.
+
+    The optimum of the ball constraint puts the hand on the ball's surface where
+    the target's multipliers point (moving the target by ``delta`` changes the
+    optimum by ``-lambda . delta``): solved first for the point, then for that
+    surface point, slightly inside.
+    """
+    tol = 1e-6 * np.sqrt(eps)
+    point = newton_posture(model, target, start, w, tol)
+    evaluations = point.evaluations
+    if not point.converged:
+        return None, evaluations
+    best = point.q
+    size = float(np.linalg.norm(point.multipliers))
+    if size > 0.0:
+        surface = target + np.sqrt(BALL_AIM * eps) * point.multipliers / size
+        refined = newton_posture(model, surface, point.q, w, tol, point.multipliers)
+        evaluations += refined.evaluations
+        if refined.converged:
+            best = refined.q
+    return (best if _squared_distance(model, best, target) <= eps else None), evaluations
+
+
+def _slsqp_attempts(model: KinematicModel, target: np.ndarray, eps: float, tight: float, starts: list[np.ndarray],
+                    w: np.ndarray, limit: int) -> tuple[np.ndarray | None, int]:
+    """SLSQP from each start in turn: the first posture within ``tight``, else the first within ``eps``, else None."""
+    best, evaluations = None, 0
+    for guess in starts:
+        q, used = _least_displacement(model, target, tight, np.clip(guess, model.lower, model.upper), w, limit)
+        evaluations += used
+        reached = _squared_distance(model, q, target)
+        if reached <= tight * (1 + 1e-6):
+            return q, evaluations
+        if reached <= eps and best is None:
+            best = q
+    return best, evaluations
 
 
 def _squared_distance(model: KinematicModel, q: np.ndarray, target: np.ndarray) -> float:

@@ -35,6 +35,7 @@ class MotionProblem:
     objectives: list[Objective]
     eps: float
     _last: tuple[np.ndarray, Samples] | None = field(default=None, init=False, repr=False)
+    _constant_hessians: dict[tuple, np.ndarray] = field(default_factory=dict, init=False, repr=False)
 
     @property
     def n_design(self) -> int:
@@ -80,16 +81,28 @@ class MotionProblem:
         Terms give their second derivatives in sample space (:meth:`Objective.hessian`);
         sample-separable curvature pulls back to one (m, m) block per joint and
         hand curvature to ``J_z^T h J_z``. A term that gives none is differentiated
-        by central differences of its gradient in z.
+        by central differences of its gradient in z. The terms with a constant
+        Hessian (:attr:`Objective.constant_hessian`) are pulled back once per
+        problem and kept.
         """
         samples = self.samples(z)
+        active = [term for term in (self.objectives if terms is None else terms) if term.weight != 0.0]
+        constant = [term for term in active if term.constant_hessian]
+        key = tuple((id(term), term.weight) for term in constant)
+        if key not in self._constant_hessians:
+            self._constant_hessians[key] = self._pulled_back_hessian(z, samples, constant)
+        varying = [term for term in active if not term.constant_hessian]
+        if not varying:
+            return self._constant_hessians[key].copy()
+        return self._constant_hessians[key] + self._pulled_back_hessian(z, samples, varying)
+
+    def _pulled_back_hessian(self, z: np.ndarray, samples: Samples, terms: list[Objective]) -> np.ndarray:
+        """The weighted terms' Hessian in z, shape (N, N) (see :meth:`objective_hessian`)."""
         n, m = self.maps.n_joints, self.maps.n_free
         blocks = np.zeros((n, m, m))
         hand = np.zeros(self.n_time)
         total = np.zeros((self.n_design, self.n_design))
-        for term in self.objectives if terms is None else terms:
-            if term.weight == 0.0:
-                continue
+        for term in terms:
             curvature = term.hessian(samples)
             if curvature is None:
                 total += term.weight * self._finite_difference_hessian(z, term)

@@ -267,3 +267,41 @@ def test_constraint_check_catches_a_wrong_jacobian() -> None:
     problem.distance_constraints_at = lambda samples: (right(samples)[0], 1.01 * right(samples)[1])
     with pytest.raises(AssertionError, match=r"distance constraints: Jacobian"):
         check_constraint_jacobian(problem)
+
+
+# --- Hessians in the design variables ------------------------------------------------------------------------
+
+def gradient_differences(problem, z: np.ndarray, terms: list, step: float = 1e-6) -> np.ndarray:
+    """(N, N): central differences of the weighted terms' gradient in z."""
+    columns = [(problem.objective(z + step * e, terms)[1] - problem.objective(z - step * e, terms)[1]) / (2 * step)
+               for e in np.eye(problem.n_design)]
+    return np.array(columns)
+
+
+@pytest.mark.parametrize("trajectory", sorted(TRAJECTORIES))
+@pytest.mark.parametrize("name", [name for name in REGISTRY.names("objective")
+                                  if REGISTRY.get("objective", name).constant_hessian])
+def test_constant_hessians_are_exact_and_the_same_everywhere(name: str, trajectory: str) -> None:
+    term = REGISTRY.create("objective", {"name": name, "weight": 2.5})
+    problem = small_problem(trajectory=TRAJECTORIES[trajectory], objectives=[term])
+    for seed in (3, 4):  # the second call is served from the problem's cache
+        z = random_design(problem, seed=seed, scale=0.6)
+        hessian = problem.objective_hessian(z)
+        reference = gradient_differences(problem, z, [term])
+        np.testing.assert_allclose(hessian, reference, rtol=1e-6, atol=1e-6 * max(np.abs(reference).max(), 1.0))
+        if trajectory == "bspline-free-ends":  # here every term has curvature: the check is not vacuous
+            assert np.abs(reference).max() > 0
+
+
+def test_cached_and_varying_hessians_add_up() -> None:
+    """displacement (constant, kept) + path_penalty (recomputed at every z) = the terms' Hessians one by one."""
+    constant = REGISTRY.create("objective", {"name": "displacement", "weight": 2.0})
+    varying = REGISTRY.create("objective", {"name": "path_penalty", "weight": 5.0})
+    problem = small_problem(objectives=[constant, varying])
+    for seed in (5, 6):
+        z = random_design(problem, seed=seed, scale=0.6)
+        expected = problem.objective_hessian(z, [constant]) + problem.objective_hessian(z, [varying])
+        np.testing.assert_allclose(problem.objective_hessian(z), expected, rtol=1e-12, atol=1e-12)
+    first = problem.objective_hessian(z)
+    first[:] = 0.0  # a caller changing its copy does not change the kept part
+    np.testing.assert_allclose(problem.objective_hessian(z), expected, rtol=1e-12, atol=1e-12)

@@ -11,6 +11,8 @@ from framework.registry import register
 class _SquaredDerivative(Objective):
     """f = sum_j sum_i (d^k q_i / dt^k (t_j))^2 for the class's derivative order k."""
 
+    constant_hessian = True
+
     order: int
 
     def evaluate(self, samples: Samples) -> tuple[float, SampleGradient]:

@@ -12,6 +12,8 @@ from framework.registry import register
 class Displacement(Objective):
     """f = sum_j sum_i w_i (q_i(t_j) - qN_i)^2, w the model's discomfort weights (rad^2)."""
 
+    constant_hessian = True
+
     def evaluate(self, samples: Samples) -> tuple[float, SampleGradient]:
         ctx = samples.context
         diff = samples.q[0] - ctx.neutral

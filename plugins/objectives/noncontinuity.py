@@ -12,6 +12,8 @@ from framework.registry import register
 class Noncontinuity(Objective):
     """f = sum_i qdot_i(t_0)^2 + qdot_i(t_last)^2: an isolated reach should start and end at rest."""
 
+    constant_hessian = True
+
     def evaluate(self, samples: Samples) -> tuple[float, SampleGradient]:
         velocity = samples.q[1]
         grad = np.zeros_like(samples.q)

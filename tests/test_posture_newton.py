@@ -1,0 +1,106 @@
+"""Newton's posture prediction (:mod:`framework.posture_newton`) against independent references.
+
+References: scipy's SLSQP on the same ball-constrained problem (exact gradients,
+from the neutral posture, tight tolerances), finite differences of the optimum
+in the target for the multipliers, and the joint limits themselves.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.optimize import minimize
+
+from framework.loading import load_model
+from framework.posture import predict_posture
+from framework.posture_newton import newton_posture
+from framework.testing import small_model
+
+#: Targets in front of and beside the body (cm): the region of the reach studies, and the seed's.
+REACH_TARGETS = [(41.0, -55.0, 32.0), (20.0, -40.0, 0.0), (30.0, -60.0, 20.0), (50.0, -30.0, 10.0),
+                 (45.0, -45.0, 5.0), (35.0, -65.0, 30.0), (28.0, -50.0, 40.0), (52.0, -25.0, 35.0)]
+EPS = 1e-4
+
+
+def scipy_posture(model, target: np.ndarray, eps: float) -> np.ndarray:
+    """SLSQP on ``min w (q - qN)^2  s.t.  ||x - target||^2 <= eps``, from the neutral posture."""
+    w, neutral = model.weights, model.neutral
+
+    def reach(q: np.ndarray) -> float:
+        return float(eps - np.sum((model.fk(q) - target) ** 2))
+
+    def reach_jacobian(q: np.ndarray) -> np.ndarray:
+        x, jac = model.fk_jacobian(q)
+        return -2.0 * (x - target) @ jac
+
+    result = minimize(lambda q: (float(np.sum(w * (q - neutral) ** 2)), 2.0 * w * (q - neutral)), neutral,
+                      jac=True, method="SLSQP", bounds=list(zip(model.lower, model.upper)),
+                      constraints=[{"type": "ineq", "fun": reach, "jac": reach_jacobian}],
+                      options={"ftol": 1e-14, "maxiter": 2000})
+    return result.x
+
+
+@pytest.fixture(scope="module", params=["santos21", "santos15"])
+def model(request):
+    return load_model(request.param)
+
+
+@pytest.mark.parametrize("target", REACH_TARGETS)
+def test_prediction_reaches_the_same_optimum_as_scipy_slsqp(model, target):
+    target = np.array(target)
+    result = predict_posture(model, target, eps=EPS, aim=1e-2)
+    reference = scipy_posture(model, target, 1e-2 * EPS)
+    expected = float(np.sum(model.weights * (reference - model.neutral) ** 2))
+    assert np.sum((model.fk(reference) - target) ** 2) <= 1e-2 * EPS * (1 + 1e-6)
+    assert result.distance ** 2 <= 1e-2 * EPS
+    assert result.objective == pytest.approx(expected, rel=1e-5)
+    assert np.all(model.lower <= result.q) and np.all(result.q <= model.upper)
+
+
+def test_newton_puts_the_hand_on_the_point_within_tolerance(model):
+    target = np.array(REACH_TARGETS[0])
+    outcome = newton_posture(model, target, model.neutral, model.weights, tol=1e-9)
+    assert outcome.converged
+    assert np.linalg.norm(model.fk(outcome.q) - target) <= 1e-9
+    # first-order optimality on the free joints: 2 W (q - qN) + J^T lambda = 0
+    _, jac = model.fk_jacobian(outcome.q)
+    stationarity = 2.0 * model.weights * (outcome.q - model.neutral) + jac.T @ outcome.multipliers
+    free = (outcome.q > model.lower + 1e-9) & (outcome.q < model.upper - 1e-9)
+    assert np.abs(stationarity[free]).max() <= 1e-7
+
+
+def test_multipliers_are_minus_the_optimum_sensitivity_to_the_target(model):
+    target = np.array(REACH_TARGETS[1])
+    base = newton_posture(model, target, model.neutral, model.weights, tol=1e-10)
+    assert base.converged
+    step = 1e-3
+
+    def optimum(shifted: np.ndarray) -> float:
+        outcome = newton_posture(model, shifted, base.q, model.weights, tol=1e-10, multipliers=base.multipliers)
+        assert outcome.converged
+        return float(np.sum(model.weights * (outcome.q - model.neutral) ** 2))
+
+    sensitivity = np.array([(optimum(target + step * e) - optimum(target - step * e)) / (2 * step)
+                            for e in np.eye(3)])
+    np.testing.assert_allclose(-base.multipliers, sensitivity, rtol=1e-4, atol=1e-7)
+
+
+def test_joint_limits_hold_where_the_unconstrained_optimum_breaks_them():
+    arm = small_model(seed=None)  # neutral 0, weights 1, limits +-170 deg
+    arm.upper = np.radians([170.0, 170.0, 20.0])  # the wrist may barely bend: it must rest on its limit
+    arm.lower = np.radians([-170.0, -170.0, -20.0])
+    target = np.array([10.0, 35.0, 0.0])  # folded back toward the base: needs a strongly bent chain
+    outcome = newton_posture(arm, target, arm.neutral, arm.weights, tol=1e-9)
+    reference = scipy_posture(arm, target, 1e-12)
+    assert outcome.converged
+    assert np.linalg.norm(arm.fk(outcome.q) - target) <= 1e-9
+    assert np.all(arm.lower - 1e-12 <= outcome.q) and np.all(outcome.q <= arm.upper + 1e-12)
+    assert np.isclose(abs(outcome.q[2]), np.radians(20.0))
+    assert np.sum(outcome.q ** 2) == pytest.approx(np.sum(reference ** 2), rel=1e-5)
+
+
+def test_an_unreachable_point_does_not_converge():
+    arm = small_model(seed=None)
+    outcome = newton_posture(arm, np.array([80.0, 0.0, 0.0]), arm.neutral, arm.weights, tol=1e-9)
+    assert not outcome.converged
+    assert np.all(arm.lower <= outcome.q) and np.all(outcome.q <= arm.upper)
