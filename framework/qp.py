@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.linalg.lapack import dpotrf, dpotrs
+from scipy.linalg.lapack import dpotrf, dpotrs, dtrtrs
 
 
 #: Primal-dual active-set steps tried from a warm active set before the interior point.
@@ -69,6 +69,49 @@ class QPResult:
     active_set: ActiveSet | None = None
 
 
+class _FreeSpace:
+    """The Hessian's Cholesky factor on the free variables and the rows of A solved against it.
+
+    The KKT systems of one QP (the warm active-set steps and the polish) share
+    the Hessian and mostly the free set, so each solves by the Schur complement
+    on its active rows, ``S = A_act H_FF^-1 A_act^T``, from ``V = L^-1 A_F^T``
+    (``H_FF = L L^T``) computed once per free set: a small dense solve per step
+    instead of a factorization of the whole KKT matrix.
+    """
+
+    def __init__(self, hessian: np.ndarray, a: np.ndarray) -> None:
+        self.hessian, self.a = hessian, a
+        self.free: np.ndarray | None = None
+        self.factor = self.solved_rows = np.zeros((0, 0))
+
+    def solve(self, free: np.ndarray, active: np.ndarray, linear: np.ndarray,
+              rhs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``min 1/2 x^T H_FF x + linear^T x  s.t.  A[active][:, free] x = rhs``: x (free,) and the multipliers.
+
+        Raises
+        ------
+        numpy.linalg.LinAlgError
+            Where ``H_FF`` is not positive definite or the active rows are dependent.
+        """
+        if self.free is None or not np.array_equal(free, self.free):
+            factor, info = dpotrf(self.hessian[free][:, free], lower=1)
+            if info != 0:
+                raise np.linalg.LinAlgError("the Hessian is not positive definite on the free variables")
+            self.factor = factor
+            rows = np.ascontiguousarray(self.a[:, free].T)
+            self.solved_rows = dtrtrs(factor, rows, lower=1)[0] if rows.size else rows
+            self.free = free.copy()
+        if not np.any(free):
+            if np.any(active):
+                raise np.linalg.LinAlgError("active rows with every variable fixed")
+            return np.zeros(0), np.zeros(0)
+        columns = self.solved_rows[:, active]
+        reduced = dtrtrs(self.factor, linear, lower=1)[0]
+        multipliers = np.linalg.solve(columns.T @ columns, -(rhs + columns.T @ reduced))
+        x = -dtrtrs(self.factor, reduced + columns @ multipliers, lower=1, trans=1)[0]
+        return x, multipliers
+
+
 def solve_qp(hessian: np.ndarray, gradient: np.ndarray, a: np.ndarray, b: np.ndarray,
              lower: np.ndarray | None = None, upper: np.ndarray | None = None,
              elastic: float | None = None, tol: float = 1e-9, max_iter: int = 80,
@@ -122,9 +165,10 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, a: np.ndarray, b: np.nda
         return out, (-y[:cuts[0]] - y[cuts[2]:]) if soft else np.zeros(0)
 
     shifted = hessian + (1e-12 * max(1.0, float(np.trace(hessian)) / n)) * np.eye(n)
+    space = _FreeSpace(shifted, a)
     guess = warm if warm is not None and warm.rows.shape == (m_rows,) and warm.at_upper.shape == (n,) else None
     for _ in range(ACTIVE_SET_STEPS if guess is not None else 0):
-        solved, guess = _solve_on(shifted, gradient, a, b, lower, upper, elastic, guess, np.zeros(n))
+        solved, guess = _solve_on(space, gradient, b, lower, upper, elastic, guess, np.zeros(n))
         if solved is not None:
             return solved
         if guess is None:
@@ -157,7 +201,7 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, a: np.ndarray, b: np.nda
         if gap <= POLISH_GAP * scale and iteration % POLISH_EVERY == 0:
             guess = QPResult(x=x, multipliers=dual[:cuts[0]], violation=v if soft else np.zeros(m_rows),
                              iterations=iteration, converged=False)
-            polished = _polish(shifted, gradient, a, b, lower, upper, elastic, guess, slack[:cuts[0]])
+            polished = _polish(space, gradient, b, lower, upper, elastic, guess, slack[:cuts[0]])
             if polished is not None:
                 return polished
         weight = dual / slack
@@ -198,11 +242,11 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, a: np.ndarray, b: np.nda
         dual = np.maximum(dual + step * dz, 1e-300)
     rough = QPResult(x=x, multipliers=dual[:cuts[0]], violation=v if soft else np.zeros(m_rows),
                      iterations=iteration, converged=converged)
-    return _polish(shifted, gradient, a, b, lower, upper, elastic, rough, slack[:cuts[0]]) or rough
+    return _polish(space, gradient, b, lower, upper, elastic, rough, slack[:cuts[0]]) or rough
 
 
-def _polish(hessian: np.ndarray, gradient: np.ndarray, a: np.ndarray, b: np.ndarray, lower: np.ndarray,
-            upper: np.ndarray, elastic: float | None, rough: QPResult, row_slack: np.ndarray) -> QPResult | None:
+def _polish(space: _FreeSpace, gradient: np.ndarray, b: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+            elastic: float | None, rough: QPResult, row_slack: np.ndarray) -> QPResult | None:
     """The exact solution on the active set the interior-point iterate points to, or None if that guess fails.
 
     Rows whose elastic variable is positive are relaxed (multiplier = elastic),
@@ -216,15 +260,15 @@ def _polish(hessian: np.ndarray, gradient: np.ndarray, a: np.ndarray, b: np.ndar
     relaxed = rough.violation > 1e-9 if elastic is not None else np.zeros(b.shape[0], dtype=bool)
     active = ~relaxed & (row_slack <= 1e-7 * (1.0 + np.abs(b))) & (rough.multipliers > 1e-12)
     guess = ActiveSet(rows=active, relaxed=relaxed, at_upper=at_upper, at_lower=at_lower)
-    solved, _ = _solve_on(hessian, gradient, a, b, lower, upper, elastic, guess, rough.x)
+    solved, _ = _solve_on(space, gradient, b, lower, upper, elastic, guess, rough.x)
     return None if solved is None else replace(solved, iterations=rough.iterations)
 
 
-def _solve_on(hessian: np.ndarray, gradient: np.ndarray, a: np.ndarray, b: np.ndarray, lower: np.ndarray,
-              upper: np.ndarray, elastic: float | None, guess: ActiveSet,
-              x: np.ndarray) -> tuple[QPResult | None, ActiveSet | None]:
+def _solve_on(space: _FreeSpace, gradient: np.ndarray, b: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+              elastic: float | None, guess: ActiveSet, x: np.ndarray) -> tuple[QPResult | None, ActiveSet | None]:
     """The QP's solution if ``guess`` is its active set (one KKT solve, kept only if primal and dual feasible),
     else None and the next guess of a primal-dual active-set step (None where the KKT system is singular)."""
+    hessian, a = space.hessian, space.a
     at_upper = guess.at_upper & np.isfinite(upper)
     at_lower = guess.at_lower & np.isfinite(lower) & ~at_upper
     relaxed = guess.relaxed if elastic is not None else np.zeros(b.shape[0], dtype=bool)
@@ -233,21 +277,13 @@ def _solve_on(hessian: np.ndarray, gradient: np.ndarray, a: np.ndarray, b: np.nd
     x = np.where(at_upper, upper, np.where(at_lower, lower, x))
     free = ~fixed
     pulled = gradient + (float(elastic) * a[relaxed].sum(axis=0) if np.any(relaxed) else 0.0)
-    rows = a[active][:, free]
-    size = int(free.sum())
-    kkt = np.zeros((size + rows.shape[0], size + rows.shape[0]))
-    kkt[:size, :size] = hessian[np.ix_(free, free)]
-    kkt[:size, size:] = rows.T
-    kkt[size:, :size] = rows
-    rhs = np.concatenate([-(pulled[free] + hessian[np.ix_(free, fixed)] @ x[fixed]),
-                          b[active] - a[active][:, fixed] @ x[fixed]])
+    linear = pulled[free] + hessian[free][:, fixed] @ x[fixed]
     try:
-        solution = np.linalg.solve(kkt, rhs)
+        x[free], active_multipliers = space.solve(free, active, linear, b[active] - a[active][:, fixed] @ x[fixed])
     except np.linalg.LinAlgError:
         return None, None
-    x[free] = solution[:size]
     multipliers = np.zeros(b.shape[0])
-    multipliers[active] = solution[size:]
+    multipliers[active] = active_multipliers
     if elastic is not None:
         multipliers[relaxed] = float(elastic)
     residual = a @ x - b

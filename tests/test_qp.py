@@ -105,3 +105,31 @@ def test_active_set_steps_recover_from_a_nearby_guess() -> None:
     assert value <= 0.5 * reference @ hessian @ reference + gradient @ reference + 1e-9
     np.testing.assert_allclose(warm.x, reference, atol=1e-4)
     assert np.max(a @ warm.x - shifted) <= 1e-8 and warm.iterations == 0
+
+
+@pytest.mark.parametrize("elastic", [None, 1.0])
+def test_warm_solution_equals_the_full_kkt_solution_on_its_active_set(elastic) -> None:
+    """The Schur-complement solve of the active-set steps against one dense solve of the whole KKT matrix."""
+    hessian, gradient, a, b, lower, upper = random_qp(7)
+    if elastic is not None:
+        b = b - 3.0  # some rows cannot hold: they are relaxed at the elastic weight
+    cold = solve_qp(hessian, gradient, a, b, lower, upper, elastic=elastic)
+    guess = cold.active_set
+    assert guess is not None and guess.rows.any() and (guess.at_upper | guess.at_lower).any()
+    if elastic is not None:
+        assert guess.relaxed.any()
+    warm = solve_qp(hessian, gradient, a, b, lower, upper, elastic=elastic, warm=guess)
+    assert warm.iterations == 0
+    fixed = guess.at_upper | guess.at_lower
+    free = ~fixed
+    x_fixed = np.where(guess.at_upper, upper, lower)[fixed]
+    rows = a[guess.rows]
+    pulled = gradient + (elastic * a[guess.relaxed].sum(axis=0) if elastic is not None else 0.0)
+    size, k = int(free.sum()), int(guess.rows.sum())
+    kkt = np.block([[hessian[np.ix_(free, free)], rows[:, free].T], [rows[:, free], np.zeros((k, k))]])
+    rhs = np.concatenate([-(pulled[free] + hessian[np.ix_(free, fixed)] @ x_fixed),
+                          b[guess.rows] - rows[:, fixed] @ x_fixed])
+    solution = np.linalg.solve(kkt, rhs)
+    np.testing.assert_allclose(warm.x[free], solution[:size], rtol=1e-9, atol=1e-11)
+    np.testing.assert_allclose(warm.x[fixed], x_fixed, rtol=0, atol=0)
+    np.testing.assert_allclose(warm.multipliers[guess.rows], solution[size:], rtol=1e-8, atol=1e-10)
