@@ -42,7 +42,7 @@ def dense_trajectory(run: Run) -> DenseTrajectory:
     ctx = problem.context
     times = np.linspace(0.0, 1.0, DENSE_FACTOR * (problem.n_time - 1) + 1)
     maps: TrajectoryMaps = run.plugins.trajectory.maps(ctx.q_init, ctx.q_final, times, ctx.lower, ctx.upper)
-    q = np.stack([maps.sample(run.result.z, order) for order in range(maps.basis.shape[0])])
+    q = maps.sample_all(run.result.z)
     start = problem.model.fk(ctx.q_init) if run.plugins.path.uses_endpoints else ctx.path[0]
     path = run.plugins.path.points(start, run.target, times)
     return DenseTrajectory(times=times, q=q, hand=problem.model.fk(q[0]), path=path)

@@ -53,7 +53,7 @@ class MotionProblem:
         """
         if self._last is not None and np.array_equal(self._last[0], z):
             return self._last[1]
-        q = np.stack([self.maps.sample(z, order) for order in range(self.maps.basis.shape[0])])
+        q = self.maps.sample_all(z)
         hand, jacobian = self.model.fk_jacobian(q[0])
         samples = Samples(q=q, hand=hand, jacobian=jacobian, context=self.context)
         self._last = (np.array(z, copy=True), samples)

@@ -12,11 +12,11 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.linalg.lapack import dpotrf, dpotrs, dtrtrs
+from scipy.linalg.lapack import dpotrf, dpotrs, dtrtri
 
 
 #: Primal-dual active-set steps tried from a warm active set before the interior point.
-ACTIVE_SET_STEPS = 4
+ACTIVE_SET_STEPS = 16
 #: Once the complementarity gap is below POLISH_GAP (relative), every POLISH_EVERY iterations,
 #: try to finish on the active set the iterate points to.
 POLISH_GAP = 1e-5
@@ -69,47 +69,46 @@ class QPResult:
     active_set: ActiveSet | None = None
 
 
-class _FreeSpace:
-    """The Hessian's Cholesky factor on the free variables and the rows of A solved against it.
+class _Factored:
+    """The Hessian's Cholesky factor ``H = L L^T`` with ``L^-1`` and ``L^-1 A^T``, computed once per QP.
 
-    The KKT systems of one QP (the warm active-set steps and the polish) share
-    the Hessian and mostly the free set, so each solves by the Schur complement
-    on its active rows, ``S = A_act H_FF^-1 A_act^T``, from ``V = L^-1 A_F^T``
-    (``H_FF = L L^T``) computed once per free set: a small dense solve per step
-    instead of a factorization of the whole KKT matrix.
+    Every KKT solve of one QP (the warm active-set steps and the polish) treats
+    the variables fixed at a bound as equality rows beside the active rows of A
+    and solves by the Schur complement ``S = V^T V``, ``V = L^-1 C^T`` with C
+    those rows: columns of the stored ``L^-1 A^T`` and ``L^-1``, so one small
+    dense solve per step instead of a factorization of the whole KKT matrix.
     """
 
     def __init__(self, hessian: np.ndarray, a: np.ndarray) -> None:
         self.hessian, self.a = hessian, a
-        self.free: np.ndarray | None = None
-        self.factor = self.solved_rows = np.zeros((0, 0))
+        factor, info = dpotrf(hessian, lower=1)
+        self.definite = info == 0
+        self.inverse = np.tril(dtrtri(factor, lower=1)[0]) if self.definite else np.zeros_like(hessian)
+        self.solved_rows = self.inverse @ a.T
 
-    def solve(self, free: np.ndarray, active: np.ndarray, linear: np.ndarray,
-              rhs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``min 1/2 x^T H_FF x + linear^T x  s.t.  A[active][:, free] x = rhs``: x (free,) and the multipliers.
+    def solve(self, linear: np.ndarray, active: np.ndarray, fixed: np.ndarray, rhs: np.ndarray,
+              values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``min 1/2 x^T H x + linear^T x  s.t.  A[active] x = rhs, x[fixed] = values``: x (N,) and A's multipliers.
 
         Raises
         ------
         numpy.linalg.LinAlgError
-            Where ``H_FF`` is not positive definite or the active rows are dependent.
+            Where H is not positive definite or the equality rows are dependent.
         """
-        if self.free is None or not np.array_equal(free, self.free):
-            factor, info = dpotrf(self.hessian[free][:, free], lower=1)
+        if not self.definite:
+            raise np.linalg.LinAlgError("the Hessian is not positive definite")
+        columns = np.hstack([self.solved_rows[:, active], self.inverse[:, fixed]])
+        reduced = self.inverse @ linear
+        multipliers = np.zeros(0)
+        if columns.shape[1]:
+            factor, info = dpotrf(columns.T @ columns, lower=1)
             if info != 0:
-                raise np.linalg.LinAlgError("the Hessian is not positive definite on the free variables")
-            self.factor = factor
-            rows = np.ascontiguousarray(self.a[:, free].T)
-            self.solved_rows = dtrtrs(factor, rows, lower=1)[0] if rows.size else rows
-            self.free = free.copy()
-        if not np.any(free):
-            if np.any(active):
-                raise np.linalg.LinAlgError("active rows with every variable fixed")
-            return np.zeros(0), np.zeros(0)
-        columns = self.solved_rows[:, active]
-        reduced = dtrtrs(self.factor, linear, lower=1)[0]
-        multipliers = np.linalg.solve(columns.T @ columns, -(rhs + columns.T @ reduced))
-        x = -dtrtrs(self.factor, reduced + columns @ multipliers, lower=1, trans=1)[0]
-        return x, multipliers
+                raise np.linalg.LinAlgError("the active rows and bounds are dependent")
+            multipliers = dpotrs(factor, -(np.concatenate([rhs, values]) + columns.T @ reduced), lower=1)[0]
+            reduced = reduced + columns @ multipliers
+        x = -(self.inverse.T @ reduced)
+        x[fixed] = values
+        return x, multipliers[:rhs.shape[0]]
 
 
 def solve_qp(hessian: np.ndarray, gradient: np.ndarray, a: np.ndarray, b: np.ndarray,
@@ -165,10 +164,10 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, a: np.ndarray, b: np.nda
         return out, (-y[:cuts[0]] - y[cuts[2]:]) if soft else np.zeros(0)
 
     shifted = hessian + (1e-12 * max(1.0, float(np.trace(hessian)) / n)) * np.eye(n)
-    space = _FreeSpace(shifted, a)
+    space = _Factored(shifted, a)
     guess = warm if warm is not None and warm.rows.shape == (m_rows,) and warm.at_upper.shape == (n,) else None
     for _ in range(ACTIVE_SET_STEPS if guess is not None else 0):
-        solved, guess = _solve_on(space, gradient, b, lower, upper, elastic, guess, np.zeros(n))
+        solved, guess = _solve_on(space, gradient, b, lower, upper, elastic, guess)
         if solved is not None:
             return solved
         if guess is None:
@@ -211,7 +210,8 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, a: np.ndarray, b: np.nda
         diagonal[below] += weight[cuts[1]:cuts[2]]
         if soft:
             elastic_diag = w_rows + weight[cuts[2]:]
-            row_weight = w_rows * weight[cuts[2]:] / elastic_diag
+            with np.errstate(divide="ignore"):  # a weight may overflow to inf: its reciprocal is then 0
+                row_weight = 1.0 / (1.0 / w_rows + 1.0 / weight[cuts[2]:])
         else:
             row_weight = w_rows
         system = shifted + (a.T * row_weight) @ a
@@ -245,7 +245,7 @@ def solve_qp(hessian: np.ndarray, gradient: np.ndarray, a: np.ndarray, b: np.nda
     return _polish(space, gradient, b, lower, upper, elastic, rough, slack[:cuts[0]]) or rough
 
 
-def _polish(space: _FreeSpace, gradient: np.ndarray, b: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+def _polish(space: _Factored, gradient: np.ndarray, b: np.ndarray, lower: np.ndarray, upper: np.ndarray,
             elastic: float | None, rough: QPResult, row_slack: np.ndarray) -> QPResult | None:
     """The exact solution on the active set the interior-point iterate points to, or None if that guess fails.
 
@@ -260,12 +260,12 @@ def _polish(space: _FreeSpace, gradient: np.ndarray, b: np.ndarray, lower: np.nd
     relaxed = rough.violation > 1e-9 if elastic is not None else np.zeros(b.shape[0], dtype=bool)
     active = ~relaxed & (row_slack <= 1e-7 * (1.0 + np.abs(b))) & (rough.multipliers > 1e-12)
     guess = ActiveSet(rows=active, relaxed=relaxed, at_upper=at_upper, at_lower=at_lower)
-    solved, _ = _solve_on(space, gradient, b, lower, upper, elastic, guess, rough.x)
+    solved, _ = _solve_on(space, gradient, b, lower, upper, elastic, guess)
     return None if solved is None else replace(solved, iterations=rough.iterations)
 
 
-def _solve_on(space: _FreeSpace, gradient: np.ndarray, b: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-              elastic: float | None, guess: ActiveSet, x: np.ndarray) -> tuple[QPResult | None, ActiveSet | None]:
+def _solve_on(space: _Factored, gradient: np.ndarray, b: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+              elastic: float | None, guess: ActiveSet) -> tuple[QPResult | None, ActiveSet | None]:
     """The QP's solution if ``guess`` is its active set (one KKT solve, kept only if primal and dual feasible),
     else None and the next guess of a primal-dual active-set step (None where the KKT system is singular)."""
     hessian, a = space.hessian, space.a
@@ -274,12 +274,10 @@ def _solve_on(space: _FreeSpace, gradient: np.ndarray, b: np.ndarray, lower: np.
     relaxed = guess.relaxed if elastic is not None else np.zeros(b.shape[0], dtype=bool)
     active = guess.rows & ~relaxed
     fixed = at_upper | at_lower
-    x = np.where(at_upper, upper, np.where(at_lower, lower, x))
     free = ~fixed
     pulled = gradient + (float(elastic) * a[relaxed].sum(axis=0) if np.any(relaxed) else 0.0)
-    linear = pulled[free] + hessian[free][:, fixed] @ x[fixed]
     try:
-        x[free], active_multipliers = space.solve(free, active, linear, b[active] - a[active][:, fixed] @ x[fixed])
+        x, active_multipliers = space.solve(pulled, active, fixed, b[active], np.where(at_upper, upper, lower)[fixed])
     except np.linalg.LinAlgError:
         return None, None
     multipliers = np.zeros(b.shape[0])
@@ -337,4 +335,5 @@ def _max_step(slack: np.ndarray, dual: np.ndarray, slack_change: np.ndarray, dua
     shrinking = change < 0
     if not np.any(shrinking):
         return 1.0
-    return float(min(1.0, np.min(-values[shrinking] / change[shrinking])))
+    with np.errstate(over="ignore"):  # a denormal change: no limit from it
+        return float(min(1.0, np.min(-values[shrinking] / change[shrinking])))

@@ -66,9 +66,13 @@ class TrajectoryMaps:
         """The k-th derivative of every joint at the instants, shape (T, n), for ``z`` of shape (n * m,)."""
         return self.offset[order] + self.basis[order] @ z.reshape(self.n_joints, self.n_free).T
 
+    def sample_all(self, z: np.ndarray) -> np.ndarray:
+        """Every derivative order at once: position, velocity, acceleration, jerk, shape (4, T, n)."""
+        return self.offset + self.basis @ z.reshape(self.n_joints, self.n_free).T
+
     def pull_back(self, grads: np.ndarray) -> np.ndarray:
         """The chain rule to z: ``grads`` (4, T, n) of d f / d q^(k)(t_j) -> d f / d z, shape (n * m,)."""
-        return np.einsum("ktn,ktm->nm", grads, self.basis).ravel()
+        return (grads.reshape(-1, self.n_joints).T @ self.basis.reshape(-1, self.n_free)).ravel()
 
 
 class Trajectory(ABC):
