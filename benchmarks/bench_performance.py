@@ -77,6 +77,8 @@ SEED_TARGET = np.array([41.0, -55.0, 32.0])
 #: The reach-study grid (cm): 10 x 10 x 10 = 1000 targets, and the --quick one (5 x 5 x 4 = 100).
 REACH_GRID = ("20:56:4", "-65:-20:5", "0:45:5")
 QUICK_GRID = ("20:52:8", "-65:-25:10", "0:45:15")
+#: The reach-study target of issue 6: 1000 targets within 20 s wall.
+REACH_TARGETS, REACH_SECONDS = 1000, 20.0
 
 
 @dataclass
@@ -330,9 +332,10 @@ def reach_figure(quick: bool, workers: int, baseline_targets: int, overrides: li
     plain_counts = plain_summary["status"].value_counts().to_dict()
     reported = len(summary) == len(targets)
     name = f"Reach study, {len(targets)} targets, one process ({workers} workers)"
-    return Figure(name, "<= 20 s" if not quick else "(quick)", "s", wall, plain_wall,
+    allowed = REACH_SECONDS * len(targets) / REACH_TARGETS  # the --quick grid: the same time per target
+    return Figure(name, f"<= {allowed:g} s", "s", wall, plain_wall,
                   f"{int(solved['iterations'].median()) if len(solved) else 0} it med.",
-                  f"{len(subset)} targets x {len(targets) // len(subset)}", wall <= 20.0 and reported,
+                  f"{len(subset)} targets x {len(targets) // len(subset)}", wall <= allowed and reported,
                   f"every target reported: {reported}; fast {counts}; baseline subset {plain_counts}; "
                   f"per target (medians): solve {1e3 * solved['solve_seconds'].median():.1f} ms, posture "
                   f"prediction {1e3 * solved['posture_seconds'].median():.1f} ms, all "

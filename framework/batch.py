@@ -41,6 +41,7 @@ from framework.errors import UserError
 from framework.metrics import compute_metrics, dense_trajectory
 from framework.pipeline import Plugins, Run, build_plugins, build_problem
 from framework.provenance import git_commit, package_versions, versions_text
+from framework.restarts import restart_settings, solve_with_restarts
 from framework.results import error_record, plugin_choices, result_record, write_csv, write_json, write_run
 from framework.atomic import write_atomic
 
@@ -162,7 +163,7 @@ def solve_target(config: Mapping[str, Any], plugins: Plugins, target: Sequence[f
     job = {**config, "target": [float(value) for value in target]}
     try:
         problem, final, posture_seconds = build_problem(job, plugins)
-        result = plugins.solver.solve(problem)
+        result = solve_with_restarts(plugins.solver, problem, *restart_settings(job))
         result.posture_seconds = posture_seconds
         solved = Run(plugins=plugins, problem=problem, result=result, target=final)
         metrics = compute_metrics(solved, dense_trajectory(solved))

@@ -98,6 +98,7 @@ def compute_metrics(run: Run, dense: DenseTrajectory) -> dict[str, float | int]:
         "n_time": problem.n_time,
         "iterations": result.iterations,
         "evaluations": result.evaluations,
+        "starts": max(1, len(result.starts)),
         "posture_seconds": result.posture_seconds,
         "solve_seconds": result.solve_seconds,
         "total_seconds": result.total_seconds,

@@ -17,6 +17,7 @@ from framework.path import Path
 from framework.posture import predict_posture
 from framework.problem import MotionProblem
 from framework.registry import REGISTRY
+from framework.restarts import restart_settings, solve_with_restarts
 from framework.solver import SolveResult, Solver
 from framework.targets import check_targets
 from framework.trajectory import Trajectory
@@ -134,9 +135,10 @@ def run(config: Mapping[str, Any]) -> Run:
     """Build and solve the motion problem a (composed) config describes."""
     began = time.perf_counter()
     config = plain(config)
+    restarts, restart_scale = restart_settings(config)
     plugins = build_plugins(config)
     problem, target, posture_seconds = build_problem(config, plugins)
-    result = plugins.solver.solve(problem)
+    result = solve_with_restarts(plugins.solver, problem, restarts, restart_scale)
     result.posture_seconds = posture_seconds
     result.total_seconds = time.perf_counter() - began
     return Run(plugins=plugins, problem=problem, result=result, target=target)

@@ -96,6 +96,7 @@ def result_record(run: Run, metrics: dict[str, Any], config: dict[str, Any]) -> 
         "q_init_deg": _degrees(run, run.problem.context.q_init),
         "q_final_deg": _degrees(run, run.problem.context.q_final),
         "design": result.z,
+        "starts": result.starts,
         "config_digest": config_digest(config),
     }
 

@@ -37,6 +37,9 @@ class SolveResult:
         Wall time of the solve.
     posture_seconds, total_seconds : float
         Filled by the pipeline: posture prediction and the whole run.
+    starts : list of dict
+        With restarts (:mod:`framework.restarts`): every start's ``objective``,
+        ``success``, ``iterations`` and ``solve_seconds``; empty for one start.
     """
 
     z: np.ndarray
@@ -51,6 +54,7 @@ class SolveResult:
     solve_seconds: float
     posture_seconds: float = field(default=0.0)
     total_seconds: float = field(default=0.0)
+    starts: list[dict] = field(default_factory=list)
 
 
 @dataclass(frozen=True)

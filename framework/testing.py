@@ -103,7 +103,11 @@ def small_problem(
     eps: float = 1e-2,
     seed: int | None = 0,
 ) -> MotionProblem:
-    """A small motion problem that SQP solves in well under a second.
+    """A small motion problem that SQP solves in well under a second (with ``seed=None``, ``n_time=21``).
+
+    With the default ``seed=0`` the Gauss-Newton SQP does not converge on it
+    (about 700 iterations, stuck 3 cm off the path) where scipy's and nlopt's
+    SLSQP reach 32.55 in 0.02 s: a known weakness, kept as a reproducer.
 
     The 3-link planar arm of :func:`small_model` moves from q = (0, 30, 30) deg
     along a minimum-jerk straight path to the target (30, 30, 0) cm; the final

@@ -86,6 +86,8 @@ CASES = [
     (["n_time=1"], r"n_time must be an integer >= 2; got 1"),
     (["n_time=abc"], r"n_time must be an integer >= 2; got 'abc'"),
     (["eps=-1e-4"], r"eps must be a number > 0; got -0\.0001"),
+    (["restarts=-1"], r"restarts must be an integer >= 0; got -1"),
+    (["restart_scale=0"], r"restart_scale must be a number > 0; got 0"),
     (["target=abc"], r"target must be 3 numbers \(cm\); got 'abc'"),
     (["target=[1,2]"], r"target must be 3 finite numbers \(cm\); got \[1, 2\]"),
     (["trajectory.n_coeffs=5"],
