@@ -147,3 +147,30 @@ def test_result_check_catches_an_infeasible_success() -> None:
                      max_violation=problem.max_violation(z), success=True)
     with pytest.raises(AssertionError, match=r"success is True but a constraint is violated"):
         check_solver_result(result, problem)
+
+
+def test_gauss_newton_failure_falls_back_to_slsqp() -> None:
+    """The default small problem (seed 0) defeats the Gauss-Newton SQP alone; the scipy fallback solves it."""
+    problem = small_problem()
+    alone = REGISTRY.create("solver", {"name": "sqp", "fallback": "none"}).solve(problem)
+    assert not alone.success and alone.status == "PENALTY_LIMIT"
+    reference = REGISTRY.create("solver", {"name": "sqp", "library": "scipy"}).solve(problem)
+    rescued = REGISTRY.create("solver", {"name": "sqp"}).solve(problem)
+    assert reference.success and rescued.success
+    assert rescued.objective == pytest.approx(reference.objective, rel=1e-9)
+    assert "then scipy SLSQP" in rescued.message
+    assert rescued.iterations == alone.iterations + reference.iterations
+    check_solver_result(rescued, problem)
+
+
+def test_converged_gauss_newton_runs_no_fallback() -> None:
+    problem = problem_for()
+    with_fallback = REGISTRY.create("solver", {"name": "sqp"}).solve(problem)
+    without = REGISTRY.create("solver", {"name": "sqp", "fallback": "none"}).solve(problem)
+    np.testing.assert_array_equal(with_fallback.z, without.z)
+    assert with_fallback.message == without.message and "then" not in with_fallback.message
+
+
+def test_unknown_fallback_raises_user_error() -> None:
+    with pytest.raises(UserError, match=r"solver\.fallback 'ipopt' is not known; accepted: scipy, nlopt, none"):
+        REGISTRY.create("solver", {"name": "sqp", "fallback": "ipopt"})

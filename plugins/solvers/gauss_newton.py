@@ -138,6 +138,11 @@ def gauss_newton_sqp(problem: MotionProblem, z0: np.ndarray, ftol_rel: float = 1
                       "step below xtol_rel" if small_step else "merit function settled")
             return SolverOutcome(z, "CONVERGED", True, f"Gauss-Newton SQP converged: {reason}",
                                       iteration, evaluations)
+        if rho >= MAX_PENALTY:
+            return SolverOutcome(z, "PENALTY_LIMIT", False, "Gauss-Newton SQP stopped: the merit penalty reached "
+                                 f"its cap {MAX_PENALTY:g} (the linearized path constraints are nearly inconsistent "
+                                 f"here; hand up to {float(trial_distance.max()):.3g} cm off the path)",
+                                 iteration, evaluations)
         if stalled >= STALL_ITERATIONS:
             return SolverOutcome(z, "STALLED", False, "Gauss-Newton SQP stalled: the path constraints cannot "
                                       f"be met from here (hand up to {float(trial_distance.max()):.3g} cm off the path)",

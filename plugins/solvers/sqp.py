@@ -15,6 +15,8 @@ from framework.solver import SolveResult, Solver, make_result
 from plugins.solvers.gauss_newton import gauss_newton_sqp
 
 LIBRARIES = ("gauss_newton", "nlopt", "scipy")
+#: What may solve again where the Gauss-Newton SQP does not converge.
+FALLBACKS = ("scipy", "nlopt", "none")
 _NLOPT_CONVERGED = {nlopt.SUCCESS, nlopt.STOPVAL_REACHED, nlopt.FTOL_REACHED, nlopt.XTOL_REACHED}
 _NLOPT_NAMES = {
     nlopt.SUCCESS: "SUCCESS", nlopt.STOPVAL_REACHED: "STOPVAL_REACHED", nlopt.FTOL_REACHED: "FTOL_REACHED",
@@ -30,31 +32,50 @@ class SQPSolver(Solver):
     Parameters
     ----------
     library : str
-        ``"nlopt"`` (LD_SLSQP, default) or ``"scipy"`` (SLSQP).
+        ``"gauss_newton"`` (default; :mod:`plugins.solvers.gauss_newton`), ``"nlopt"``
+        (LD_SLSQP) or ``"scipy"`` (SLSQP).
     ftol_rel : float
         Relative tolerance on the objective.
     xtol_rel : float
-        Relative tolerance on the design variables (nlopt only).
+        Relative tolerance on the design variables (nlopt and gauss_newton).
     max_iter : int
         Iteration limit (nlopt: evaluation limit).
+    fallback : str
+        Where the Gauss-Newton SQP does not converge, the library (``"scipy"``, default,
+        or ``"nlopt"``) that solves again from the same start; the better result is
+        kept (a successful one first, then the lower objective). ``"none"``: no second try.
     """
 
     def __init__(self, library: str = "gauss_newton", ftol_rel: float = 1e-6, xtol_rel: float = 1e-8,
-                 max_iter: int = 1000) -> None:
+                 max_iter: int = 1000, fallback: str = "scipy") -> None:
         self.library = one_of("solver.library", library, LIBRARIES)
         self.ftol_rel = positive("solver.ftol_rel", ftol_rel)
         self.xtol_rel = positive("solver.xtol_rel", xtol_rel)
         self.max_iter = positive_integer("solver.max_iter", max_iter)
+        self.fallback = one_of("solver.fallback", fallback, FALLBACKS)
 
     def solve(self, problem: MotionProblem, z0: np.ndarray | None = None) -> SolveResult:
         start = problem.maps.z0 if z0 is None else z0
         start = np.clip(start, problem.maps.lower, problem.maps.upper)
+        result = self._solve_with(self.library, problem, start)
+        if self.library != "gauss_newton" or result.success or self.fallback == "none":
+            return result
+        second = self._solve_with(self.fallback, problem, start)
+        best = second if (second.success, -second.objective) > (result.success, -result.objective) else result
+        best.message = f"{result.message}; then {second.message}" if best is second else \
+            f"{result.message} (the {self.fallback} fallback did no better: {second.message})"
+        best.iterations = result.iterations + second.iterations
+        best.evaluations = result.evaluations + second.evaluations
+        best.solve_seconds = result.solve_seconds + second.solve_seconds
+        return best
+
+    def _solve_with(self, library: str, problem: MotionProblem, start: np.ndarray) -> SolveResult:
         began = time.perf_counter()
-        if self.library == "gauss_newton":
+        if library == "gauss_newton":
             outcome = gauss_newton_sqp(problem, start, self.ftol_rel, self.xtol_rel, self.max_iter)
             z, status, converged, message = outcome.z, outcome.status, outcome.converged, outcome.message
             iterations, evaluations = outcome.iterations, outcome.evaluations
-        elif self.library == "nlopt":
+        elif library == "nlopt":
             z, status, converged, message, iterations, evaluations = self._nlopt(problem, start)
         else:
             z, status, converged, message, iterations, evaluations = self._scipy(problem, start)
