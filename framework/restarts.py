@@ -15,7 +15,7 @@ import numpy as np
 from framework.checks import positive
 from framework.errors import UserError
 from framework.problem import MotionProblem
-from framework.solver import SolveResult, Solver
+from framework.solver import SolveResult, Solver, ranking
 
 
 def restart_settings(config: Any) -> tuple[int, float]:
@@ -45,15 +45,16 @@ def solve_with_restarts(solver: Solver, problem: MotionProblem, restarts: int = 
     Returns
     -------
     SolveResult
-        The best result: a successful one before any other, then the lowest
-        objective. Its ``solve_seconds`` is the time of all starts together and
+        The best result (:func:`framework.solver.ranking`: the successful one of
+        lowest objective, else the one nearest to feasible). Its ``solve_seconds``
+        is the time of all starts together and
         ``starts`` lists every start's objective, success, iterations and time.
     """
     rng = np.random.default_rng(seed)
     starts = [problem.maps.z0] + [problem.maps.z0 + scale * rng.standard_normal(problem.n_design)
                                   for _ in range(restarts)]
     results = [solver.solve(problem, start) for start in starts]
-    best = min(results, key=lambda result: (not result.success, result.objective))
+    best = min(results, key=ranking)
     if restarts:
         best.starts = [{"objective": result.objective, "success": result.success, "iterations": result.iterations,
                         "solve_seconds": result.solve_seconds} for result in results]

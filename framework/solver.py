@@ -89,6 +89,15 @@ class Solver(ABC):
         """Solve ``problem`` from ``z0`` (default ``problem.maps.z0``)."""
 
 
+def ranking(result: SolveResult) -> tuple[bool, float, float]:
+    """Sort key of results of one problem, best first: successful ones by objective, then the others by violation.
+
+    Of two unsuccessful results the one nearer to meeting the constraints is
+    preferred, whatever its objective: a motion off the path is no answer.
+    """
+    return (not result.success, 0.0 if result.success else result.max_violation, result.objective)
+
+
 #: Relative slack on eps within which a path constraint counts as met.
 FEASIBILITY_SLACK = 1e-2
 

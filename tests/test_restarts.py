@@ -19,19 +19,20 @@ from framework.testing import small_problem
 
 
 class ScriptedSolver(Solver):
-    """Returns, start after start, results with the given objectives and success flags (a test double)."""
+    """Returns, start after start, results with the given objectives, success flags and violations (a test double)."""
 
     plugin_name = "scripted"
 
-    def __init__(self, outcomes: list[tuple[float, bool]]) -> None:
+    def __init__(self, outcomes: list[tuple]) -> None:
         self.outcomes = list(outcomes)
         self.starts: list[np.ndarray] = []
 
     def solve(self, problem, z0=None) -> SolveResult:
-        objective, success = self.outcomes[len(self.starts)]
+        objective, success, *violation = self.outcomes[len(self.starts)]
         self.starts.append(np.array(z0, copy=True))
         result = make_result(problem, z0, "SCRIPTED", True, "scripted", len(self.starts), 1, 0.25)
         result.objective, result.success = objective, success
+        result.max_violation = violation[0] if violation else 0.0
         return result
 
 
@@ -62,10 +63,12 @@ def test_the_best_successful_start_is_kept_with_every_start_reported() -> None:
     np.testing.assert_array_equal(np.array(again.starts), np.array(solver.starts))
 
 
-def test_without_a_success_the_lowest_objective_is_kept() -> None:
+def test_without_a_success_the_result_nearest_to_feasible_is_kept() -> None:
     problem = small_problem()
-    result = solve_with_restarts(ScriptedSolver([(5.0, False), (2.0, False)]), problem, restarts=1)
-    assert result.objective == 2.0 and not result.success
+    outcomes = [(5.0, False, 1e-3), (2.0, False, 5e-2), (3.0, False, 1e-3)]
+    result = solve_with_restarts(ScriptedSolver(outcomes), problem, restarts=2)
+    assert not result.success and result.max_violation == 1e-3
+    assert result.objective == 3.0  # of the two least violating, the lower objective
 
 
 def test_restarts_with_a_real_solver_never_do_worse_than_one_start() -> None:

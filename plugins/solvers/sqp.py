@@ -11,7 +11,7 @@ from scipy.optimize import minimize
 from framework.checks import one_of, positive, positive_integer
 from framework.problem import MotionProblem
 from framework.registry import register
-from framework.solver import SolveResult, Solver, make_result
+from framework.solver import SolveResult, Solver, make_result, ranking
 from plugins.solvers.gauss_newton import gauss_newton_sqp
 
 LIBRARIES = ("gauss_newton", "nlopt", "scipy")
@@ -43,7 +43,7 @@ class SQPSolver(Solver):
     fallback : str
         Where the Gauss-Newton SQP does not converge, the library (``"scipy"``, default,
         or ``"nlopt"``) that solves again from the same start; the better result is
-        kept (a successful one first, then the lower objective). ``"none"``: no second try.
+        kept (:func:`framework.solver.ranking`). ``"none"``: no second try.
     """
 
     def __init__(self, library: str = "gauss_newton", ftol_rel: float = 1e-6, xtol_rel: float = 1e-8,
@@ -61,7 +61,7 @@ class SQPSolver(Solver):
         if self.library != "gauss_newton" or result.success or self.fallback == "none":
             return result
         second = self._solve_with(self.fallback, problem, start)
-        best = second if (second.success, -second.objective) > (result.success, -result.objective) else result
+        best = second if ranking(second) < ranking(result) else result
         best.message = f"{result.message}; then {second.message}" if best is second else \
             f"{result.message} (the {self.fallback} fallback did no better: {second.message})"
         best.iterations = result.iterations + second.iterations
