@@ -31,9 +31,8 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from bench_performance import compose_config  # noqa: E402  (the script's folder is on sys.path)
-
 from framework.pipeline import build_plugins, build_problem  # noqa: E402
+from framework.testing import composed_config  # noqa: E402
 
 #: Optima closer than this (in the objective) count as one.
 SAME_OPTIMUM = 0.05
@@ -47,7 +46,7 @@ def main() -> None:
                         help="standard deviations of the perturbations, rad (default 1e-8 1e-6 1e-4)")
     parser.add_argument("--seed", type=int, default=1, help="seed of the perturbations (default 1)")
     args = parser.parse_args()
-    config = compose_config(args.overrides)
+    config = composed_config(args.overrides)
     plugins = build_plugins(config)
     problem, _, _ = build_problem(config, plugins)
     rng = np.random.default_rng(args.seed)

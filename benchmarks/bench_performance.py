@@ -62,16 +62,15 @@ from scipy.optimize import minimize  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from hydra import compose, initialize_config_dir  # noqa: E402
-
 from framework import dh  # noqa: E402
 from framework.batch import default_workers, grid_targets, run_batch  # noqa: E402
 from framework.errors import UserError  # noqa: E402
-from framework.loading import CONF_DIR, load_model, plain  # noqa: E402
+from framework.loading import load_model  # noqa: E402
 from framework.metrics import compute_metrics, dense_trajectory  # noqa: E402
 from framework.model import KinematicModel  # noqa: E402
 from framework.pipeline import END_POSTURE_TIGHTENING, Run, build_plugins, build_problem  # noqa: E402
 from framework.posture import predict_posture  # noqa: E402
+from framework.testing import composed_config  # noqa: E402
 
 SEED_TARGET = np.array([41.0, -55.0, 32.0])
 #: The reach-study grid (cm): 10 x 10 x 10 = 1000 targets, and the --quick one (5 x 5 x 4 = 100).
@@ -109,11 +108,6 @@ def median_call(call: Callable[[], object], repeats: int, min_repeat_s: float = 
     return median_time(call, repeats, min_repeat_s)
 
 
-def compose_config(overrides: list[str]) -> dict[str, Any]:
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return plain(compose(config_name="config", overrides=overrides))
-
-
 @dataclass
 class Solve:
     """A configuration's solve on its problem: median time, counts and the metrics of its (last) result."""
@@ -134,7 +128,7 @@ class Solve:
 def timed_solve(overrides: list[str], repeats: int, budget_s: float = 10.0,
                 solve: Callable[[Any, Any], Any] | None = None) -> Solve:
     """Build the problem of ``overrides`` once, solve it ``repeats`` times (fewer past ``budget_s``)."""
-    config = compose_config(overrides)
+    config = composed_config(overrides)
     plugins = build_plugins(config)
     problem, target, posture_seconds = build_problem(config, plugins)
     solve = solve or (lambda p, pl: pl.solver.solve(p))
@@ -230,7 +224,7 @@ def scipy_posture(model: KinematicModel, target: np.ndarray, eps: float) -> tupl
 
 def posture_figure(repeats: int) -> Figure:
     model = load_model("santos21")
-    eps = float(compose_config([])["eps"])
+    eps = float(composed_config([])["eps"])
 
     def predict() -> Any:  # as framework.pipeline.build_problem calls it for the final posture
         return predict_posture(model, SEED_TARGET, eps, aim=END_POSTURE_TIGHTENING)
@@ -318,14 +312,14 @@ def seed15_figure(repeats: int) -> Figure:
 def reach_figure(quick: bool, workers: int, baseline_targets: int, overrides: list[str]) -> Figure:
     grid = QUICK_GRID if quick else REACH_GRID
     targets = grid_targets(*grid)
-    config = compose_config(["+experiment=sweep_targets", *overrides])
+    config = composed_config(["+experiment=sweep_targets", *overrides])
     began = time.perf_counter()
     summary = run_batch(config, targets, workers=workers)
     wall = time.perf_counter() - began
     counts = summary["status"].value_counts().to_dict()
     solved = summary[summary["status"].isin(["success", "not_converged"])]
     subset = targets[np.linspace(0, len(targets) - 1, baseline_targets).round().astype(int)]
-    plain_config = compose_config(["+experiment=sweep_targets", *overrides, "solver=sqp", "solver.library=scipy"])
+    plain_config = composed_config(["+experiment=sweep_targets", *overrides, "solver=sqp", "solver.library=scipy"])
     began = time.perf_counter()
     plain_summary = run_batch(plain_config, subset, workers=workers)
     plain_wall = (time.perf_counter() - began) * len(targets) / len(subset)

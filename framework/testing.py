@@ -38,6 +38,7 @@ from typing import Any, Iterable, Mapping
 import numpy as np
 
 from framework.dh import JOINT_TYPES
+from framework.loading import CONF_DIR, plain
 from framework.model import BODY_PARTS, KinematicModel
 from framework.objective import MotionContext, Objective
 from framework.path import Path
@@ -59,6 +60,14 @@ ARM_TARGET = (30.0, 30.0, 0.0)
 DEFAULT_TRAJECTORY: dict[str, Any] = {"name": "bspline", "n_coeffs": 10, "degree": 3, "zero_end_velocity": True}
 #: Interior instants for finite differences in t, away from the knots of evenly spaced splines (k/d, d <= 20).
 FD_TIMES = np.array([0.0371, 0.1917, 0.3529, 0.5183, 0.6947, 0.8261, 0.9613])
+
+
+def composed_config(overrides: Iterable[str] = ()) -> dict[str, Any]:
+    """The project's ``config`` composed by Hydra with ``overrides``, as plain data (as ``motionpred`` composes it)."""
+    from hydra import compose, initialize_config_dir
+
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        return plain(compose(config_name="config", overrides=list(overrides)))
 
 
 def small_model(seed: int | None = 0) -> KinematicModel:

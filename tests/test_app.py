@@ -10,21 +10,15 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from hydra import compose, initialize_config_dir
 
 from framework.cli import predict
-from framework.loading import CONF_DIR, plain
+from framework.testing import composed_config
 
 REPO = Path(__file__).resolve().parents[1]
 
 
-def composed(overrides: list[str]) -> dict:
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return plain(compose(config_name="config", overrides=overrides))
-
-
 def test_default_config_is_the_seed_21dof_example() -> None:
-    config = composed([])
+    config = composed_config([])
     assert config["model"]["label"] == "santos21"
     assert config["path"]["name"] == "minimum_jerk"
     assert config["trajectory"] == {"name": "bspline", "n_coeffs": 8, "degree": 3, "zero_end_velocity": True}
@@ -35,7 +29,7 @@ def test_default_config_is_the_seed_21dof_example() -> None:
 
 
 def test_default_example_succeeds(tmp_path: Path) -> None:
-    config = composed(["plots=false"])
+    config = composed_config(["plots=false"])
     outcome = predict(config, tmp_path)
     metrics = outcome["metrics"]
     assert outcome["success"], outcome["message"]
@@ -54,7 +48,7 @@ def test_default_example_succeeds(tmp_path: Path) -> None:
 
 
 def test_santos15_penalty_reports_violation(tmp_path: Path) -> None:
-    config = composed(["model=santos15", "trajectory.n_coeffs=13", "trajectory.zero_end_velocity=false",
+    config = composed_config(["model=santos15", "trajectory.n_coeffs=13", "trajectory.zero_end_velocity=false",
                        "solver=penalty", "plots=false"])
     outcome = predict(config, tmp_path)
     metrics = outcome["metrics"]
@@ -64,7 +58,7 @@ def test_santos15_penalty_reports_violation(tmp_path: Path) -> None:
 
 
 def test_poly6_completes(tmp_path: Path) -> None:
-    config = composed(["trajectory=poly6", "plots=false"])
+    config = composed_config(["trajectory=poly6", "plots=false"])
     outcome = predict(config, tmp_path)
     assert outcome["metrics"]["n_design_vars"] == 21
     assert (tmp_path / "result.json").exists()

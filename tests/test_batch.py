@@ -7,15 +7,14 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from hydra import compose, initialize_config_dir
 
 from framework import batch
 from framework.aggregate import SUMMARY_FILE
 from framework.batch_cli import main as batch_main, split_arguments
 from framework.errors import UserError
-from framework.loading import CONF_DIR, plain
 from framework.metrics import compute_metrics, dense_trajectory
 from framework.pipeline import run
+from framework.testing import composed_config
 
 #: A small, quick problem: the seed's 21-DOF formulation on 9 instants, scipy SLSQP.
 OVERRIDES = ["n_time=9", "solver.library=scipy", "plots=false"]
@@ -23,14 +22,9 @@ OVERRIDES = ["n_time=9", "solver.library=scipy", "plots=false"]
 UNREACHABLE = [200.0, -40.0, 20.0]
 
 
-def composed(overrides: list[str] = OVERRIDES) -> dict:
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return plain(compose(config_name="config", overrides=overrides))
-
-
 @pytest.fixture(scope="module")
 def config():
-    return composed()
+    return composed_config(OVERRIDES)
 
 
 @pytest.fixture(scope="module")

@@ -7,15 +7,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hydra import compose, initialize_config_dir
 
 from framework.cli import predict
 from framework.errors import UserError
-from framework.loading import CONF_DIR, plain
 from framework.registry import REGISTRY
 from framework.restarts import restart_settings, solve_with_restarts
 from framework.solver import SolveResult, Solver, make_result
-from framework.testing import small_problem
+from framework.testing import composed_config, small_problem
 
 
 class ScriptedSolver(Solver):
@@ -91,8 +89,7 @@ def test_bad_settings_are_user_errors_naming_the_field(settings: dict, field: st
 
 
 def test_the_app_reports_every_start_in_result_json(tmp_path: Path) -> None:
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        config = plain(compose(config_name="config", overrides=["plots=false", "n_time=15", "restarts=2"]))
+    config = composed_config(["plots=false", "n_time=15", "restarts=2"])
     outcome = predict(config, tmp_path)
     record = json.loads((tmp_path / "result.json").read_text())
     assert record["metrics"]["starts"] == 3 and len(record["starts"]) == 3
