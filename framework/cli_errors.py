@@ -20,7 +20,8 @@ from __future__ import annotations
 
 import os
 import sys
-from typing import Callable
+from pathlib import Path
+from typing import Callable, Sequence
 
 from hydra.errors import HydraException, MissingConfigException, OverrideParseException
 from omegaconf.errors import OmegaConfBaseException
@@ -96,14 +97,31 @@ def error_line(error: BaseException) -> str:
     return one_line(text)
 
 
-def group_options(group: str) -> list[str]:
-    """The options of a config group on motionpred's search path (third-party folders included)."""
+def group_options(group: str, argv: Sequence[str] | None = None) -> list[str]:
+    """The options of a config group on motionpred's search path: third-party folders, and the
+    ``--config-dir`` folders of the command line ``argv`` (default ``sys.argv``), included."""
     from hydra import initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
 
     from framework.loading import CONF_DIR
 
     if GlobalHydra.instance().is_initialized():
-        return GlobalHydra.instance().config_loader().get_group_options(group)
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return GlobalHydra.instance().config_loader().get_group_options(group)
+        options = GlobalHydra.instance().config_loader().get_group_options(group)
+    else:
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            options = GlobalHydra.instance().config_loader().get_group_options(group)
+    for folder in config_dirs(sys.argv if argv is None else argv):
+        options = [*options, *(path.stem for path in (Path(folder) / group).glob("*.yaml"))]
+    return sorted(set(options))
+
+
+def config_dirs(argv: Sequence[str]) -> list[str]:
+    """The folders a command line adds to the config search path (``--config-dir DIR``, ``--config-dir=DIR``,
+    ``-cd DIR``)."""
+    folders = []
+    for index, argument in enumerate(argv):
+        if argument in ("--config-dir", "-cd") and index + 1 < len(argv):
+            folders.append(argv[index + 1])
+        elif argument.startswith("--config-dir="):
+            folders.append(argument.partition("=")[2])
+    return folders

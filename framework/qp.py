@@ -318,22 +318,27 @@ def _next_guess(active: np.ndarray, relaxed: np.ndarray, at_upper: np.ndarray, a
 
 def _factor(system: np.ndarray) -> np.ndarray | None:
     """Lower Cholesky factor (LAPACK layout) of ``system``, shifted toward the identity until it is positive definite."""
-    shift = 0.0
-    size = max(1e-12, float(np.abs(np.diag(system)).max()))
-    for _ in range(30):
-        factor, info = dpotrf(system + shift * np.eye(system.shape[0]) if shift else system, lower=1)
+    factor, info = dpotrf(system, lower=1)
+    if info == 0:
+        return factor
+    shift = 1e-10 * max(1e-12, float(np.abs(np.diag(system)).max()))
+    for _ in range(29):
+        factor, info = dpotrf(system + shift * np.eye(system.shape[0]), lower=1)
         if info == 0:
             return factor
-        shift = max(10.0 * shift, 1e-10 * size)
+        shift *= 10.0
     return None
 
 
 def _max_step(slack: np.ndarray, dual: np.ndarray, slack_change: np.ndarray, dual_change: np.ndarray) -> float:
-    """The largest step in [0, 1] that keeps both slacks and duals non-negative."""
-    values = np.concatenate([slack, dual])
-    change = np.concatenate([slack_change, dual_change])
-    shrinking = change < 0
-    if not np.any(shrinking):
-        return 1.0
-    with np.errstate(over="ignore"):  # a denormal change: no limit from it
-        return float(min(1.0, np.min(-values[shrinking] / change[shrinking])))
+    """The largest step in [0, 1] that keeps both slacks and duals non-negative.
+
+    Only changes with ``change < -value`` limit a step below 1; the others (a
+    denormal change among them) are left out, so the ratio cannot overflow.
+    """
+    step = 1.0
+    for values, change in ((slack, slack_change), (dual, dual_change)):
+        limiting = change < -values
+        if limiting.any():
+            step = min(step, float(np.min(values[limiting] / -change[limiting])))
+    return step

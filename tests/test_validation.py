@@ -73,6 +73,7 @@ CASES = [
     (["solver=foo"], rf"solver: unknown option 'foo'; known: {KNOWN_SOLVERS}.*"),
     (["objective=[displacement,foo]"],
      r"objective: unknown option 'foo'; known: (?=.*\bdiscomfort\b)(?=.*\bdisplacement\b)(?=.*\bjerk\b).*"),
+    (["objective=[foo]"], r"objective: unknown option 'foo'; known: (?=.*\bdisplacement\b)(?=.*\bmy_displacement\b).*"),
     (["model=santos99"], r"model: unknown option 'santos99'; known: (?=.*\bsantos15\b)(?=.*\bsantos21\b).*"),
     (["solver.name=foo"], rf"solver: unknown plugin 'foo'; known: {KNOWN_SOLVERS}.*"),
     (["+solver._target_=os.system"],
@@ -151,13 +152,15 @@ CASES = [
 
 @pytest.fixture(scope="module")
 def data(tmp_path_factory) -> Path:
-    """A folder with the model tables (model/NAME.yaml) and waypoint files of the cases."""
+    """A folder with the model tables (model/NAME.yaml), waypoint files and an objective option of the cases."""
     folder = tmp_path_factory.mktemp("inputs")
     (folder / "model").mkdir()
     for name, table in MODELS.items():
         (folder / "model" / f"{name}.yaml").write_text(yaml.safe_dump(table, sort_keys=False), encoding="utf-8")
     for name, text in WAYPOINTS.items():
         (folder / name).write_text(text, encoding="utf-8")
+    (folder / "objective").mkdir()  # an objective option of the user's folder: listed beside the built-in ones
+    (folder / "objective" / "my_displacement.yaml").write_text("name: displacement\nweight: 2.0\n", encoding="utf-8")
     return folder
 
 
