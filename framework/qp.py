@@ -17,6 +17,9 @@ from scipy.linalg.lapack import dpotrf, dpotrs, dtrtri
 
 #: Primal-dual active-set steps tried from a warm active set before the interior point.
 ACTIVE_SET_STEPS = 16
+#: Violated rows an active-set step adds at most (the most violated): rows of neighbouring path
+#: instants are nearly parallel, and adding every violated row at once makes the KKT system singular.
+ROWS_ADDED_PER_STEP = 2
 #: Once the complementarity gap is below POLISH_GAP (relative), every POLISH_EVERY iterations,
 #: try to finish on the active set the iterate points to.
 POLISH_GAP = 1e-5
@@ -305,8 +308,14 @@ def _solve_on(space: _Factored, gradient: np.ndarray, b: np.ndarray, lower: np.n
 def _next_guess(active: np.ndarray, relaxed: np.ndarray, at_upper: np.ndarray, at_lower: np.ndarray,
                 x: np.ndarray, multipliers: np.ndarray, residual: np.ndarray, reduced: np.ndarray,
                 lower: np.ndarray, upper: np.ndarray, elastic: float | None, tolerance: float) -> ActiveSet:
-    """A primal-dual active-set update: drop what has the wrong multiplier sign, add what is violated."""
-    rows = (active & (multipliers >= -tolerance)) | (~active & ~relaxed & (residual > tolerance))
+    """A primal-dual active-set update: drop what has the wrong multiplier sign, add what is violated
+    (of the rows, the ROWS_ADDED_PER_STEP most violated; every bound violated)."""
+    entering = ~active & ~relaxed & (residual > tolerance)
+    if np.count_nonzero(entering) > ROWS_ADDED_PER_STEP:
+        most_violated = np.argsort(np.where(entering, -residual, np.inf))[:ROWS_ADDED_PER_STEP]
+        entering = np.zeros_like(entering)
+        entering[most_violated] = True
+    rows = (active & (multipliers >= -tolerance)) | entering
     if elastic is not None:
         beyond = rows & (multipliers > float(elastic) + tolerance)
         rows, relaxed = rows & ~beyond, (relaxed & (residual > -tolerance)) | beyond

@@ -94,6 +94,27 @@ def test_wrong_warm_active_set_falls_back_to_the_interior_point() -> None:
     np.testing.assert_allclose(warm.x, cold.x, atol=1e-7)
 
 
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_active_set_steps_add_nearly_parallel_rows_a_few_at_a_time(seed: int) -> None:
+    # More violated rows than variables, nearly parallel (as the path rows of neighbouring instants):
+    # entered all at once their KKT system is singular; a few at a time they solve the QP without
+    # the interior point.
+    rng = np.random.default_rng(seed)
+    n, m = 30, 40
+    direction = rng.normal(size=n)
+    direction /= np.linalg.norm(direction)
+    a = direction + 0.02 * rng.normal(size=(m, n))
+    b = 1.0 + 0.01 * rng.normal(size=m)
+    hessian, gradient = np.eye(n), -3.0 * direction
+    lower, upper = np.full(n, -np.inf), np.full(n, np.inf)
+    nothing = ActiveSet(rows=np.zeros(m, dtype=bool), relaxed=np.zeros(m, dtype=bool),
+                        at_upper=np.zeros(n, dtype=bool), at_lower=np.zeros(n, dtype=bool))
+    warm = solve_qp(hessian, gradient, a, b, lower, upper, elastic=1e3, warm=nothing)
+    assert warm.iterations == 0
+    np.testing.assert_allclose(warm.x, slsqp(hessian, gradient, a, b, lower, upper), atol=1e-6)
+    assert np.max(a @ warm.x - b) <= 1e-9 and 2 <= np.count_nonzero(warm.active_set.rows) < n
+
+
 def test_active_set_steps_recover_from_a_nearby_guess() -> None:
     hessian, gradient, a, b, lower, upper = random_qp(2)
     cold = solve_qp(hessian, gradient, a, b, lower, upper)
