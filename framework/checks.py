@@ -35,6 +35,13 @@ def positive_integer(field: str, value: Any) -> int:
     return value
 
 
+def non_negative_integer(field: str, value: Any) -> int:
+    """An integer >= 0 from a config field."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise UserError(f"{field} must be an integer >= 0; got {value!r}")
+    return value
+
+
 def one_of(field: str, value: Any, accepted: Sequence[str]) -> str:
     """A value that must be one of ``accepted``."""
     if value not in accepted:

@@ -12,18 +12,21 @@ from typing import Any
 
 import numpy as np
 
-from framework.checks import positive
-from framework.errors import UserError
+from framework.checks import non_negative_integer, positive
 from framework.problem import MotionProblem
 from framework.solver import SolveResult, Solver, ranking
 
 
 def restart_settings(config: Any) -> tuple[int, float]:
     """``restarts`` (an integer >= 0) and ``restart_scale`` (rad, > 0) from a run's config."""
-    count = config.get("restarts", 0)
-    if isinstance(count, bool) or not isinstance(count, int) or count < 0:
-        raise UserError(f"restarts must be an integer >= 0; got {count!r}")
-    return count, positive("restart_scale", config.get("restart_scale", 1e-4))
+    return (non_negative_integer("restarts", config.get("restarts", 0)),
+            positive("restart_scale", config.get("restart_scale", 1e-4)))
+
+
+def perturbed_starts(start: np.ndarray, count: int, scale: float, seed: int = 0) -> list[np.ndarray]:
+    """``count`` copies of ``start`` (N,) plus Gaussian noise of standard deviation ``scale``, from ``seed``."""
+    rng = np.random.default_rng(seed)
+    return [start + scale * rng.standard_normal(start.shape[0]) for _ in range(count)]
 
 
 def solve_with_restarts(solver: Solver, problem: MotionProblem, restarts: int = 0, scale: float = 1e-4,
@@ -50,9 +53,7 @@ def solve_with_restarts(solver: Solver, problem: MotionProblem, restarts: int = 
         is the time of all starts together and
         ``starts`` lists every start's objective, success, iterations and time.
     """
-    rng = np.random.default_rng(seed)
-    starts = [problem.maps.z0] + [problem.maps.z0 + scale * rng.standard_normal(problem.n_design)
-                                  for _ in range(restarts)]
+    starts = [problem.maps.z0] + perturbed_starts(problem.maps.z0, restarts, scale, seed)
     results = [solver.solve(problem, start) for start in starts]
     best = min(results, key=ranking)
     if restarts:

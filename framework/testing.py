@@ -114,10 +114,11 @@ def small_problem(
 ) -> MotionProblem:
     """A small motion problem that SQP solves in well under a second (with ``seed=None``, ``n_time=21``).
 
-    With the default ``seed=0`` the Gauss-Newton SQP alone does not converge on it
-    (its merit penalty reaches the cap after 40 iterations, the hand 0.5 cm off
-    the path) where scipy's and nlopt's SLSQP reach 32.55 in 0.02 s: the ``sqp``
-    solver's fallback then solves it (a reproducer of that weakness).
+    With the default ``seed=0`` the Gauss-Newton SQP does not converge on it, nor
+    from its retries' perturbed starts (its merit penalty reaches the cap after 40
+    iterations, the hand about 0.4 cm off the path) where scipy's and nlopt's SLSQP
+    reach 32.55 in 0.02 s: the ``sqp`` solver's fallback then solves it (a
+    reproducer of that weakness).
 
     The 3-link planar arm of :func:`small_model` moves from q = (0, 30, 30) deg
     along a minimum-jerk straight path to the target (30, 30, 0) cm; the final

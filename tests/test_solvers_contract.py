@@ -11,6 +11,7 @@ import pytest
 from framework.errors import UserError
 from framework.problem import MotionProblem
 from framework.registry import REGISTRY
+from framework.restarts import perturbed_starts
 from framework.solver import SolveResult
 from framework.testing import check_solver_result, small_problem
 from plugins.solvers import penalty, sqp
@@ -150,17 +151,45 @@ def test_result_check_catches_an_infeasible_success() -> None:
 
 
 def test_gauss_newton_failure_falls_back_to_slsqp() -> None:
-    """The default small problem (seed 0) defeats the Gauss-Newton SQP alone; the scipy fallback solves it."""
+    """The default small problem (seed 0) defeats the Gauss-Newton SQP and its retries; the scipy fallback solves it."""
     problem = small_problem()
-    alone = REGISTRY.create("solver", {"name": "sqp", "fallback": "none"}).solve(problem)
+    alone = REGISTRY.create("solver", {"name": "sqp", "retries": 0, "fallback": "none"}).solve(problem)
     assert not alone.success and alone.status == "PENALTY_LIMIT"
+    retried = REGISTRY.create("solver", {"name": "sqp", "fallback": "none"}).solve(problem)
+    assert not retried.success and retried.message.count("then retry") == 2
     reference = REGISTRY.create("solver", {"name": "sqp", "library": "scipy"}).solve(problem)
-    rescued = REGISTRY.create("solver", {"name": "sqp"}).solve(problem)
+    rescued = REGISTRY.create("solver", {"name": "sqp", "retries": 0}).solve(problem)
     assert reference.success and rescued.success
     assert rescued.objective == pytest.approx(reference.objective, rel=1e-9)
-    assert "then scipy SLSQP" in rescued.message
+    assert rescued.message == f"{alone.message}; then {reference.message}"
     assert rescued.iterations == alone.iterations + reference.iterations
     check_solver_result(rescued, problem)
+
+
+def test_gauss_newton_failure_retries_from_a_perturbed_start(monkeypatch) -> None:
+    """A Gauss-Newton run that does not converge is solved again from a perturbed start; the first success is kept."""
+    problem = problem_for()
+    runs = []
+    real = sqp.gauss_newton_sqp
+
+    def first_run_fails(problem, z0, *args):
+        outcome = real(problem, z0, *args)
+        if not runs:
+            outcome = replace(outcome, status="MAXITER_REACHED", converged=False, message="made to fail")
+        runs.append((z0.copy(), outcome))
+        return outcome
+
+    monkeypatch.setattr(sqp, "gauss_newton_sqp", first_run_fails)
+    result = REGISTRY.create("solver", {"name": "sqp", "retry_scale": 1e-3}).solve(problem)
+    assert len(runs) == 2 and result.success
+    (start, failed), (perturbed, retried) = runs
+    np.testing.assert_array_equal(start, np.clip(problem.maps.z0, problem.maps.lower, problem.maps.upper))
+    assert 0.5e-3 < np.std(perturbed - start) < 2e-3
+    np.testing.assert_array_equal(perturbed, perturbed_starts(start, 1, 1e-3)[0])  # seeded: a run repeats exactly
+    np.testing.assert_array_equal(result.z, retried.z)
+    assert result.message == f"made to fail; then retry 1 (start perturbed by 0.001 rad): {retried.message}"
+    assert result.iterations == failed.iterations + retried.iterations
+    check_solver_result(result, problem)
 
 
 def test_converged_gauss_newton_runs_no_fallback() -> None:
@@ -169,6 +198,11 @@ def test_converged_gauss_newton_runs_no_fallback() -> None:
     without = REGISTRY.create("solver", {"name": "sqp", "fallback": "none"}).solve(problem)
     np.testing.assert_array_equal(with_fallback.z, without.z)
     assert with_fallback.message == without.message and "then" not in with_fallback.message
+
+
+def test_negative_retries_raise_user_error() -> None:
+    with pytest.raises(UserError, match=r"solver\.retries must be an integer >= 0; got -1"):
+        REGISTRY.create("solver", {"name": "sqp", "retries": -1})
 
 
 def test_unknown_fallback_raises_user_error() -> None:

@@ -81,7 +81,7 @@ CASES = [
      r"\(list them with motionpred-plugins\); set allow_targets=true to let a plugin node name its class by _target_"),
     # fields that do not exist, overrides that do not parse
     (["+solver.maxiter=5"],
-     r"solver\.sqp: unknown field\(s\) 'maxiter'; accepted: library, ftol_rel, xtol_rel, max_iter, fallback"),
+     r"solver\.sqp: unknown field\(s\) 'maxiter'; accepted: library, ftol_rel, xtol_rel, max_iter, retries, retry_scale, fallback"),
     (["n_tme=3"], r"n_tme: no such config field; known here: model, path, .*\bn_time\b.* \(to add a new field, write \+n_tme=3\)"),
     (["n_time=["], r"cannot parse the override 'n_time=\[': no viable alternative at input '\['; see https://hydra\.cc/.*"),
     # wrong types and out-of-range numbers
@@ -186,7 +186,8 @@ def test_a_job_error_is_recorded_in_result_json(data: Path, tmp_path: Path, caps
 
 
 def test_a_solver_short_of_its_tolerance_is_a_warning_not_an_error(tmp_path: Path, capsys) -> None:
-    status, stdout, stderr = run_app(["solver.max_iter=1", "solver.fallback=none", "n_time=11", "plots=false"],
+    status, stdout, stderr = run_app(["solver.max_iter=1", "solver.retries=0", "solver.fallback=none", "n_time=11",
+                                      "plots=false"],
                                      tmp_path, capsys)
     assert status == 0, stderr
     assert "motionpred: NOT CONVERGED: Gauss-Newton SQP stopped: 1 iterations without convergence" in stdout

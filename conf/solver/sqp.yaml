@@ -4,4 +4,6 @@ library: gauss_newton   # gauss_newton (the fast path) | nlopt (LD_SLSQP) | scip
 ftol_rel: 1.0e-6        # relative change of the objective at which the iteration stops
 xtol_rel: 1.0e-8
 max_iter: 1000
-fallback: scipy         # where gauss_newton does not converge, solve again by: scipy | nlopt | none; keep the better
+retries: 2              # where gauss_newton does not converge, solve again from up to this many perturbed starts
+retry_scale: 1.0e-4     # rad: standard deviation of those perturbations (seeded)
+fallback: scipy         # where gauss_newton and its retries fail, solve again by: scipy | nlopt | none; keep the best

@@ -8,9 +8,10 @@ import nlopt
 import numpy as np
 from scipy.optimize import minimize
 
-from framework.checks import one_of, positive, positive_integer
+from framework.checks import non_negative_integer, one_of, positive, positive_integer
 from framework.problem import MotionProblem
 from framework.registry import register
+from framework.restarts import perturbed_starts
 from framework.solver import SolveResult, Solver, make_result, ranking
 from plugins.solvers.gauss_newton import gauss_newton_sqp
 
@@ -40,34 +41,48 @@ class SQPSolver(Solver):
         Relative tolerance on the design variables (nlopt and gauss_newton).
     max_iter : int
         Iteration limit (nlopt: evaluation limit).
+    retries : int
+        Where the Gauss-Newton SQP does not converge, it solves again from up to this
+        many copies of the start perturbed by ``retry_scale`` (default 2; the first
+        that converges is kept). Its motion problems have close local minima, and a
+        run that crawls along the path's tube to its iteration limit from one start
+        usually converges from a start a hair away (docs/performance.md, Local minima).
+    retry_scale : float
+        Standard deviation of those perturbations (rad for joint-angle coefficients;
+        default 1e-4). The perturbations are seeded: a run repeats exactly.
     fallback : str
-        Where the Gauss-Newton SQP does not converge, the library (``"scipy"``, default,
-        or ``"nlopt"``) that solves again from the same start; the better result is
-        kept (:func:`framework.solver.ranking`). ``"none"``: no second try.
+        Where the Gauss-Newton SQP and its retries do not converge, the library
+        (``"scipy"``, default, or ``"nlopt"``) that solves again from the start; the
+        best of all attempts is kept (:func:`framework.solver.ranking`). ``"none"``:
+        no such try.
     """
 
     def __init__(self, library: str = "gauss_newton", ftol_rel: float = 1e-6, xtol_rel: float = 1e-8,
-                 max_iter: int = 1000, fallback: str = "scipy") -> None:
+                 max_iter: int = 1000, retries: int = 2, retry_scale: float = 1e-4,
+                 fallback: str = "scipy") -> None:
         self.library = one_of("solver.library", library, LIBRARIES)
         self.ftol_rel = positive("solver.ftol_rel", ftol_rel)
         self.xtol_rel = positive("solver.xtol_rel", xtol_rel)
         self.max_iter = positive_integer("solver.max_iter", max_iter)
+        self.retries = non_negative_integer("solver.retries", retries)
+        self.retry_scale = positive("solver.retry_scale", retry_scale)
         self.fallback = one_of("solver.fallback", fallback, FALLBACKS)
 
     def solve(self, problem: MotionProblem, z0: np.ndarray | None = None) -> SolveResult:
         start = problem.maps.z0 if z0 is None else z0
         start = np.clip(start, problem.maps.lower, problem.maps.upper)
-        result = self._solve_with(self.library, problem, start)
-        if self.library != "gauss_newton" or result.success or self.fallback == "none":
-            return result
-        second = self._solve_with(self.fallback, problem, start)
-        best = second if ranking(second) < ranking(result) else result
-        best.message = f"{result.message}; then {second.message}" if best is second else \
-            f"{result.message} (the {self.fallback} fallback did no better: {second.message})"
-        best.iterations = result.iterations + second.iterations
-        best.evaluations = result.evaluations + second.evaluations
-        best.solve_seconds = result.solve_seconds + second.solve_seconds
-        return best
+        attempts = [self._solve_with(self.library, problem, start)]
+        if self.library != "gauss_newton":
+            return attempts[0]
+        for retry, perturbed in enumerate(perturbed_starts(start, self.retries, self.retry_scale), start=1):
+            if attempts[-1].success:
+                break
+            attempts.append(self._solve_with("gauss_newton", problem, perturbed))
+            attempts[-1].message = f"retry {retry} (start perturbed by {self.retry_scale:g} rad): " \
+                                   f"{attempts[-1].message}"
+        if not attempts[-1].success and self.fallback != "none":
+            attempts.append(self._solve_with(self.fallback, problem, start))
+        return _best_of(attempts)
 
     def _solve_with(self, library: str, problem: MotionProblem, start: np.ndarray) -> SolveResult:
         began = time.perf_counter()
@@ -145,3 +160,19 @@ class SQPSolver(Solver):
                           constraints=constraints, options={"maxiter": self.max_iter, "ftol": self.ftol_rel})
         return (result.x, f"SLSQP_{result.status}", bool(result.success), f"scipy SLSQP: {result.message}",
                 int(result.nit), int(result.nfev))
+
+
+def _best_of(attempts: list[SolveResult]) -> SolveResult:
+    """The best attempt (:func:`framework.solver.ranking`), its message naming every attempt in turn and its
+    counts and solve time those of all attempts together."""
+    kept = min(range(len(attempts)), key=lambda index: ranking(attempts[index]))
+    best = attempts[kept]
+    if len(attempts) > 1:
+        message = "; then ".join(attempt.message for attempt in attempts)
+        if kept != len(attempts) - 1:
+            message += f"; kept attempt {kept + 1} of {len(attempts)}, the best"
+        best.message = message
+        best.iterations = sum(attempt.iterations for attempt in attempts)
+        best.evaluations = sum(attempt.evaluations for attempt in attempts)
+        best.solve_seconds = sum(attempt.solve_seconds for attempt in attempts)
+    return best
