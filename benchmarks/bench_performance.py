@@ -318,6 +318,9 @@ def reach_figure(quick: bool, workers: int, baseline_targets: int, overrides: li
     wall = time.perf_counter() - began
     counts = summary["status"].value_counts().to_dict()
     solved = summary[summary["status"].isin(["success", "not_converged"])]
+    messages = summary["message"].fillna("").astype(str)
+    retried, fell_back = int(messages.str.contains("then retry").sum()), int(messages.str.contains(
+        "then scipy SLSQP|then nlopt LD_SLSQP").sum())
     subset = targets[np.linspace(0, len(targets) - 1, baseline_targets).round().astype(int)]
     plain_config = composed_config(["+experiment=sweep_targets", *overrides, "solver=sqp", "solver.library=scipy"])
     began = time.perf_counter()
@@ -330,11 +333,13 @@ def reach_figure(quick: bool, workers: int, baseline_targets: int, overrides: li
     return Figure(name, f"<= {allowed:g} s", "s", wall, plain_wall,
                   f"{int(solved['iterations'].median()) if len(solved) else 0} it med.",
                   f"{len(subset)} targets x {len(targets) // len(subset)}", wall <= allowed and reported,
-                  f"every target reported: {reported}; fast {counts}; baseline subset {plain_counts}; "
+                  f"every target reported: {reported}; fast {counts} ({retried} solved again from perturbed "
+                  f"starts, {fell_back} by the fallback library); baseline subset {plain_counts}; "
                   f"per target (medians): solve {1e3 * solved['solve_seconds'].median():.1f} ms, posture "
                   f"prediction {1e3 * solved['posture_seconds'].median():.1f} ms, all "
                   f"{1e3 * solved['total_seconds'].median():.1f} ms; config {' '.join(overrides) or 'default'}",
-                  {"grid": grid, "status_counts": counts, "baseline_status_counts": plain_counts})
+                  {"grid": grid, "status_counts": counts, "retried": retried, "fallback": fell_back,
+                   "baseline_status_counts": plain_counts})
 
 
 def _libraries(solver: str) -> tuple[str, ...]:
