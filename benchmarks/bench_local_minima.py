@@ -56,7 +56,7 @@ def main() -> None:
                    for k in range(args.starts)]
     print(f"config: {' '.join(args.overrides) or '(default)'}; {problem.n_design} design variables, "
           f"{problem.n_time} instants; solver {config['solver']['name']} {config['solver'].get('library', '')}")
-    print(f"{'start':<15} {'scale':>8} {'objective':>12} {'iterations':>10} {'solve s':>8}  feasible")
+    print(f"{'start':<15} {'scale':>8} {'objective':>12} {'iterations':>10} {'solve s':>8}  feasible  attempts")
     found: list[tuple[float, str]] = []
     times = []
     for label, scale, start in starts:
@@ -65,7 +65,9 @@ def main() -> None:
         seconds = time.perf_counter() - began
         times.append(seconds)
         feasible = bool(result.success and problem.max_distance(result.z) ** 2 <= problem.eps * (1 + 1e-9))
-        print(f"{label:<15} {scale:>8.0e} {result.objective:>12.4f} {result.iterations:>10d} {seconds:>8.3f}  {feasible}")
+        attempts = result.message.count("; then ") + 1  # the sqp solver's retries and fallback, if any ran
+        print(f"{label:<15} {scale:>8.0e} {result.objective:>12.4f} {result.iterations:>10d} {seconds:>8.3f}  "
+              f"{str(feasible):<8}  {attempts}")
         if feasible and not any(abs(result.objective - value) <= SAME_OPTIMUM for value, _ in found):
             found.append((result.objective, label))
     best = min(value for value, _ in found) if found else float("nan")

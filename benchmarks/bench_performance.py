@@ -333,8 +333,8 @@ def reach_figure(quick: bool, workers: int, baseline_targets: int, overrides: li
     return Figure(name, f"<= {allowed:g} s", "s", wall, plain_wall,
                   f"{int(solved['iterations'].median()) if len(solved) else 0} it med.",
                   f"{len(subset)} targets x {len(targets) // len(subset)}", wall <= allowed and reported,
-                  f"every target reported: {reported}; fast {counts} ({retried} solved again from perturbed "
-                  f"starts, {fell_back} by the fallback library); baseline subset {plain_counts}; "
+                  f"every target reported: {reported}; fast {counts} ({retried} retried from perturbed starts, "
+                  f"{fell_back} also ran the fallback library); baseline subset {plain_counts}; "
                   f"per target (medians): solve {1e3 * solved['solve_seconds'].median():.1f} ms, posture "
                   f"prediction {1e3 * solved['posture_seconds'].median():.1f} ms, all "
                   f"{1e3 * solved['total_seconds'].median():.1f} ms; config {' '.join(overrides) or 'default'}",

@@ -36,7 +36,7 @@ import pandas as pd
 import yaml
 
 from framework.aggregate import LEADING_COLUMNS, MISSING, SUMMARY_FILE, flatten_result
-from framework.checks import positive_integer
+from framework.checks import non_negative_integer, positive_integer
 from framework.errors import UserError
 from framework.metrics import compute_metrics, dense_trajectory
 from framework.pipeline import Plugins, Run, build_plugins, build_problem
@@ -250,8 +250,7 @@ def run_batch(config: Mapping[str, Any], targets: np.ndarray, workers: int = 1, 
     positive_integer("batch.workers", workers)
     if chunk is not None:
         positive_integer("batch.chunk", chunk)
-    if not isinstance(files, int) or isinstance(files, bool) or files < 0:
-        raise UserError(f"batch.files must be an integer >= 0; got {files!r}")
+    non_negative_integer("batch.files", files)
     plugins = build_plugins(config)  # a config mistake shows here, once, before any worker starts
     count = targets.shape[0]
     workers = min(workers, max(count, 1))

@@ -5,6 +5,10 @@ rows, bounds, and a hundred or so variables, where one dense Cholesky
 factorization per iteration is cheap. Bounds cost a diagonal term, not a
 matrix product, and elastic (soft) rows cost nothing extra: their elastic
 variables are eliminated from the Newton system by a diagonal Schur complement.
+From a warm active set (the previous SQP iteration's) it first tries up to
+ACTIVE_SET_STEPS primal-dual active-set steps (at most ROWS_ADDED_PER_STEP
+violated rows entering per step) on one Cholesky factor per QP; the interior
+point runs only where those fail.
 """
 
 from __future__ import annotations

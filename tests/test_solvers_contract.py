@@ -7,6 +7,7 @@ from functools import lru_cache
 
 import numpy as np
 import pytest
+from scipy.optimize import least_squares
 
 from framework.errors import UserError
 from framework.problem import MotionProblem
@@ -153,10 +154,13 @@ def test_result_check_catches_an_infeasible_success() -> None:
 def test_gauss_newton_failure_falls_back_to_slsqp() -> None:
     """The default small problem (seed 0) defeats the Gauss-Newton SQP and its retries; the scipy fallback solves it."""
     problem = small_problem()
-    alone = REGISTRY.create("solver", {"name": "sqp", "retries": 0, "fallback": "none"}).solve(problem)
+    alone = REGISTRY.create("solver", {"name": "sqp", "retries": 0, "fallback": "none", "path_fit": False}).solve(problem)
     assert not alone.success and alone.status == "PENALTY_LIMIT"
-    retried = REGISTRY.create("solver", {"name": "sqp", "fallback": "none"}).solve(problem)
+    retried = REGISTRY.create("solver", {"name": "sqp", "fallback": "none", "path_fit": False}).solve(problem)
     assert not retried.success and retried.message.count("then retry") == 2
+    default = REGISTRY.create("solver", {"name": "sqp"}).solve(problem)  # retries, then the fallback
+    attempts = retried.message.split("; kept attempt")[0]  # the three Gauss-Newton attempts, in turn
+    assert default.success and default.message.startswith(attempts + "; then scipy SLSQP")
     reference = REGISTRY.create("solver", {"name": "sqp", "library": "scipy"}).solve(problem)
     rescued = REGISTRY.create("solver", {"name": "sqp", "retries": 0}).solve(problem)
     assert reference.success and rescued.success
@@ -185,7 +189,7 @@ def test_gauss_newton_failure_retries_from_a_perturbed_start(monkeypatch) -> Non
     (start, failed), (perturbed, retried) = runs
     np.testing.assert_array_equal(start, np.clip(problem.maps.z0, problem.maps.lower, problem.maps.upper))
     assert 0.5e-3 < np.std(perturbed - start) < 2e-3
-    np.testing.assert_array_equal(perturbed, perturbed_starts(start, 1, 1e-3)[0])  # seeded: a run repeats exactly
+    np.testing.assert_array_equal(perturbed, perturbed_starts(start, 1, 1e-3, sqp.RETRY_SEED)[0])  # seeded
     np.testing.assert_array_equal(result.z, retried.z)
     assert result.message == f"made to fail; then retry 1 (start perturbed by 0.001 rad): {retried.message}"
     assert result.iterations == failed.iterations + retried.iterations
@@ -200,9 +204,58 @@ def test_converged_gauss_newton_runs_no_fallback() -> None:
     assert with_fallback.message == without.message and "then" not in with_fallback.message
 
 
-def test_negative_retries_raise_user_error() -> None:
-    with pytest.raises(UserError, match=r"solver\.retries must be an integer >= 0; got -1"):
-        REGISTRY.create("solver", {"name": "sqp", "retries": -1})
+def infeasible_problem() -> MotionProblem:
+    """The small problem with the polynomial trajectory: one free coefficient per joint cannot follow the path."""
+    return small_problem(trajectory="poly6", eps=1e-4, seed=None, n_time=21)
+
+
+def test_path_fit_is_the_least_squares_fit_within_the_limits() -> None:
+    problem = infeasible_problem()
+    fit = sqp.path_fit(problem, problem.maps.z0)
+
+    def residuals(z: np.ndarray) -> np.ndarray:
+        return (problem.samples(z).hand - problem.context.path).reshape(-1)
+
+    def jacobian(z: np.ndarray) -> np.ndarray:
+        return problem.hand_jacobian_z(problem.samples(z)).reshape(-1, problem.n_design)
+
+    reference = least_squares(residuals, problem.maps.z0, jac=jacobian, xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    assert 0.5 * float(residuals(fit.z) @ residuals(fit.z)) == pytest.approx(reference.cost, rel=1e-9)
+    np.testing.assert_allclose(fit.z, reference.x, atol=1e-4)
+    a, b = problem.limit_constraints()
+    assert np.all(a @ fit.z - b <= 1e-9)
+    assert fit.status == "PATH_FIT" and not fit.success and fit.max_violation > 0
+    assert fit.message.endswith(f"hand up to {10 * problem.max_distance(fit.z):.3g} mm off the path")
+
+
+def test_sqp_reports_the_path_fit_where_no_attempt_meets_the_path() -> None:
+    problem = infeasible_problem()
+    without = REGISTRY.create("solver", {"name": "sqp", "path_fit": False}).solve(problem)
+    result = REGISTRY.create("solver", {"name": "sqp"}).solve(problem)
+    assert not without.success and not result.success and result.status == "PATH_FIT"
+    assert result.max_violation < without.max_violation
+    attempts = without.message.split("; kept attempt")[0]
+    assert result.message.startswith(attempts + "; then least-squares fit of the hand to the path")
+    fit = sqp.path_fit(problem, without.z)
+    np.testing.assert_array_equal(result.z, fit.z)
+    assert result.iterations == without.iterations + fit.iterations
+
+
+def test_retry_starts_are_not_the_starts_of_restarts() -> None:
+    start = problem_for().maps.z0
+    retries = perturbed_starts(start, 2, 1e-4, sqp.RETRY_SEED)
+    restarts = perturbed_starts(start, 2, 1e-4)  # as framework.restarts.solve_with_restarts draws them
+    assert all(not np.array_equal(retry, restart) for retry in retries for restart in restarts)
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("retries", -1, r"solver\.retries must be an integer >= 0; got -1"),
+    ("retries", True, r"solver\.retries must be an integer; got True"),
+    ("retry_scale", 0.0, r"solver\.retry_scale must be a number > 0; got 0\.0"),
+])
+def test_bad_retry_settings_raise_user_error(field: str, value, message: str) -> None:
+    with pytest.raises(UserError, match=message):
+        REGISTRY.create("solver", {"name": "sqp", field: value})
 
 
 def test_unknown_fallback_raises_user_error() -> None:

@@ -22,6 +22,7 @@ import pytest
 import yaml
 
 from app_runner import run_app
+from framework.cli_errors import config_dirs
 
 REPO = Path(__file__).resolve().parents[1]
 #: A two-link planar arm in the x-y plane (links 30 and 20 cm): it reaches 50 cm at most.
@@ -81,7 +82,7 @@ CASES = [
      r"\(list them with motionpred-plugins\); set allow_targets=true to let a plugin node name its class by _target_"),
     # fields that do not exist, overrides that do not parse
     (["+solver.maxiter=5"],
-     r"solver\.sqp: unknown field\(s\) 'maxiter'; accepted: library, ftol_rel, xtol_rel, max_iter, retries, retry_scale, fallback"),
+     r"solver\.sqp: unknown field\(s\) 'maxiter'; accepted: library, ftol_rel, xtol_rel, max_iter, retries, retry_scale, fallback, path_fit"),
     (["n_tme=3"], r"n_tme: no such config field; known here: model, path, .*\bn_time\b.* \(to add a new field, write \+n_tme=3\)"),
     (["n_time=["], r"cannot parse the override 'n_time=\[': no viable alternative at input '\['; see https://hydra\.cc/.*"),
     # wrong types and out-of-range numbers
@@ -176,6 +177,11 @@ def test_bad_input_is_one_line_and_exit_2(args: list[str], message: str, data: P
     assert re.fullmatch(rf"motionpred: error: {message}", lines[0]), lines[0]
 
 
+def test_config_dirs_of_a_command_line() -> None:
+    # the folders whose options an unknown-option message lists beside the built-in ones
+    assert config_dirs(["-cd", "A", "--config-dir", "B", "--config-dir=C", "model=x", "-cd"]) == ["A", "B", "C"]
+
+
 def test_a_job_error_is_recorded_in_result_json(data: Path, tmp_path: Path, capsys) -> None:
     status, _, stderr = run_app([f"--config-dir={data}", "model=crossed_limits"], tmp_path, capsys)
     assert status == 2
@@ -186,8 +192,8 @@ def test_a_job_error_is_recorded_in_result_json(data: Path, tmp_path: Path, caps
 
 
 def test_a_solver_short_of_its_tolerance_is_a_warning_not_an_error(tmp_path: Path, capsys) -> None:
-    status, stdout, stderr = run_app(["solver.max_iter=1", "solver.retries=0", "solver.fallback=none", "n_time=11",
-                                      "plots=false"],
+    status, stdout, stderr = run_app(["solver.max_iter=1", "solver.retries=0", "solver.fallback=none", "solver.path_fit=false",
+                                      "n_time=11", "plots=false"],
                                      tmp_path, capsys)
     assert status == 0, stderr
     assert "motionpred: NOT CONVERGED: Gauss-Newton SQP stopped: 1 iterations without convergence" in stdout

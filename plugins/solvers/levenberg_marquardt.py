@@ -20,8 +20,9 @@ from framework.solver import SolverOutcome
 
 def levenberg_marquardt(problem: MotionProblem, terms: list, z0: np.ndarray,
                         extra: Callable[[np.ndarray], tuple[float, np.ndarray, np.ndarray]],
-                        ftol_rel: float = 1e-10, max_iter: int = 200) -> SolverOutcome:
-    """Minimize ``sum of terms + extra`` within the design bounds.
+                        ftol_rel: float = 1e-10, max_iter: int = 200,
+                        rows: tuple[np.ndarray, np.ndarray] | None = None) -> SolverOutcome:
+    """Minimize ``sum of terms + extra`` within the design bounds (and ``rows``).
 
     Parameters
     ----------
@@ -35,13 +36,17 @@ def levenberg_marquardt(problem: MotionProblem, terms: list, z0: np.ndarray,
     ftol_rel : float
         Stop when an accepted step changes the value by less than ``ftol_rel (1 + |F|)``.
     max_iter : int
+    rows : (ndarray (M, N), ndarray (M,)), optional
+        Linear inequalities ``A z <= b`` every step keeps (the sampled joint limits,
+        imposed instead of penalized); z0 should meet them. A step whose QP
+        fails counts as rejected.
 
     Returns
     -------
     SolverOutcome
     """
     lower, upper = problem.maps.lower, problem.maps.upper
-    no_rows = np.zeros((0, problem.n_design))
+    a, b = rows if rows is not None else (np.zeros((0, problem.n_design)), np.zeros(0))
 
     def total(point: np.ndarray) -> tuple[float, np.ndarray]:
         value, gradient = problem.objective(point, terms)
@@ -58,14 +63,14 @@ def levenberg_marquardt(problem: MotionProblem, terms: list, z0: np.ndarray,
         scale = np.maximum(np.diag(hessian), 1e-12 * max(1.0, float(np.max(np.diag(hessian)))))
         while True:
             damped = hessian + damping * np.diag(scale)
-            qp = solve_qp(damped, gradient, no_rows, np.zeros(0), lower - z, upper - z, warm=active_set)
+            qp = solve_qp(damped, gradient, a, b - a @ z, lower - z, upper - z, warm=active_set)
             active_set = qp.active_set or active_set
             step = qp.x
             step = np.clip(z + step, lower, upper) - z
             predicted = -(gradient @ step + 0.5 * step @ hessian @ step)
             trial_value, trial_gradient = total(z + step)
             evaluations += 1
-            if predicted > 0 and value - trial_value > 1e-4 * predicted:
+            if (qp.converged or rows is None) and predicted > 0 and value - trial_value > 1e-4 * predicted:
                 change = value - trial_value
                 z, value, gradient = z + step, trial_value, trial_gradient
                 damping = max(damping / 3.0, 1e-12)

@@ -1,4 +1,5 @@
-"""Constrained SQP: the seed's SNOPT role, by nlopt's LD_SLSQP or scipy's SLSQP."""
+"""Constrained SQP (the seed's SNOPT role): the Gauss-Newton SQP (default) with seeded retries, an SLSQP
+fallback and a least-squares path fit where nothing converges, or nlopt's LD_SLSQP / scipy's SLSQP alone."""
 
 from __future__ import annotations
 
@@ -13,11 +14,16 @@ from framework.problem import MotionProblem
 from framework.registry import register
 from framework.restarts import perturbed_starts
 from framework.solver import SolveResult, Solver, make_result, ranking
+from plugins.objectives.path_penalty import PathPenalty
 from plugins.solvers.gauss_newton import gauss_newton_sqp
+from plugins.solvers.levenberg_marquardt import levenberg_marquardt
 
 LIBRARIES = ("gauss_newton", "nlopt", "scipy")
 #: What may solve again where the Gauss-Newton SQP does not converge.
 FALLBACKS = ("scipy", "nlopt", "none")
+#: Seed of the retries' perturbations: not the seed of ``restarts`` (0) or of the benchmarks (1), so that a
+#: retry never repeats the start of another restart.
+RETRY_SEED = 2004
 _NLOPT_CONVERGED = {nlopt.SUCCESS, nlopt.STOPVAL_REACHED, nlopt.FTOL_REACHED, nlopt.XTOL_REACHED}
 _NLOPT_NAMES = {
     nlopt.SUCCESS: "SUCCESS", nlopt.STOPVAL_REACHED: "STOPVAL_REACHED", nlopt.FTOL_REACHED: "FTOL_REACHED",
@@ -55,11 +61,18 @@ class SQPSolver(Solver):
         (``"scipy"``, default, or ``"nlopt"``) that solves again from the start; the
         best of all attempts is kept (:func:`framework.solver.ranking`). ``"none"``:
         no such try.
+    path_fit : bool
+        Where no attempt succeeds, also fit the hand to the path by least squares
+        within the bounds and joint limits, the objectives left out
+        (:func:`path_fit`), from the attempt nearest to feasible; kept when it is
+        nearer still. A path the trajectory cannot follow (the polynomial of
+        ``+experiment=seed_poly6``) then ends as close to it as the
+        parameterization allows, reported not converged. Default true.
     """
 
     def __init__(self, library: str = "gauss_newton", ftol_rel: float = 1e-6, xtol_rel: float = 1e-8,
                  max_iter: int = 1000, retries: int = 2, retry_scale: float = 1e-4,
-                 fallback: str = "scipy") -> None:
+                 fallback: str = "scipy", path_fit: bool = True) -> None:
         self.library = one_of("solver.library", library, LIBRARIES)
         self.ftol_rel = positive("solver.ftol_rel", ftol_rel)
         self.xtol_rel = positive("solver.xtol_rel", xtol_rel)
@@ -67,6 +80,7 @@ class SQPSolver(Solver):
         self.retries = non_negative_integer("solver.retries", retries)
         self.retry_scale = positive("solver.retry_scale", retry_scale)
         self.fallback = one_of("solver.fallback", fallback, FALLBACKS)
+        self.path_fit = path_fit
 
     def solve(self, problem: MotionProblem, z0: np.ndarray | None = None) -> SolveResult:
         start = problem.maps.z0 if z0 is None else z0
@@ -74,7 +88,8 @@ class SQPSolver(Solver):
         attempts = [self._solve_with(self.library, problem, start)]
         if self.library != "gauss_newton":
             return attempts[0]
-        for retry, perturbed in enumerate(perturbed_starts(start, self.retries, self.retry_scale), start=1):
+        retry_starts = perturbed_starts(start, self.retries, self.retry_scale, RETRY_SEED)
+        for retry, perturbed in enumerate(retry_starts, start=1):
             if attempts[-1].success:
                 break
             attempts.append(self._solve_with("gauss_newton", problem, perturbed))
@@ -82,6 +97,8 @@ class SQPSolver(Solver):
                                    f"{attempts[-1].message}"
         if not attempts[-1].success and self.fallback != "none":
             attempts.append(self._solve_with(self.fallback, problem, start))
+        if self.path_fit and not attempts[-1].success:
+            attempts.append(path_fit(problem, min(attempts, key=ranking).z))
         return _best_of(attempts)
 
     def _solve_with(self, library: str, problem: MotionProblem, start: np.ndarray) -> SolveResult:
@@ -176,3 +193,20 @@ def _best_of(attempts: list[SolveResult]) -> SolveResult:
         best.evaluations = sum(attempt.evaluations for attempt in attempts)
         best.solve_seconds = sum(attempt.solve_seconds for attempt in attempts)
     return best
+
+
+def path_fit(problem: MotionProblem, start: np.ndarray, max_iter: int = 100) -> SolveResult:
+    """The least-squares fit of the hand to the path, ``min sum_j ||x_j - p_j||^2``, within the bounds and the
+    sampled joint limits, by Levenberg-Marquardt from ``start`` (N,); the objectives are left out.
+
+    The result is never a success (status ``PATH_FIT``): it is what to report where the
+    path constraints cannot be met, the trajectory nearest to the path.
+    """
+    began = time.perf_counter()
+    no_extra = (0.0, np.zeros(problem.n_design), np.zeros((problem.n_design, problem.n_design)))
+    outcome = levenberg_marquardt(problem, [PathPenalty(weight=1.0)], start, lambda z: no_extra,
+                                  max_iter=max_iter, rows=problem.limit_constraints())
+    message = (f"least-squares fit of the hand to the path within the joint limits: hand up to "
+               f"{10.0 * problem.max_distance(outcome.z):.3g} mm off the path")
+    return make_result(problem, outcome.z, "PATH_FIT", False, message, outcome.iterations, outcome.evaluations,
+                       time.perf_counter() - began)
