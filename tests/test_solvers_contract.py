@@ -241,6 +241,29 @@ def test_sqp_reports_the_path_fit_where_no_attempt_meets_the_path() -> None:
     assert result.iterations == without.iterations + fit.iterations
 
 
+def test_gauss_newton_solves_again_from_a_path_fit_on_the_path(monkeypatch) -> None:
+    """Where every attempt fails but the path fit meets the path, Gauss-Newton solves again from the fit."""
+    problem = problem_for()
+    starts, ends = [], []
+    real = sqp.gauss_newton_sqp
+
+    def three_runs_fail(problem, z0, *args):
+        starts.append(z0.copy())
+        outcome = real(problem, z0, *args)
+        ends.append(outcome.z)
+        return replace(outcome, converged=False, message="made to fail") if len(starts) <= 3 else outcome
+
+    monkeypatch.setattr(sqp, "gauss_newton_sqp", three_runs_fail)
+    result = REGISTRY.create("solver", {"name": "sqp", "fallback": "none"}).solve(problem)
+    assert len(starts) == 4 and result.success
+    assert problem.max_distance(starts[3]) ** 2 <= problem.eps  # the fourth run starts on the path
+    fits = [sqp.path_fit(problem, end).z for end in ends[:3]]  # the fit starts from the failed run kept as nearest
+    assert any(np.allclose(starts[3], fit, rtol=0, atol=1e-12) for fit in fits)
+    assert "; then least-squares fit of the hand to the path" in result.message
+    assert "; then from the path fit: Gauss-Newton SQP converged" in result.message
+    check_solver_result(result, problem)
+
+
 def test_retry_starts_are_not_the_starts_of_restarts() -> None:
     start = problem_for().maps.z0
     retries = perturbed_starts(start, 2, 1e-4, sqp.RETRY_SEED)

@@ -7,4 +7,4 @@ max_iter: 1000
 retries: 2              # where gauss_newton does not converge, solve again from up to this many perturbed starts
 retry_scale: 1.0e-4     # rad: standard deviation of those perturbations (seeded)
 fallback: scipy         # where gauss_newton and its retries fail, solve again by: scipy | nlopt | none; keep the best
-path_fit: true          # where no attempt meets the path, fit the hand to it (least squares, joint limits kept)
+path_fit: true          # where no attempt succeeds, fit the hand to the path (least squares), solve from there

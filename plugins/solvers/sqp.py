@@ -64,10 +64,12 @@ class SQPSolver(Solver):
     path_fit : bool
         Where no attempt succeeds, also fit the hand to the path by least squares
         within the bounds and joint limits, the objectives left out
-        (:func:`path_fit`), from the attempt nearest to feasible; kept when it is
-        nearer still. A path the trajectory cannot follow (the polynomial of
-        ``+experiment=seed_poly6``) then ends as close to it as the
-        parameterization allows, reported not converged. Default true.
+        (:func:`path_fit`), from the attempt nearest to feasible. Where the fit
+        meets the path, the Gauss-Newton SQP solves again from it (a start on the
+        path); otherwise the fit is kept when it is nearer to feasible than every
+        attempt, reported not converged: a path the trajectory cannot follow (the
+        polynomial of ``+experiment=seed_poly6``) ends as close to it as the
+        parameterization allows. Default true.
     """
 
     def __init__(self, library: str = "gauss_newton", ftol_rel: float = 1e-6, xtol_rel: float = 1e-8,
@@ -99,6 +101,9 @@ class SQPSolver(Solver):
             attempts.append(self._solve_with(self.fallback, problem, start))
         if self.path_fit and not attempts[-1].success:
             attempts.append(path_fit(problem, min(attempts, key=ranking).z))
+            if problem.max_distance(attempts[-1].z) ** 2 <= problem.eps:  # a start on the path: solve from there
+                attempts.append(self._solve_with("gauss_newton", problem, attempts[-1].z))
+                attempts[-1].message = f"from the path fit: {attempts[-1].message}"
         return _best_of(attempts)
 
     def _solve_with(self, library: str, problem: MotionProblem, start: np.ndarray) -> SolveResult:
