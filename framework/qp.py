@@ -331,15 +331,13 @@ def _next_guess(active: np.ndarray, relaxed: np.ndarray, at_upper: np.ndarray, a
 
 def _factor(system: np.ndarray) -> np.ndarray | None:
     """Lower Cholesky factor (LAPACK layout) of ``system``, shifted toward the identity until it is positive definite."""
-    factor, info = dpotrf(system, lower=1)
-    if info == 0:
-        return factor
-    shift = 1e-10 * max(1e-12, float(np.abs(np.diag(system)).max()))
-    for _ in range(29):
-        factor, info = dpotrf(system + shift * np.eye(system.shape[0]), lower=1)
+    shift = 0.0
+    size = max(1e-12, float(np.abs(np.diag(system)).max()))
+    for _ in range(30):
+        factor, info = dpotrf(system + shift * np.eye(system.shape[0]) if shift else system, lower=1)
         if info == 0:
             return factor
-        shift *= 10.0
+        shift = max(10.0 * shift, 1e-10 * size)
     return None
 
 

@@ -42,13 +42,8 @@ def random_table(seed: int, n: int) -> dh.DHTable:
                       base=base)
 
 
-@pytest.mark.parametrize("seed, n", [(seed, n) for seed, n in zip(range(12), [1, 2, 3, 5, 7, 15, 21, 21, 30, 4, 9, 12])])
-@pytest.mark.parametrize("count", [1, 6, 43])
-def test_fast_path_matches_the_plain_chain(seed, n, count):
-    table = random_table(seed, n)
-    assert dh._plan(table).fast
-    rng = np.random.default_rng(seed + 100)
-    q = np.where(table.prismatic, rng.uniform(-15.0, 15.0, (count, n)), rng.uniform(-7.0, 7.0, (count, n)))
+def assert_matches_plain_chain(table: dh.DHTable, q: np.ndarray) -> None:
+    """Hand positions, Jacobians and frame origins of ``q`` (P, n) as the plain 4x4 chain gives them."""
     hand, jac, origins = plain_chain(table, q)
     np.testing.assert_allclose(dh.hand_position(table, q), hand, rtol=0, atol=TOL)
     x, j = dh.hand_jacobian(table, q)
@@ -57,29 +52,30 @@ def test_fast_path_matches_the_plain_chain(seed, n, count):
     np.testing.assert_allclose(dh.frame_origins(table, q), origins, rtol=0, atol=TOL)
 
 
+@pytest.mark.parametrize("seed, n", [(seed, n) for seed, n in zip(range(12), [1, 2, 3, 5, 7, 15, 21, 21, 30, 4, 9, 12])])
+@pytest.mark.parametrize("count", [1, 6, 43])
+def test_fast_path_matches_the_plain_chain(seed, n, count):
+    table = random_table(seed, n)
+    assert dh._plan(table).fast
+    rng = np.random.default_rng(seed + 100)
+    q = np.where(table.prismatic, rng.uniform(-15.0, 15.0, (count, n)), rng.uniform(-7.0, 7.0, (count, n)))
+    assert_matches_plain_chain(table, q)
+
+
 def test_all_revolute_all_prismatic_and_zero_offsets():
     base = random_table(40, 8)
     for prismatic in (np.zeros(8, bool), np.ones(8, bool)):
         for zero in (False, True):
             table = dh.DHTable(theta=base.theta, d=base.d * (not zero), a=base.a * (not zero), alpha=base.alpha,
                                prismatic=prismatic, tool=base.tool * (not zero), base=base.base)
-            q = np.random.default_rng(1).uniform(-3.0, 3.0, (5, 8))
-            hand, jac, origins = plain_chain(table, q)
-            x, j = dh.hand_jacobian(table, q)
-            np.testing.assert_allclose(x, hand, rtol=0, atol=TOL)
-            np.testing.assert_allclose(j, jac, rtol=0, atol=TOL)
-            np.testing.assert_allclose(dh.frame_origins(table, q), origins, rtol=0, atol=TOL)
+            assert_matches_plain_chain(table, np.random.default_rng(1).uniform(-3.0, 3.0, (5, 8)))
 
 
 def test_angles_near_half_turns():
     """tan of the half angle is huge near phi = pi: cos and sin stay exact there."""
     table = random_table(41, 6)
     offsets = np.where(table.prismatic, 0.0, math.pi - table.theta)
-    q = offsets + np.array([[0.0], [1e-12], [-1e-9], [2 * math.pi], [1e-6]])
-    hand, jac, _ = plain_chain(table, q)
-    x, j = dh.hand_jacobian(table, q)
-    np.testing.assert_allclose(x, hand, rtol=0, atol=TOL)
-    np.testing.assert_allclose(j, jac, rtol=0, atol=TOL)
+    assert_matches_plain_chain(table, offsets + np.array([[0.0], [1e-12], [-1e-9], [2 * math.pi], [1e-6]]))
 
 
 def test_results_are_new_arrays_each_call():
@@ -98,8 +94,4 @@ def test_other_alphas_use_the_plain_chain():
     table = dh.DHTable(**{**{f: getattr(table, f) for f in ("theta", "d", "a", "prismatic", "tool", "base")},
                           "alpha": np.array([0.3, math.pi / 2, 0.0, -1.2, math.pi])})
     assert not dh._plan(table).fast
-    q = np.random.default_rng(3).uniform(-1.0, 1.0, (3, 5))
-    hand, jac, origins = plain_chain(table, q)
-    x, j = dh.hand_jacobian(table, q)
-    np.testing.assert_allclose(x, hand, rtol=0, atol=TOL)
-    np.testing.assert_allclose(j, jac, rtol=0, atol=TOL)
+    assert_matches_plain_chain(table, np.random.default_rng(3).uniform(-1.0, 1.0, (3, 5)))

@@ -19,7 +19,7 @@ from framework.solver import SolverOutcome
 
 
 def levenberg_marquardt(problem: MotionProblem, terms: list, z0: np.ndarray,
-                        extra: Callable[[np.ndarray], tuple[float, np.ndarray, np.ndarray]],
+                        extra: Callable[[np.ndarray], tuple[float, np.ndarray, np.ndarray]] | None = None,
                         ftol_rel: float = 1e-10, max_iter: int = 200,
                         rows: tuple[np.ndarray, np.ndarray] | None = None) -> SolverOutcome:
     """Minimize ``sum of terms + extra`` within the design bounds (and ``rows``).
@@ -30,9 +30,9 @@ def levenberg_marquardt(problem: MotionProblem, terms: list, z0: np.ndarray,
     terms : list of Objective
         The terms to minimize (objectives and the path penalty).
     z0 : ndarray, shape (N,)
-    extra : callable
+    extra : callable, optional
         ``z -> (value, gradient (N,), Gauss-Newton Hessian (N, N))`` of a further
-        penalty (the sampled joint limits; zeros where there are none).
+        penalty (the sampled joint limits); None: none.
     ftol_rel : float
         Stop when an accepted step changes the value by less than ``ftol_rel (1 + |F|)``.
     max_iter : int
@@ -50,6 +50,8 @@ def levenberg_marquardt(problem: MotionProblem, terms: list, z0: np.ndarray,
 
     def total(point: np.ndarray) -> tuple[float, np.ndarray]:
         value, gradient = problem.objective(point, terms)
+        if extra is None:
+            return value, gradient
         more, more_gradient, _ = extra(point)
         return value + more, gradient + more_gradient
 
@@ -59,7 +61,7 @@ def levenberg_marquardt(problem: MotionProblem, terms: list, z0: np.ndarray,
     damping = 1e-6
     active_set = None
     for iteration in range(1, max_iter + 1):
-        hessian = problem.objective_hessian(z, terms) + extra(z)[2]
+        hessian = problem.objective_hessian(z, terms) + (extra(z)[2] if extra is not None else 0.0)
         scale = np.maximum(np.diag(hessian), 1e-12 * max(1.0, float(np.max(np.diag(hessian)))))
         while True:
             damped = hessian + damping * np.diag(scale)

@@ -94,19 +94,18 @@ class SQPSolver(Solver):
         for retry, perturbed in enumerate(retry_starts, start=1):
             if attempts[-1].success:
                 break
-            attempts.append(self._solve_with("gauss_newton", problem, perturbed))
-            attempts[-1].message = f"retry {retry} (start perturbed by {self.retry_scale:g} rad): " \
-                                   f"{attempts[-1].message}"
+            attempts.append(self._solve_with("gauss_newton", problem, perturbed,
+                                             f"retry {retry} (start perturbed by {self.retry_scale:g} rad): "))
         if not attempts[-1].success and self.fallback != "none":
             attempts.append(self._solve_with(self.fallback, problem, start))
         if self.path_fit and not attempts[-1].success:
             attempts.append(path_fit(problem, min(attempts, key=ranking).z))
             if problem.max_distance(attempts[-1].z) ** 2 <= problem.eps:  # a start on the path: solve from there
-                attempts.append(self._solve_with("gauss_newton", problem, attempts[-1].z))
-                attempts[-1].message = f"from the path fit: {attempts[-1].message}"
+                attempts.append(self._solve_with("gauss_newton", problem, attempts[-1].z, "from the path fit: "))
         return _best_of(attempts)
 
-    def _solve_with(self, library: str, problem: MotionProblem, start: np.ndarray) -> SolveResult:
+    def _solve_with(self, library: str, problem: MotionProblem, start: np.ndarray, label: str = "") -> SolveResult:
+        """One attempt by ``library`` from ``start``; ``label`` goes before its message."""
         began = time.perf_counter()
         if library == "gauss_newton":
             outcome = gauss_newton_sqp(problem, start, self.ftol_rel, self.xtol_rel, self.max_iter)
@@ -116,7 +115,7 @@ class SQPSolver(Solver):
             z, status, converged, message, iterations, evaluations = self._nlopt(problem, start)
         else:
             z, status, converged, message, iterations, evaluations = self._scipy(problem, start)
-        return make_result(problem, z, status, converged, message, iterations, evaluations,
+        return make_result(problem, z, status, converged, label + message, iterations, evaluations,
                            time.perf_counter() - began)
 
     def _nlopt(self, problem: MotionProblem, start: np.ndarray) -> tuple:
@@ -208,9 +207,8 @@ def path_fit(problem: MotionProblem, start: np.ndarray, max_iter: int = 100) -> 
     path constraints cannot be met, the trajectory nearest to the path.
     """
     began = time.perf_counter()
-    no_extra = (0.0, np.zeros(problem.n_design), np.zeros((problem.n_design, problem.n_design)))
-    outcome = levenberg_marquardt(problem, [PathPenalty(weight=1.0)], start, lambda z: no_extra,
-                                  max_iter=max_iter, rows=problem.limit_constraints())
+    outcome = levenberg_marquardt(problem, [PathPenalty(weight=1.0)], start, max_iter=max_iter,
+                                  rows=problem.limit_constraints())
     message = (f"least-squares fit of the hand to the path within the joint limits: hand up to "
                f"{10.0 * problem.max_distance(outcome.z):.3g} mm off the path")
     return make_result(problem, outcome.z, "PATH_FIT", False, message, outcome.iterations, outcome.evaluations,
