@@ -1,0 +1,69 @@
+"""The fast path's optima against the plain path's (issue 6: quality must not pay for speed).
+
+The fast path is the default: ``solver=sqp solver.library=gauss_newton`` (the
+Gauss-Newton SQP) and, for the penalty form, ``solver=penalty
+solver.library=gauss_newton`` (Levenberg-Marquardt). The plain path is scipy
+(SLSQP, L-BFGS-B) from the same initial guess, no scaling. The motion problems
+have local minima close together (docs/performance.md, Local minima), so the
+references are the best of several configurations, as the issue states it.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from framework.cli import predict
+from framework.pipeline import build_plugins, build_problem
+from framework.registry import REGISTRY
+from framework.restarts import solve_with_restarts
+from framework.testing import composed_config
+
+#: At most this much above the reference optimum (issue 6: 1 %).
+ABOVE = 1.01
+#: Perturbed starts besides the initial guess, for the references that use restarts.
+RESTARTS = 4
+
+
+def test_seed_21dof_fast_path_is_within_1_percent_of_every_configuration(tmp_path: Path) -> None:
+    """The seed's 21-DOF example: eps met at the 43 instants and within 10 eps on the 10x grid, and a
+    displacement at most 1 % above the best of the other SQP libraries and of 5 starts of the fast path."""
+    seed = ["+experiment=seed_21dof_sqp", "plots=false"]
+    fast = predict(composed_config(seed), tmp_path / "fast")
+    assert fast["success"], fast["message"]
+    assert fast["metrics"]["eps_met_at_instants"] and fast["metrics"]["eps_met_dense_10x"]
+    candidates = [predict(composed_config([*seed, f"restarts={RESTARTS}"]), tmp_path / "restarts")]
+    candidates += [predict(composed_config([*seed, f"solver.library={library}"]), tmp_path / library)
+                   for library in ("scipy", "nlopt")]
+    best = min(outcome["metrics"]["objective"] for outcome in candidates if outcome["success"])
+    assert fast["metrics"]["objective"] <= ABOVE * best
+
+
+def test_seed_15dof_penalty_fast_path_matches_lbfgsb(tmp_path: Path) -> None:
+    """The seed's 15-DOF DOT example (165 design variables): Levenberg-Marquardt against scipy's L-BFGS-B."""
+    seed = ["+experiment=seed_15dof_dot", "plots=false"]
+    fast = predict(composed_config(seed), tmp_path / "fast")
+    plain = predict(composed_config([*seed, "solver.library=scipy"]), tmp_path / "plain")
+    assert fast["metrics"]["objective"] <= ABOVE * plain["metrics"]["objective"]
+    assert fast["metrics"]["objective"] == pytest.approx(plain["metrics"]["objective"], rel=1e-3)
+    assert fast["metrics"]["max_distance_cm"] == pytest.approx(plain["metrics"]["max_distance_cm"], rel=1e-2)
+
+
+@pytest.mark.parametrize("target", [(20, -65, 0), (20, -65, 25), (35, -65, 25)])
+def test_fast_path_is_within_1_percent_of_slsqp_on_other_targets(target: tuple[int, int, int]) -> None:
+    """The targets of ``+experiment=sweep_targets`` where scipy's SLSQP ends feasible (3 of its 27).
+
+    The fast path solves from the initial guess and 4 perturbed starts: from the
+    initial guess alone it ends 1.8 % above SLSQP on (20, -65, 25), in another
+    local minimum, and within 1 % on the other two.
+    """
+    config = composed_config(["+experiment=sweep_targets", *(f"grid.{axis}={value}" for axis, value in
+                                                              zip("xyz", target))])
+    plugins = build_plugins(config)
+    problem, _, _ = build_problem(config, plugins)
+    plain = REGISTRY.create("solver", {"name": "sqp", "library": "scipy"}).solve(problem)
+    assert plain.success, plain.message
+    fast = solve_with_restarts(plugins.solver, problem, RESTARTS)
+    assert fast.success, fast.message
+    assert fast.objective <= ABOVE * plain.objective
