@@ -15,14 +15,12 @@ from pathlib import Path
 import pytest
 
 from framework.cli import predict
-from framework.pipeline import build_plugins, build_problem
-from framework.registry import REGISTRY
-from framework.restarts import solve_with_restarts
+from framework.pipeline import run
 from framework.testing import composed_config
 
 #: At most this much above the reference optimum (issue 6: 1 %).
 ABOVE = 1.01
-#: Perturbed starts besides the initial guess, for the references that use restarts.
+#: Perturbed starts besides the initial guess, where a test solves from several starts.
 RESTARTS = 4
 
 
@@ -58,12 +56,9 @@ def test_fast_path_is_within_1_percent_of_slsqp_on_other_targets(target: tuple[i
     initial guess alone it ends 1.8 % above SLSQP on (20, -65, 25), in another
     local minimum, and within 1 % on the other two.
     """
-    config = composed_config(["+experiment=sweep_targets", *(f"grid.{axis}={value}" for axis, value in
-                                                              zip("xyz", target))])
-    plugins = build_plugins(config)
-    problem, _, _ = build_problem(config, plugins)
-    plain = REGISTRY.create("solver", {"name": "sqp", "library": "scipy"}).solve(problem)
+    sweep = ["+experiment=sweep_targets", *(f"grid.{axis}={value}" for axis, value in zip("xyz", target))]
+    plain = run(composed_config([*sweep, "solver.library=scipy"])).result
     assert plain.success, plain.message
-    fast = solve_with_restarts(plugins.solver, problem, RESTARTS)
+    fast = run(composed_config([*sweep, f"restarts={RESTARTS}"])).result
     assert fast.success, fast.message
     assert fast.objective <= ABOVE * plain.objective
