@@ -1,11 +1,11 @@
-"""The fast path's optima against the plain path's (issue 6: quality must not pay for speed).
+"""The fast path's optima against the plain path's (quality must not pay for speed).
 
-The fast path is the default: ``solver=sqp solver.library=gauss_newton`` (the
-Gauss-Newton SQP) and, for the penalty form, ``solver=penalty
+The fast path is the default: ``solver=sqp`` with ``solver.library=interior_point``
+(the lifted interior point) and, for the penalty form, ``solver=penalty
 solver.library=gauss_newton`` (Levenberg-Marquardt). The plain path is scipy
 (SLSQP, L-BFGS-B) from the same initial guess, no scaling. The motion problems
 have local minima close together (docs/performance.md, Local minima), so the
-references are the best of several configurations, as the issue states it.
+references are the best of several configurations.
 """
 
 from __future__ import annotations

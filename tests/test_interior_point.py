@@ -18,6 +18,7 @@ from motionpred.framework.kinematics.dh_numba import CompiledDHKinematics
 from motionpred.framework.numerics import numba_cache
 from motionpred.framework.numerics.interior_point import InteriorPointOptions, _Solver, interior_point
 from motionpred.framework.numerics.lifted_problem import LiftedProblem
+from motionpred.framework.numerics.optimizers import scipy_minimize
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.run.pipeline import build_plugins, build_problem
 from motionpred.framework.testing import composed_config, small_problem
@@ -192,6 +193,45 @@ def test_seed_example_reaches_the_best_known_optimum_with_objective_scale_0_3() 
         outcome = interior_point(lifted, start)
         assert outcome.converged, outcome.message
         assert problem.objective(outcome.z)[0] == pytest.approx(109.903, abs=5e-3)
+
+
+def test_an_optimum_the_error_cannot_reach_tol_at_ends_at_the_acceptable_level() -> None:
+    """On (20, -20, 45) the optimality error stalls between 1e-7 and 1e-2 near the optimum (the barrier terms'
+    round-off) and the line search fails there: the run ends at its last acceptable iterate, the hand within
+    the tube, at a point SLSQP started there does not improve on by 0.1 %; without the acceptable level
+    (acceptable_tol = 0) the same run does not converge."""
+    problem = built(sweep((20, -20, 45)))
+    outcome = interior_point(LiftedProblem(problem), problem.maps.z0, InteriorPointOptions(max_iter=1000))
+    assert outcome.converged and outcome.status == "ACCEPTABLE", outcome.message
+    assert problem.max_distance(outcome.z) ** 2 <= problem.eps * (1 + 1e-4)  # bounds relaxed by 1e-9
+    value = problem.objective(outcome.z)[0]
+    rows, bound = problem.limit_constraints()
+    limits = [lambda z: (rows @ z - bound, rows)] if rows.shape[0] else []
+    polished = scipy_minimize(
+        "SLSQP",
+        problem.objective,
+        outcome.z,
+        problem.maps.lower,
+        problem.maps.upper,
+        [problem.distance_constraints, *limits],
+        max_iter=200,
+        ftol=1e-10,
+    )
+    assert problem.max_violation(polished.x) <= 1e-2 * problem.eps
+    assert problem.objective(polished.x)[0] >= value * (1 - 1e-3)
+    strict = interior_point(
+        LiftedProblem(problem), problem.maps.z0, InteriorPointOptions(max_iter=1000, acceptable_tol=0.0)
+    )
+    assert not strict.converged, strict.message
+
+
+def test_acceptable_iterations_in_a_row_end_the_run() -> None:
+    """On (24, -20, 30) the error stays below acceptable_tol from iteration 43 without reaching tol: 15
+    acceptable iterations in a row end the run, converged, on the path."""
+    problem = built(sweep((24, -20, 30)))
+    outcome = interior_point(LiftedProblem(problem), problem.maps.z0, InteriorPointOptions(max_iter=1000))
+    assert outcome.status == "ACCEPTABLE" and "for 15 iterations" in outcome.message, outcome.message
+    assert problem.max_distance(outcome.z) ** 2 <= problem.eps * (1 + 1e-4)
 
 
 def test_a_path_the_trajectory_cannot_follow_stops_unconverged() -> None:

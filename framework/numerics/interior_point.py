@@ -53,6 +53,17 @@ class InteriorPointOptions:
         Every bound is relaxed by this times ``max(1, |bound|)`` (IPOPT's
         ``bound_relax_factor``), so that a gap that shrinks to round-off keeps the
         barrier finite; the result is clipped back into the bounds on z.
+    acceptable_tol, acceptable_iter : float, int
+        IPOPT's acceptable level: an iterate whose optimality error is below
+        ``acceptable_tol``, with the hand within the tube at every instant, is
+        acceptable. The method stops, converged, after ``acceptable_iter``
+        acceptable iterations in a row; and where it would stop without
+        converging (a failed line search at an almost feasible point, a failed
+        restoration, the iteration limit, a stall), it ends at the last acceptable
+        iterate instead, converged. Near the optimum the reduced matrix's
+        barrier terms grow as 1/mu; where their round-off keeps the error above
+        ``tol``, this ends the run at the optimum it has reached rather than in
+        a restoration that leaves it.
     tube_margin : float
         The balls are ``||s_j||^2 <= eps (1 - tube_margin)`` (relaxed as above, relative
         to this bound), so that the hand equalities' residual left at ``tol`` keeps the
@@ -70,6 +81,11 @@ class InteriorPointOptions:
     bound_relax: float = 1e-9
     tube_margin: float = 1e-5
     kappa_sigma: float = 1e10
+    # IPOPT's acceptable termination: the error below acceptable_tol, with the hand within the tube, for
+    # acceptable_iter iterations in a row; where the method fails later, it ends at the last such point
+    acceptable_tol: float = 1e-6
+    acceptable_iter: int = 15
+    almost_feasible: float = 1e-6  # cm: a failed line search below this violation ends at the acceptable point
     # filter line search
     gamma_theta: float = 1e-5
     gamma_phi: float = 1e-8
@@ -181,6 +197,8 @@ class _Solver:
         self.limits = lifted.limit_bound + relax * np.maximum(1.0, np.abs(lifted.limit_bound))
         self.evaluations = 0
         self.delta_last = 0.0
+        self.acceptable: tuple[_Iterate, int] | None = None  # the last acceptable iterate and its iteration
+        self.acceptable_run = 0
 
     # ---------------------------------------------------------------- start
 
@@ -414,17 +432,17 @@ class _Solver:
             if theta < 0.99 * best_theta:
                 best_theta, best_at = theta, iteration
             elif best_theta > o.stall_violation and iteration - best_at >= o.stall_iterations:
-                return self._outcome(
+                return self._failed(
                     it,
                     "STALLED",
-                    False,
                     "interior point stopped: the path constraints' violation "
                     f"has not fallen for {o.stall_iterations} iterations (hand up to "
                     f"{self._max_distance(point):.3g} cm off the path)",
                     iteration,
                 )
             error = self._error(it, point)
-            if _barrier_error(error, 0.0) <= o.tol:
+            optimality = _barrier_error(error, 0.0)
+            if optimality <= o.tol:
                 return self._outcome(
                     it,
                     "CONVERGED",
@@ -433,31 +451,38 @@ class _Solver:
                     f"({iteration} iterations, {restorations} restorations)",
                     iteration,
                 )
+            if self._note_acceptable(it, point, optimality, iteration):
+                return self._outcome(
+                    it,
+                    "ACCEPTABLE",
+                    True,
+                    f"interior point converged to the acceptable level: optimality error below "
+                    f"{o.acceptable_tol:g} for {o.acceptable_iter} iterations ({iteration} iterations, "
+                    f"{restorations} restorations)",
+                    iteration,
+                )
             while _barrier_error(error, mu) <= o.kappa_eps * mu and mu > o.tol / 10.0:
                 mu = max(o.tol / 10.0, min(o.kappa_mu * mu, mu**o.theta_mu))
                 filter_ = _Filter(filter_.theta_max)
             tau = max(o.tau_min, 1.0 - mu)
             system = self._factor(it, point, mu)
             if system is None:
-                return self._outcome(
-                    it,
-                    "INERTIA_FAILED",
-                    False,
-                    "interior point stopped: the Hessian could not be regularized",
-                    iteration,
+                return self._failed(
+                    it, "INERTIA_FAILED", "interior point stopped: the Hessian could not be regularized", iteration
                 )
             hand_residual, ball_residual = self._residuals(it, point)
             step = self._direction(it, point, mu, system, hand_residual, ball_residual)
             accepted = self._line_search(it, point, mu, tau, system, step, filter_, theta_min)
             if accepted is None:
+                if self.acceptable is not None and theta <= o.almost_feasible:
+                    return self._failed(it, "LINE_SEARCH_FAILED", "the line search failed", iteration)
                 restorations += 1
                 filter_.add(self._theta(it, point), self._phi(it, point, mu))
                 restored = self._restore(it, point, mu, filter_)
                 if restored is None:
-                    return self._outcome(
+                    return self._failed(
                         it,
                         "RESTORATION_FAILED",
-                        False,
                         "interior point stopped: the restoration "
                         "phase found no acceptable point (the path may be out of reach here)",
                         iteration,
@@ -466,12 +491,37 @@ class _Solver:
                 continue
             it, point = accepted
             self._safeguard(it, mu)
+        return self._failed(
+            it, "MAXITER_REACHED", f"interior point stopped: {o.max_iter} iterations without convergence", o.max_iter
+        )
+
+    def _note_acceptable(self, it: _Iterate, point: _Point, optimality: float, iteration: int) -> bool:
+        """Keep the iterate when it is acceptable (``options.acceptable_tol``, the hand within the tube); True
+        after ``options.acceptable_iter`` acceptable iterations in a row."""
+        offsets = point.hand - self.lifted.path
+        if optimality <= self.options.acceptable_tol and np.max(np.einsum("ta,ta->t", offsets, offsets)) <= (
+            self.lifted.eps
+        ):
+            self.acceptable = (it, iteration)
+            self.acceptable_run += 1
+        else:
+            self.acceptable_run = 0
+        return self.acceptable_run >= self.options.acceptable_iter
+
+    def _failed(self, it: _Iterate, status: str, message: str, iterations: int) -> SolverOutcome:
+        """The outcome of a run that stops without converging at ``it``: the last acceptable iterate, converged,
+        where there was one."""
+        if self.acceptable is None:
+            return self._outcome(it, status, False, message, iterations)
+        kept, at = self.acceptable
+        reason = message.removeprefix("interior point stopped: ")
         return self._outcome(
-            it,
-            "MAXITER_REACHED",
-            False,
-            f"interior point stopped: {o.max_iter} iterations without convergence",
-            o.max_iter,
+            kept,
+            "ACCEPTABLE",
+            True,
+            f"interior point converged to the acceptable level: ended at iteration {at}, the last with an "
+            f"optimality error below {self.options.acceptable_tol:g}, after {reason} at iteration {iterations}",
+            iterations,
         )
 
     def _line_search(
