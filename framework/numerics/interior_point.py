@@ -154,19 +154,18 @@ class _Step:
 
 
 class _Filter:
-    """IPOPT's filter: pairs (theta, phi) that a trial point must not be dominated by."""
+    """IPOPT's filter: pairs (theta, phi) that a trial point must not be dominated by (a few, so a list)."""
 
     def __init__(self, theta_max: float) -> None:
-        self.thetas, self.phis = np.zeros(0), np.zeros(0)
+        self.entries: list[tuple[float, float]] = []
         self.theta_max = theta_max
 
     def blocks(self, theta: float, phi: float) -> bool:
-        return theta > self.theta_max or bool(np.any((theta >= self.thetas) & (phi >= self.phis)))
+        return theta > self.theta_max or any(theta >= kept and phi >= value for kept, value in self.entries)
 
     def add(self, theta: float, phi: float) -> None:
-        kept = ~((self.thetas >= theta) & (self.phis >= phi))
-        self.thetas = np.append(self.thetas[kept], theta)
-        self.phis = np.append(self.phis[kept], phi)
+        self.entries = [(kept, value) for kept, value in self.entries if not (kept >= theta and value >= phi)]
+        self.entries.append((theta, phi))
 
 
 def interior_point(
@@ -252,8 +251,7 @@ class _Solver:
 
     def _gaps(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Distances to the bounds (1 where none) and slacks of the sampled limits."""
-        lower_gap = np.where(self.has_lower, z - self.lower, 1.0)
-        upper_gap = np.where(self.has_upper, self.upper - z, 1.0)
+        lower_gap, upper_gap = lifted_kernels.bound_gaps(z, self.lower, self.upper, self.has_lower, self.has_upper)
         slack = self.limits - self.rows @ z if self.rows.shape[0] else np.zeros(0)
         return lower_gap, upper_gap, slack
 
@@ -322,10 +320,12 @@ class _Solver:
         lifted, o = self.lifted, self.options
         lower_gap, upper_gap, slack = self._iterate_gaps(it)
         base = lifted.objective_hessian(it.z)
-        barrier = np.where(self.has_lower, it.z_lower / lower_gap, 0.0) + np.where(
-            self.has_upper, it.z_upper / upper_gap, 0.0
+        _add_to_diagonal(
+            base,
+            lifted_kernels.bound_barrier_diagonal(
+                it.z_lower, it.z_upper, lower_gap, upper_gap, self.has_lower, self.has_upper
+            ),
         )
-        _add_to_diagonal(base, barrier)
         if self.rows.shape[0]:
             base += self.rows.T @ ((it.nu / slack)[:, None] * self.rows)
         curvature = lifted.contracted_hessians(point.chain, point.jacobian, it.y)
@@ -341,7 +341,7 @@ class _Solver:
                 if regularization is None:
                     regularization = lifted.pull_back(
                         lifted.joint_matrices(
-                            np.zeros_like(curvature), point.jacobian, it.sigma, np.ones(count), np.full(count, 4.0)
+                            np.zeros(curvature.shape), point.jacobian, it.sigma, np.ones(count), np.full(count, 4.0)
                         )
                     )
                     _add_to_diagonal(regularization, 1.0)
@@ -539,14 +539,8 @@ class _Solver:
         o = self.options
         theta, phi = self._theta(it, point), self._phi(it, point, mu)
         lower_gap, upper_gap, slack = self._iterate_gaps(it)
-        slope = float(
-            point.gradient @ step.z
-            - mu
-            * (
-                np.sum(step.z[self.has_lower] / lower_gap[self.has_lower])
-                - np.sum(step.z[self.has_upper] / upper_gap[self.has_upper])
-                - np.sum(step.w / (self.bound - it.w))
-            )
+        slope = lifted_kernels.barrier_slope(
+            point.gradient, step.z, step.w, lower_gap, upper_gap, self.bound - it.w, self.has_lower, self.has_upper, mu
         )
         if self.rows.shape[0]:
             slope += mu * float(np.sum((self.rows @ step.z) / slack))
@@ -656,10 +650,9 @@ class _Solver:
         """Keep each bound multiplier within a factor kappa_sigma of its primal-dual value mu / gap (in place)."""
         k = self.options.kappa_sigma
         lower_gap, upper_gap, slack = self._iterate_gaps(it)
-        gap = self.bound - it.w
-        it.v = np.clip(it.v, mu / (k * gap), k * mu / gap)
-        it.z_lower = np.where(self.has_lower, np.clip(it.z_lower, mu / (k * lower_gap), k * mu / lower_gap), 0.0)
-        it.z_upper = np.where(self.has_upper, np.clip(it.z_upper, mu / (k * upper_gap), k * mu / upper_gap), 0.0)
+        it.v, it.z_lower, it.z_upper = lifted_kernels.safeguard(
+            it.v, self.bound - it.w, it.z_lower, lower_gap, it.z_upper, upper_gap, self.has_lower, self.has_upper, mu, k
+        )
         if slack.size:
             it.nu = np.clip(it.nu, mu / (k * slack), k * mu / slack)
 

@@ -16,17 +16,18 @@ from numba import njit  # noqa: E402
 
 @njit(cache=True)
 def joint_matrices(curvature, jacobian, sigma, scalar, outer):  # pragma: no cover - compiled
-    """Per instant ``C_j + scalar_j J_j^T J_j + outer_j u_j u_j^T`` with ``u_j = J_j^T sigma_j``, shape (T, n, n).
+    """Per instant ``C_j + scalar_j J_j^T J_j + outer_j u_j u_j^T`` with ``u_j = J_j^T sigma_j``, shape (T, n, n),
+    written over ``curvature`` (C), which is returned.
 
     Parameters
     ----------
     curvature : ndarray, shape (T, n, n)
+        Symmetric; overwritten.
     jacobian : ndarray, shape (T, 3, n)
     sigma : ndarray, shape (T, 3)
     scalar, outer : ndarray, shape (T,)
     """
     count, _, n = jacobian.shape
-    out = np.empty((count, n, n))
     u = np.empty(n)
     for t in range(count):
         for i in range(n):
@@ -39,9 +40,9 @@ def joint_matrices(curvature, jacobian, sigma, scalar, outer):  # pragma: no cov
                     + jacobian[t, 2, i] * jacobian[t, 2, j]
                 )
                 value = curvature[t, i, j] + scalar[t] * product + outer[t] * u[i] * u[j]
-                out[t, i, j] = value
-                out[t, j, i] = value
-    return out
+                curvature[t, i, j] = value
+                curvature[t, j, i] = value
+    return curvature
 
 
 @njit(cache=True)
@@ -334,3 +335,65 @@ def optimality_parts(
         bound_count += 1
     multipliers += bound_sum
     return dual, primal, multipliers, 4 * count + bound_count, bound_sum, bound_count, products[:used]
+
+
+@njit(cache=True)
+def bound_gaps(z, lower, upper, has_lower, has_upper):  # pragma: no cover - compiled
+    """``z - lower`` and ``upper - z``, each (N,), 1 where the bound is infinite."""
+    n = z.shape[0]
+    lower_gap = np.ones(n)
+    upper_gap = np.ones(n)
+    for i in range(n):
+        if has_lower[i]:
+            lower_gap[i] = z[i] - lower[i]
+        if has_upper[i]:
+            upper_gap[i] = upper[i] - z[i]
+    return lower_gap, upper_gap
+
+
+@njit(cache=True)
+def bound_barrier_diagonal(z_lower, z_upper, lower_gap, upper_gap, has_lower, has_upper):  # pragma: no cover
+    """The primal-dual barrier Hessian of the bounds on z, ``z_L / gap_L + z_U / gap_U`` (N,) (0 where none)."""
+    n = z_lower.shape[0]
+    out = np.zeros(n)
+    for i in range(n):
+        if has_lower[i]:
+            out[i] += z_lower[i] / lower_gap[i]
+        if has_upper[i]:
+            out[i] += z_upper[i] / upper_gap[i]
+    return out
+
+
+@njit(cache=True)
+def barrier_slope(gradient, dz, dw, lower_gap, upper_gap, ball_gap, has_lower, has_upper, mu):  # pragma: no cover
+    """The directional derivative of the barrier function (bounds on z and the balls' slacks) along (dz, dw):
+    ``g . dz - mu (sum dz / gap_L - sum dz / gap_U - sum dw / (b - w))``."""
+    slope = 0.0
+    barrier = 0.0
+    for i in range(dz.shape[0]):
+        slope += gradient[i] * dz[i]
+        if has_lower[i]:
+            barrier += dz[i] / lower_gap[i]
+        if has_upper[i]:
+            barrier -= dz[i] / upper_gap[i]
+    for t in range(dw.shape[0]):
+        barrier -= dw[t] / ball_gap[t]
+    return slope - mu * barrier
+
+
+@njit(cache=True)
+def safeguard(v, ball_gap, z_lower, lower_gap, z_upper, upper_gap, has_lower, has_upper, mu, kappa):  # pragma: no cover
+    """Each bound multiplier clipped into ``[mu / (kappa gap), kappa mu / gap]`` (IPOPT's safeguard); the
+    multipliers of infinite bounds are 0. Returns new v (T,), z_L (N,), z_U (N,)."""
+    v_out = np.empty(v.shape[0])
+    for t in range(v.shape[0]):
+        v_out[t] = min(max(v[t], mu / (kappa * ball_gap[t])), kappa * mu / ball_gap[t])
+    n = z_lower.shape[0]
+    lower_out = np.zeros(n)
+    upper_out = np.zeros(n)
+    for i in range(n):
+        if has_lower[i]:
+            lower_out[i] = min(max(z_lower[i], mu / (kappa * lower_gap[i])), kappa * mu / lower_gap[i])
+        if has_upper[i]:
+            upper_out[i] = min(max(z_upper[i], mu / (kappa * upper_gap[i])), kappa * mu / upper_gap[i])
+    return v_out, lower_out, upper_out

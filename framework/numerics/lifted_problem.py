@@ -116,7 +116,8 @@ class LiftedProblem:
     def joint_matrices(
         self, curvature: np.ndarray, jacobian: np.ndarray, sigma: np.ndarray, scalar: np.ndarray, outer: np.ndarray
     ) -> np.ndarray:
-        """``C_j + scalar_j J_j^T J_j + outer_j (J_j^T sigma_j)(J_j^T sigma_j)^T``, shape (T, n, n)."""
+        """``C_j + scalar_j J_j^T J_j + outer_j (J_j^T sigma_j)(J_j^T sigma_j)^T``, shape (T, n, n), written over
+        ``curvature`` (C, symmetric), which is returned."""
         return lifted_kernels.joint_matrices(curvature, jacobian, np.ascontiguousarray(sigma), scalar, outer)
 
     def pull_back(self, matrices: np.ndarray) -> np.ndarray:
