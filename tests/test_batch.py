@@ -3,17 +3,24 @@
 from __future__ import annotations
 
 import json
+import os
+import shutil
+import socket
 
 import numpy as np
 import pandas as pd
 import pytest
+from motionpred.framework.cli import batch as batch_cli
 from motionpred.framework.cli.batch import main as batch_main
 from motionpred.framework.cli.batch import split_arguments
+from motionpred.framework.config.loading import CONF_DIR
+from motionpred.framework.config.targets import ENVIRONMENT
 from motionpred.framework.errors import UserError
 from motionpred.framework.results.aggregate import SUMMARY_FILE
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory
 from motionpred.framework.run import batch, batch_solve
 from motionpred.framework.run.pipeline import run
+from motionpred.framework.run.run_lock import LOCK_FILE
 from motionpred.framework.testing import composed_config
 
 #: A small, quick problem: the seed's 21-DOF formulation on 9 instants, scipy SLSQP.
@@ -188,3 +195,43 @@ def test_command_mistakes_are_one_line_and_exit_2(tmp_path, capsys):
         assert exit_info.value.code == 2
         error = capsys.readouterr().err.strip()
         assert error.startswith("motionpred-batch: error:") and expected in error and "\n" not in error
+
+
+def test_a_folder_another_live_process_holds_is_refused_and_left_alone(tmp_path, capsys):
+    """A lock of a live process (this test's parent) on batch.dir: one line, exit 2, the lock kept, nothing written."""
+    out = tmp_path / "batch"
+    out.mkdir()
+    holder = {"pid": os.getppid(), "host": socket.gethostname(), "started_at": "earlier"}
+    (out / LOCK_FILE).write_text(json.dumps(holder))
+    with pytest.raises(SystemExit) as exit_info:
+        batch_main([*OVERRIDES, "batch.x=30", "batch.y=-40", "batch.z=20", f"batch.dir={out}"])
+    assert exit_info.value.code == 2
+    error = capsys.readouterr().err.strip()
+    assert error.startswith("motionpred-batch: error: batch.dir:") and "in use by the live run" in error
+    assert "\n" not in error
+    assert json.loads((out / LOCK_FILE).read_text()) == holder
+    assert sorted(path.name for path in out.iterdir()) == [LOCK_FILE]
+
+
+def test_the_batch_releases_its_folder(tmp_path):
+    out = tmp_path / "batch"
+    with pytest.raises(SystemExit) as exit_info:
+        batch_main([*OVERRIDES, "batch.x=30", "batch.y=-40", "batch.z=20", "batch.workers=1", f"batch.dir={out}"])
+    assert exit_info.value.code == 0
+    assert (out / SUMMARY_FILE).is_file() and not (out / LOCK_FILE).exists()
+
+
+def test_allow_targets_from_a_config_file_is_refused(tmp_path, monkeypatch, capsys):
+    """As for motionpred: a config file cannot allow _target_; the command line can."""
+    conf = tmp_path / "conf"
+    shutil.copytree(CONF_DIR, conf)
+    (conf / "experiment" / "allowing.yaml").write_text("# @package _global_\nallow_targets: true\n")
+    monkeypatch.setattr(batch_cli, "CONF_DIR", conf)
+    monkeypatch.delenv(ENVIRONMENT, raising=False)
+    with pytest.raises(SystemExit) as exit_info:
+        batch_main([*OVERRIDES, "+experiment=allowing", "batch.x=30", f"batch.dir={tmp_path / 'out'}"])
+    assert exit_info.value.code == 2
+    error = capsys.readouterr().err.strip()
+    assert "allow_targets: true comes from a config file and is refused" in error and "\n" not in error
+    config, _ = batch_cli.compose_config([*OVERRIDES, "+experiment=allowing", "allow_targets=true"])
+    assert config["allow_targets"] is True

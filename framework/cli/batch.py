@@ -77,6 +77,7 @@ from motionpred.framework.checks import one_of  # noqa: E402
 from motionpred.framework.cli.errors import USAGE_STATUS, error_line, full_error_requested  # noqa: E402
 from motionpred.framework.config.loading import CONF_DIR  # noqa: E402
 from motionpred.framework.config.plugin_configs import use_plugin_configs  # noqa: E402
+from motionpred.framework.config.targets import SETTING, allowed_by_user  # noqa: E402
 from motionpred.framework.errors import UserError  # noqa: E402
 from motionpred.framework.results.aggregate import CRASHED, MISSING, SUMMARY_FILE  # noqa: E402
 from motionpred.framework.results.files import write_json  # noqa: E402
@@ -85,6 +86,7 @@ from motionpred.framework.run.batch import BATCH_INFO_FILE, batch_targets, defau
 from motionpred.framework.run.batch_executors import EXECUTORS  # noqa: E402
 from motionpred.framework.run.batch_resume import ROWS_FILE, finished_rows  # noqa: E402
 from motionpred.framework.run.resume import config_digest  # noqa: E402
+from motionpred.framework.run.run_lock import FolderRefused, held  # noqa: E402
 from omegaconf import OmegaConf, open_dict  # noqa: E402
 from omegaconf.errors import OmegaConfBaseException  # noqa: E402
 
@@ -147,7 +149,11 @@ def _setting(key: str, raw: str) -> Any:
 
 
 def compose_config(overrides: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
-    """The motionpred config for ``overrides`` (checked as a job's) and its ``hydra`` node (unresolved)."""
+    """The motionpred config for ``overrides`` (checked as a job's) and its ``hydra`` node (unresolved).
+
+    ``allow_targets`` is taken as ``motionpred`` takes it, from the command line or the environment only
+    (:func:`motionpred.framework.config.targets.allowed_by_user`).
+    """
     from hydra import compose, initialize_config_dir
     from motionpred.framework.cli.main import job_config
 
@@ -157,7 +163,9 @@ def compose_config(overrides: list[str]) -> tuple[dict[str, Any], dict[str, Any]
     hydra_node = OmegaConf.to_container(cfg.hydra, resolve=False)
     with open_dict(cfg):
         del cfg["hydra"]
-    return job_config(cfg), hydra_node  # type: ignore[return-value]
+    config = job_config(cfg)
+    config[SETTING] = allowed_by_user(config, overrides)
+    return config, hydra_node  # type: ignore[return-value]
 
 
 def default_directory() -> Path:
@@ -170,7 +178,11 @@ def default_directory() -> Path:
 
 
 def batch(arguments: Sequence[str]) -> int:
-    """Run the command; returns the exit status (0, :data:`INCOMPLETE_STATUS`, or 128 + a signal's number)."""
+    """Run the command; returns the exit status (0, :data:`INCOMPLETE_STATUS`, or 128 + a signal's number).
+
+    The batch holds its folder while it runs (:func:`motionpred.framework.run.run_lock.held`, the lock
+    of ``motionpred``'s runs): a second batch, run or sweep into the same folder is refused meanwhile.
+    """
     began = time.perf_counter()
     settings, overrides = split_arguments(arguments)
     config, hydra_node = compose_config(overrides)
@@ -178,80 +190,81 @@ def batch(arguments: Sequence[str]) -> int:
     workers = settings["workers"] if settings["workers"] is not None else default_workers()
     directory = Path(settings["dir"]) if settings["dir"] else default_directory()
     digest = config_digest({**config, "target": None, "warm_start": settings["warm_start"]})
-    finished = claim_directory(directory, targets, digest, settings["resume"])
-    info = {
-        "command": [PROG, *arguments],
-        "overrides": overrides,
-        "settings": settings,
-        "targets": len(targets),
-        "workers": workers,
-        "config_digest": digest,
-        "started_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-        "git_commit": git_commit(),
-        "versions": package_versions(),
-    }
-    write_json(directory / BATCH_INFO_FILE, {**info, "state": "running"})
-    print(
-        f"{PROG}: {len(targets)} targets ({len(finished)} already finished), {workers} worker(s), "
-        f"{settings['executor']} executor; output: {directory}",
-        flush=True,
-    )
-    step = max(1, len(targets) // 10)
-    shown = [0]
-
-    def progress(done: int, total: int, counts: dict[str, int], elapsed: float) -> None:
-        if done - shown[0] >= step or done == total:
-            shown[0] = done
-            print(
-                f"{PROG}: [{done}/{total}] "
-                + ", ".join(f"{n} {status}" for status, n in sorted(counts.items()))
-                + f", {elapsed:.1f} s",
-                flush=True,
-            )
-
-    solving = time.perf_counter()
-    with interrupts_as_keyboard_interrupt() as received:
-        summary = run_batch(
-            config,
-            targets,
-            workers=workers,
-            chunk=settings["chunk"],
-            directory=directory,
-            files=settings["files"],
-            progress=progress,
-            executor=settings["executor"],
-            warm_start=settings["warm_start"],
-            ray_address=settings["ray_address"],
-            finished=finished,
-        )
-    solve_seconds = time.perf_counter() - solving
-    counts = {str(key): int(value) for key, value in summary["status"].value_counts().items()}
-    info.update(status_counts=counts, solve_wall_seconds=solve_seconds, state="interrupted" if received else "done")
-    reporting = time.perf_counter()
-    report = write_batch(directory, summary, info, report=settings["report"])
-    report_seconds = time.perf_counter() - reporting
-    print(
-        f"{PROG}: {len(targets)} targets: "
-        + ", ".join(f"{count} {status}" for status, count in counts.items())
-        + f"; solving {solve_seconds:.1f} s wall, report {report_seconds:.1f} s, total "
-        f"{time.perf_counter() - began:.1f} s"
-    )
-    for row in summary[summary["status"].isin(["error", CRASHED])].head(5).itertuples():
-        print(f"{PROG}:   {row.status} at target {row.label}: {row.message}")
-    print(f"{PROG}: summary: {directory / SUMMARY_FILE}" + (f"; report: {report}" if report else ""))
-    lost = {status: counts[status] for status in (CRASHED, MISSING) if counts.get(status)}
-    if lost:
-        why = f" (interrupted by {signal.Signals(received[0]).name})" if received else ""
+    with held(directory, "batch.dir"):
+        finished = claim_directory(directory, targets, digest, settings["resume"])
+        info = {
+            "command": [PROG, *arguments],
+            "overrides": overrides,
+            "settings": settings,
+            "targets": len(targets),
+            "workers": workers,
+            "config_digest": digest,
+            "started_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+            "git_commit": git_commit(),
+            "versions": package_versions(),
+        }
+        write_json(directory / BATCH_INFO_FILE, {**info, "state": "running"})
         print(
-            f"{PROG}: incomplete: "
-            + ", ".join(f"{n} {status}" for status, n in lost.items())
-            + why
-            + f"; batch.dir={directory} batch.resume=true solves them",
-            file=sys.stderr,
+            f"{PROG}: {len(targets)} targets ({len(finished)} already finished), {workers} worker(s), "
+            f"{settings['executor']} executor; output: {directory}",
+            flush=True,
         )
-    if received:
-        return 128 + received[0]
-    return INCOMPLETE_STATUS if lost else 0
+        step = max(1, len(targets) // 10)
+        shown = [0]
+
+        def progress(done: int, total: int, counts: dict[str, int], elapsed: float) -> None:
+            if done - shown[0] >= step or done == total:
+                shown[0] = done
+                print(
+                    f"{PROG}: [{done}/{total}] "
+                    + ", ".join(f"{n} {status}" for status, n in sorted(counts.items()))
+                    + f", {elapsed:.1f} s",
+                    flush=True,
+                )
+
+        solving = time.perf_counter()
+        with interrupts_as_keyboard_interrupt() as received:
+            summary = run_batch(
+                config,
+                targets,
+                workers=workers,
+                chunk=settings["chunk"],
+                directory=directory,
+                files=settings["files"],
+                progress=progress,
+                executor=settings["executor"],
+                warm_start=settings["warm_start"],
+                ray_address=settings["ray_address"],
+                finished=finished,
+            )
+        solve_seconds = time.perf_counter() - solving
+        counts = {str(key): int(value) for key, value in summary["status"].value_counts().items()}
+        info.update(status_counts=counts, solve_wall_seconds=solve_seconds, state="interrupted" if received else "done")
+        reporting = time.perf_counter()
+        report = write_batch(directory, summary, info, report=settings["report"])
+        report_seconds = time.perf_counter() - reporting
+        print(
+            f"{PROG}: {len(targets)} targets: "
+            + ", ".join(f"{count} {status}" for status, count in counts.items())
+            + f"; solving {solve_seconds:.1f} s wall, report {report_seconds:.1f} s, total "
+            f"{time.perf_counter() - began:.1f} s"
+        )
+        for row in summary[summary["status"].isin(["error", CRASHED])].head(5).itertuples():
+            print(f"{PROG}:   {row.status} at target {row.label}: {row.message}")
+        print(f"{PROG}: summary: {directory / SUMMARY_FILE}" + (f"; report: {report}" if report else ""))
+        lost = {status: counts[status] for status in (CRASHED, MISSING) if counts.get(status)}
+        if lost:
+            why = f" (interrupted by {signal.Signals(received[0]).name})" if received else ""
+            print(
+                f"{PROG}: incomplete: "
+                + ", ".join(f"{n} {status}" for status, n in lost.items())
+                + why
+                + f"; batch.dir={directory} batch.resume=true solves them",
+                file=sys.stderr,
+            )
+        if received:
+            return 128 + received[0]
+        return INCOMPLETE_STATUS if lost else 0
 
 
 def claim_directory(directory: Path, targets: Any, digest: str, resume: bool) -> dict[int, dict[str, Any]]:
@@ -315,7 +328,7 @@ def main(arguments: Sequence[str] | None = None) -> None:
         return
     try:
         status = batch(arguments)
-    except (UserError, HydraException, OmegaConfBaseException) as error:
+    except (UserError, HydraException, OmegaConfBaseException, FolderRefused) as error:
         if full_error_requested():
             raise
         print(f"{PROG}: error: {error_line(error)}", file=sys.stderr)

@@ -28,8 +28,9 @@ import os
 import secrets
 import socket
 import time
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 from hydra.experimental.callback import Callback
 from motionpred.framework.run.resume import NOT_IN_DIGEST
@@ -83,6 +84,16 @@ def acquire(folder: Path, field: str) -> Path:
             )
         lock.unlink(missing_ok=True)
     raise FolderRefused(f"{field}: cannot take {folder}: its lock file {lock} keeps changing")
+
+
+@contextmanager
+def held(folder: Path, field: str) -> Iterator[None]:
+    """Hold ``folder`` (:func:`acquire`) for the ``with`` block; ``field`` names it in a refusal."""
+    lock = acquire(folder, field)
+    try:
+        yield
+    finally:
+        release(lock)
 
 
 def release(lock: Path) -> None:
