@@ -3,13 +3,16 @@
 Usage::
 
     motionpred-model santos21 [--target X Y Z] [--out DIR] [--backend numpy|pytorch_kinematics]
+    motionpred-model santos21 --urdf FILE
 
 MODEL is a built-in model name (``conf/model/<name>.yaml``) or a path to a
 model YAML file. The predicted posture is the least-discomfort posture that
 puts the hand on the target (default: the seed's target 41 -55 32 cm). The
 PNGs go to DIR (default ``model_<label>/`` in the current folder):
 ``zero.png``, ``neutral.png``, ``predicted.png`` and ``postures.png`` (the
-three side by side). A mistake the user can cause (unknown model, malformed
+three side by side). ``--urdf FILE`` instead writes a DH model as a URDF
+file (metres, radians; links ``base`` to ``hand``, see
+:mod:`motionpred.framework.kinematics.dh_urdf`) and draws nothing. A mistake the user can cause (unknown model, malformed
 model file, unreachable target, a folder that cannot be written) prints one
 line on stderr and exits with 2.
 """
@@ -19,11 +22,14 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 from motionpred.framework.cli.errors import os_error_line
 from motionpred.framework.errors import UserError
+
+if TYPE_CHECKING:
+    from motionpred.framework.model import KinematicModel
 
 PROG = "motionpred-model"
 #: The target of the seed's examples (Farrell 2004, Figs 4.6, 4.11), cm.
@@ -52,6 +58,13 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="kinematics backend; default: the model file's (numpy unless it says otherwise)",
     )
+    parser.add_argument(
+        "--urdf",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="write the model (a DH model) as a URDF file (metres; links base to hand) instead of drawing",
+    )
     return parser
 
 
@@ -78,6 +91,8 @@ def _run(args: argparse.Namespace) -> int:
 
     overrides = {} if args.backend is None else {"backend": args.backend}
     model = load_model(args.model, **overrides)
+    if args.urdf is not None:
+        return _write_urdf(model, args.urdf)
     target = np.asarray(args.target, dtype=float)
     print(f"model {model.label}: {model.dof} joints")
     print(model.describe())
@@ -128,6 +143,20 @@ def _run(args: argparse.Namespace) -> int:
     print("wrote:")
     for path in written:
         print(f"  {path}")
+    return 0
+
+
+def _write_urdf(model: KinematicModel, path: Path) -> int:
+    """Write a DH model's URDF to ``path``; a model without a DH table is a user error."""
+    from motionpred.framework.kinematics.dh_urdf import dh_urdf
+
+    table = getattr(model, "table", None)
+    if table is None:
+        raise UserError(
+            f"--urdf: model {model.label} is not a DH table (a {type(model).__name__}); accepted: DH models"
+        )
+    path.write_text(dh_urdf(table, model.label, model.lower, model.upper, model.joint_names), encoding="utf-8")
+    print(f"wrote: {path} (URDF, metres; links base to hand)")
     return 0
 
 
