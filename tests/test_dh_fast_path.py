@@ -9,6 +9,7 @@ module keeps for other tables.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -111,3 +112,25 @@ def test_other_alphas_use_the_plain_chain():
     )
     assert not dh._plan(table).fast
     assert_matches_plain_chain(table, np.random.default_rng(3).uniform(-1.0, 1.0, (3, 5)))
+
+
+@pytest.mark.parametrize("seed, n", [(44, 7), (45, 12), (46, 21)])
+def test_frame_pose_is_the_plain_chains_frame(seed, n):
+    table = random_table(seed, n)
+    rng = np.random.default_rng(seed)
+    q = np.where(table.prismatic, rng.uniform(-15.0, 15.0, (9, n)), rng.uniform(-7.0, 7.0, (9, n)))
+    poses = dh.frame_poses(table, q)
+    for frame in range(n + 1):
+        rotation, origin = dh.frame_pose(table, q, frame)
+        np.testing.assert_allclose(rotation, poses[:, frame, :3, :3], rtol=0, atol=TOL)
+        np.testing.assert_allclose(origin, poses[:, frame, :3, 3], rtol=0, atol=TOL)
+
+
+def test_frame_pose_of_other_alphas_is_the_plain_chains_frame():
+    table = random_table(47, 5)
+    table = replace(table, alpha=np.array([0.3, math.pi / 2, 0.0, -1.2, math.pi]))
+    assert not dh._plan(table).fast
+    q = np.random.default_rng(5).uniform(-1.0, 1.0, (4, 5))
+    rotation, origin = dh.frame_pose(table, q, 3)
+    np.testing.assert_array_equal(rotation, dh.frame_poses(table, q)[:, 3, :3, :3])
+    np.testing.assert_array_equal(origin, dh.frame_poses(table, q)[:, 3, :3, 3])

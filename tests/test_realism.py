@@ -148,3 +148,49 @@ def test_part_groups_keep_first_appearance_order():
     groups = realism.part_groups(["torso", "torso", "shoulder", "elbow", "shoulder"])
     assert list(groups) == ["torso", "shoulder", "elbow"]
     assert groups["shoulder"].tolist() == [2, 4]
+
+
+def zigzag_on_every_sample(x: np.ndarray, threshold: float) -> list[int]:
+    """The zig-zag filter of turning_points written out on every sample (the reference)."""
+    if len(x) == 0 or np.ptp(x) < threshold:
+        return []
+    pivots, high, low, trend, extreme = [], 0, 0, 0, 0
+    for index in range(1, len(x)):
+        if trend == 0:
+            high = index if x[index] > x[high] else high
+            low = index if x[index] < x[low] else low
+            if x[high] - x[low] >= threshold:
+                trend = 1 if high > low else -1
+                pivots.append(low if trend == 1 else high)
+                extreme = high if trend == 1 else low
+        elif trend * (x[index] - x[extreme]) > 0:
+            extreme = index
+        elif trend * (x[extreme] - x[index]) >= threshold:
+            pivots.append(extreme)
+            trend, extreme = -trend, index
+    return pivots + [extreme] if trend != 0 else pivots
+
+
+@pytest.mark.parametrize("kind", ["walk", "ties", "smooth"])
+def test_turning_points_on_the_turn_samples_are_those_on_every_sample(kind):
+    rng = np.random.default_rng({"walk": 1, "ties": 2, "smooth": 3}[kind])
+    for _ in range(400):
+        size = int(rng.integers(0, 60))
+        if kind == "walk":
+            x = rng.normal(size=size).cumsum()
+        elif kind == "ties":  # plateaus and repeated extremes
+            x = rng.integers(-2, 3, size=size).cumsum().astype(float)
+        else:
+            x = np.round(np.sin(np.linspace(0.0, rng.uniform(1.0, 20.0), size)) * rng.uniform(0.5, 5.0), 1)
+        threshold = float(rng.choice([0.5, 1.0, 2.0, rng.uniform(0.1, 4.0)]))
+        assert realism.turning_points(x, threshold) == zigzag_on_every_sample(x, threshold)
+        if size:
+            q = np.stack([x, -x, 0.5 * x], axis=1)
+            thresholds = np.array([threshold, threshold, 0.7 * threshold])
+            expected = [max(0, len(zigzag_on_every_sample(q[:, j], thresholds[j])) - 2) for j in range(3)]
+            np.testing.assert_array_equal(realism.swing_reversals(q, thresholds), expected)
+
+
+def test_turn_samples_are_the_ends_extrema_and_ties():
+    x = np.array([0.0, 1.0, 2.0, 2.0, 3.0, 1.0, 0.5, 0.7, 0.9])
+    np.testing.assert_array_equal(np.flatnonzero(realism.turn_samples(x[:, None])[:, 0]), [0, 2, 3, 4, 6, 8])

@@ -15,10 +15,8 @@ axis of frame k, whose origin is ``model.joint_positions(q)[k]``. From that:
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
-from motionpred.framework.kinematics.dh import DHTable, frame_poses
+from motionpred.framework.kinematics.dh import DHTable, frame_pose
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.results.realism import direction_angles, polyline_length, rotation_angles
 
@@ -70,16 +68,7 @@ def trunk_motion(model: KinematicModel, q: np.ndarray) -> tuple[np.ndarray, np.n
         return np.zeros(q.shape[0]), None
     table = getattr(model, "table", None)
     if isinstance(table, DHTable):
-        count = last + 1
-        trunk = replace(
-            table,
-            theta=table.theta[:count],
-            d=table.d[:count],
-            a=table.a[:count],
-            alpha=table.alpha[:count],
-            prismatic=table.prismatic[:count],
-        )
-        poses = frame_poses(trunk, q[:, :count])[:, count]
-        return rotation_angles(poses[:, :3, :3]), poses[:, :3, 3]
+        rotation, top = frame_pose(table, q, last + 1)
+        return rotation_angles(rotation), top
     origins = model.joint_positions(q)
     return direction_angles(origins[:, last + 1] - origins[:, 0]), origins[:, last + 1]

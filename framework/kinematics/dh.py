@@ -536,6 +536,35 @@ def frame_origins(table: DHTable, q: np.ndarray) -> np.ndarray:
     return sums.transpose(1, 2, 0)
 
 
+def frame_pose(table: DHTable, q: np.ndarray, frame: int) -> tuple[np.ndarray, np.ndarray]:
+    """Orientation and origin of one frame in the world frame, for a batch of postures.
+
+    Parameters
+    ----------
+    q : ndarray, shape (T, n)
+    frame : int
+        The frame, 0 (the base) to n.
+
+    Returns
+    -------
+    rotation : ndarray, shape (T, 3, 3)
+        Its axes x, y, z as columns.
+    origin : ndarray, shape (T, 3)
+        cm.
+    """
+    q = np.asarray(q, dtype=float)
+    plan = _plan(table)
+    if not plan.fast:
+        pose = frame_poses(table, q)[:, frame]
+        return pose[:, :3, :3], pose[:, :3, 3]
+    space = _chain(plan, q)
+    count = q.shape[0]
+    slots = space.slots.reshape(3, count, -1)
+    rotation = np.stack([sign * slots[:, :, slot] for slot, sign in plan.frames[frame]], axis=2)  # (3, T, 3)
+    origin = (space.gathered_head @ plan.origin_sums_t[:, frame]).reshape(3, count)
+    return rotation.transpose(1, 0, 2), origin.T
+
+
 class NumpyKinematics:
     """The default backend: the vectorized numpy functions of this module bound to one table."""
 
@@ -554,6 +583,10 @@ class NumpyKinematics:
     def hand_hessians(self, q: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
         """(T, n) -> (T, 3, n, n): ``d2 x_a / dq_i dq_j``; with ``weights`` (T, 3), (T, n, n) contracted."""
         return hand_hessian(self.table, q, weights)
+
+    def hand_derivatives(self, q: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(T, n), (T, 3) -> hand (T, 3) cm, Jacobian (T, 3, n), Hessian contracted with ``weights`` (T, n, n)."""
+        return hand_derivatives(self.table, q, weights)
 
     def frame_origins(self, q: np.ndarray) -> np.ndarray:
         """(T, n) -> (T, n+1, 3) cm."""

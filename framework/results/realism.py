@@ -32,7 +32,8 @@ def turning_points(x: np.ndarray, threshold: float) -> list[int]:
     Moves smaller than ``threshold`` are ignored: the first pivot is the earlier of
     the first pair of extremes that lie ``threshold`` apart, each later pivot is the
     running extreme from which ``x`` moves back by ``threshold`` or more, and the
-    last one is the running extreme where ``x`` ends.
+    last one is the running extreme where ``x`` ends. The filter runs on the samples
+    of :func:`turn_samples` only.
 
     Parameters
     ----------
@@ -47,10 +48,31 @@ def turning_points(x: np.ndarray, threshold: float) -> list[int]:
         Indices into ``x``; consecutive pivots differ by at least ``threshold``.
         Empty where ``x`` never spans ``threshold``.
     """
+    x = np.asarray(x, dtype=float)
+    if len(x) < 2 or float(np.max(x) - np.min(x)) < threshold:
+        return []
+    kept = np.flatnonzero(turn_samples(x[:, None])[:, 0])
+    return kept[_zigzag(x[kept].tolist(), threshold)].tolist()
+
+
+def turn_samples(q: np.ndarray) -> np.ndarray:
+    """Which samples the zig-zag filter of :func:`turning_points` needs: the ends and every sample where the
+    joint does not pass strictly up or down (local extrema and ties), shape (D, n) bool, for ``q`` (D, n), D >= 2.
+
+    A sample strictly between its neighbours is never a pivot, and where a swing
+    reaches the threshold at it, it reaches it at the next sample too, which the
+    filter then takes in the same state; so the filter on these samples gives the
+    same pivots. A smooth trajectory keeps a few of its samples.
+    """
+    steps = np.diff(q, axis=0)
+    through = ((steps[:-1] > 0) & (steps[1:] > 0)) | ((steps[:-1] < 0) & (steps[1:] < 0))
+    ends = np.ones((1, q.shape[1]), dtype=bool)
+    return np.concatenate([ends, ~through, ends])
+
+
+def _zigzag(x: list[float], threshold: float) -> list[int]:
+    """The pivots (indices into ``x``) of the zig-zag filter of :func:`turning_points`, for ``x`` spanning ``threshold``."""
     pivots: list[int] = []
-    if len(x) == 0 or float(np.max(x) - np.min(x)) < threshold:
-        return pivots
-    x = np.asarray(x, dtype=float).tolist()
     high = low = 0
     trend = 0
     extreme = 0
@@ -94,9 +116,15 @@ def swing_reversals(q: np.ndarray, thresholds: np.ndarray) -> np.ndarray:
     -------
     ndarray of int, shape (n,)
     """
-    return np.array(
-        [max(0, len(turning_points(q[:, joint], thresholds[joint])) - 2) for joint in range(q.shape[1])], dtype=int
-    )
+    q = np.asarray(q, dtype=float)
+    counts = np.zeros(q.shape[1], dtype=int)
+    if q.shape[0] < 2:
+        return counts
+    spans = np.max(q, axis=0) - np.min(q, axis=0)
+    kept = turn_samples(q)
+    for joint in np.flatnonzero(spans >= thresholds):
+        counts[joint] = max(0, len(_zigzag(q[kept[:, joint], joint].tolist(), thresholds[joint])) - 2)
+    return counts
 
 
 def travel(q: np.ndarray) -> np.ndarray:
