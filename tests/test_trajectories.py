@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from motionpred.framework.errors import UserError
+from motionpred.framework.numerics.bspline import bspline_basis
 from motionpred.framework.registry import REGISTRY
 from motionpred.framework.testing import check_trajectory_maps
 from motionpred.plugins.trajectories.bspline import BSplineTrajectory, clamped_knots
@@ -84,6 +85,21 @@ def test_bspline_maps_equal_direct_evaluation(options: dict) -> None:
     for order in range(4):
         direct = curve.derivative(order)(TIMES) if order <= p else np.zeros((TIMES.shape[0], 4))
         np.testing.assert_allclose(maps.sample(z, order), direct, rtol=1e-10, atol=1e-9, err_msg=f"order {order}")
+
+
+def test_bspline_basis_is_kept_per_instants_and_read_only() -> None:
+    """Each distinct (size, degree, instants) gets its own basis, the same array again for the same ones."""
+    dense = np.linspace(0.0, 1.0, 421)
+    bases = [bspline_basis(8, 3, times) for times in (TIMES, dense, TIMES[::-1], TIMES)]
+    assert bases[3] is bases[0] and not bases[0].flags.writeable
+    knots = clamped_knots(8, 3)
+    for basis, times in zip(bases, (TIMES, dense, TIMES[::-1])):
+        assert basis.shape == (4, times.shape[0], 8)
+        for order in range(4):
+            np.testing.assert_array_equal(basis[order], BSpline(knots, np.eye(8), 3).derivative(order)(times))
+    np.testing.assert_array_equal(bspline_basis(9, 3, TIMES)[0], BSpline(clamped_knots(9, 3), np.eye(9), 3)(TIMES))
+    with pytest.raises(ValueError):
+        bases[0][0, 0, 0] = 1.0
 
 
 def test_bspline_coefficients_fix_the_ends() -> None:

@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from motionpred.framework.trajectory import ORDERS, TrajectoryMaps
+
+#: Basis arrays kept by :func:`bspline_basis` (distinct instants and spline sizes).
+BASES_KEPT = 8
 
 
 def clamped_knots(n_coeffs: int, degree: int) -> np.ndarray:
@@ -16,13 +21,24 @@ def clamped_knots(n_coeffs: int, degree: int) -> np.ndarray:
 
 
 def bspline_basis(n_coeffs: int, degree: int, times: np.ndarray) -> np.ndarray:
-    """Every basis function on :func:`clamped_knots` and its derivatives of orders 0-3, shape (4, T, n_coeffs)."""
+    """Every basis function on :func:`clamped_knots` and its derivatives of orders 0-3, shape (4, T, n_coeffs).
+
+    The array is read-only: it is computed once per distinct ``(n_coeffs, degree, times)``
+    among the last :data:`BASES_KEPT` (every target of a batch samples the same instants).
+    """
+    return _basis(n_coeffs, degree, np.asarray(times, dtype=float).tobytes())
+
+
+@lru_cache(maxsize=BASES_KEPT)
+def _basis(n_coeffs: int, degree: int, times_bytes: bytes) -> np.ndarray:
     from scipy.interpolate import BSpline
 
+    times = np.frombuffer(times_bytes)
     spline = BSpline(clamped_knots(n_coeffs, degree), np.eye(n_coeffs), degree)
     basis = np.zeros((ORDERS, times.shape[0], n_coeffs))
     for order in range(min(ORDERS, degree + 1)):
         basis[order] = (spline.derivative(order) if order else spline)(times)
+    basis.flags.writeable = False
     return basis
 
 
