@@ -100,6 +100,19 @@ class KinematicModel(ABC):
         hessian = self._hand_hessians(batch, weights)
         return hessian[0] if single else hessian
 
+    def fk_derivatives(self, q: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """What :meth:`fk_jacobian` and ``fk_hessian(q, weights)`` return, together: hand positions (T, 3) cm,
+        Jacobians (T, 3, n) and the Hessians contracted with ``weights`` (T, 3), (T, n, n); the batch axis
+        is dropped for one posture (``weights`` then (3,)). A model whose chain gives all three from one
+        pass says so in :meth:`_hand_derivatives`."""
+        batch, single = self._as_batch(q)
+        weights = np.asarray(weights, dtype=float)
+        weights = weights[None, :] if single and weights.ndim == 1 else weights
+        if weights.shape != (batch.shape[0], 3):
+            raise ValueError(f"weights must have shape (3,) or (T, 3) matching the postures; got {weights.shape}")
+        x, jac, hessian = self._hand_derivatives(batch, weights)
+        return (x[0], jac[0], hessian[0]) if single else (x, jac, hessian)
+
     def joint_positions(self, q: np.ndarray) -> np.ndarray:
         """Origins of frames 0..n, shape (n+1, 3) or (T, n+1, 3), cm, for drawing."""
         batch, single = self._as_batch(q)
@@ -139,6 +152,11 @@ class KinematicModel(ABC):
     @abstractmethod
     def _frame_origins(self, q: np.ndarray) -> np.ndarray:
         """(T, n) -> (T, n+1, 3)."""
+
+    def _hand_derivatives(self, q: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(T, n), (T, 3) -> (T, 3), (T, 3, n), (T, n, n): :meth:`_hand_jacobians`, then :meth:`_hand_hessians`."""
+        x, jac = self._hand_jacobians(q)
+        return x, jac, self._hand_hessians(q, weights)
 
     def _hand_hessians(self, q: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
         """(T, n) -> (T, 3, n, n), or (T, n, n) contracted with ``weights`` (T, 3).

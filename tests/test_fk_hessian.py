@@ -227,3 +227,29 @@ def test_urdf_model_has_a_hessian():
     hessian = model.fk_hessian(q)
     assert hessian.shape == (3, model.dof, model.dof)
     np.testing.assert_allclose(hessian, jacobian_differences(model, q[None, :])[0], rtol=0, atol=1e-5)
+
+
+@pytest.mark.parametrize("backend", ["numpy", "pytorch_kinematics"])
+def test_derivatives_are_the_jacobian_and_the_contracted_hessian(backend):
+    model = load_model("santos21", backend=backend)
+    q = human_postures(model, 3)
+    weights = np.random.default_rng(6).normal(size=(len(q), 3))
+    x, jac, hessian = model.fk_derivatives(q, weights)
+    x_ref, jac_ref = model.fk_jacobian(q)
+    np.testing.assert_array_equal(x, x_ref)
+    np.testing.assert_array_equal(jac, jac_ref)
+    np.testing.assert_array_equal(hessian, model.fk_hessian(q, weights))
+    one = model.fk_derivatives(q[0], weights[0])
+    assert [part.shape for part in one] == [(3,), (3, model.dof), (model.dof, model.dof)]
+    np.testing.assert_array_equal(one[2], model.fk_hessian(q[0], weights[0]))
+
+
+def test_derivatives_of_the_finite_difference_default(human):
+    differenced = _DifferencedModel(human)
+    q = human_postures(human, 2)
+    weights = np.random.default_rng(7).normal(size=(len(q), 3))
+    _, jac, hessian = differenced.fk_derivatives(q, weights)
+    np.testing.assert_array_equal(jac, differenced.fk_jacobian(q)[1])
+    np.testing.assert_allclose(hessian, human.fk_hessian(q, weights), rtol=0, atol=1e-6)
+    with pytest.raises(ValueError, match="weights"):
+        human.fk_derivatives(q, weights[0])

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from motionpred.framework.config.loading import load_model
-from motionpred.framework.numerics.posture_newton import newton_posture
+from motionpred.framework.numerics.posture_newton import _kkt_step, newton_posture
 from motionpred.framework.run.posture import predict_posture
 from motionpred.framework.testing import small_model
 from scipy.optimize import minimize
@@ -115,3 +115,23 @@ def test_an_unreachable_point_does_not_converge():
     outcome = newton_posture(arm, np.array([80.0, 0.0, 0.0]), arm.neutral, arm.weights, tol=1e-9)
     assert not outcome.converged
     assert np.all(arm.lower <= outcome.q) and np.all(outcome.q <= arm.upper)
+
+
+@pytest.mark.parametrize("fixed", [(), (0,), (2, 5)])
+def test_kkt_step_solves_the_kkt_system_on_the_free_joints(fixed):
+    """The step and multipliers satisfy H d + J^T lambda = -g and J d = -r on the free joints, d = 0 on the fixed
+    ones, with every fixed joint's bound multiplier of the sign that keeps it there."""
+    rng = np.random.default_rng(len(fixed))
+    n = 7
+    root = rng.normal(size=(n, n))
+    hessian, gradient = root @ root.T + n * np.eye(n), rng.normal(size=n)
+    jacobian, residual = rng.normal(size=(3, n)), rng.normal(size=3)
+    at_upper, at_lower = np.zeros(n, bool), np.zeros(n, bool)
+    at_upper[list(fixed)] = True
+    step, multipliers = _kkt_step(hessian, gradient, jacobian, residual, at_upper, at_lower)
+    free = ~(at_upper | at_lower)
+    np.testing.assert_array_equal(step[~free], 0.0)
+    np.testing.assert_allclose(jacobian @ step, -residual, atol=1e-10)
+    stationarity = hessian @ step + jacobian.T @ multipliers + gradient
+    np.testing.assert_allclose(stationarity[free], 0.0, atol=1e-10)
+    assert np.all(-stationarity[at_upper] >= 0.0)  # a joint kept at its upper bound pushes against it

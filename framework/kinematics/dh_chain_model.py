@@ -18,7 +18,8 @@ class DHChainModel(KinematicModel):
     A subclass sets the attributes of :class:`~motionpred.framework.model.KinematicModel`,
     ``table`` and ``kinematics``: the backend that evaluates the table
     (:class:`~motionpred.framework.kinematics.dh.NumpyKinematics`, or the torch one), with
-    ``hand_positions``, ``hand_jacobians``, ``frame_origins`` and optionally ``hand_hessians``.
+    ``hand_positions``, ``hand_jacobians``, ``frame_origins`` and optionally ``hand_hessians`` and
+    ``hand_derivatives`` (the hand, its Jacobian and contracted Hessian from one pass).
 
     Attributes
     ----------
@@ -52,6 +53,10 @@ class DHChainModel(KinematicModel):
 
     def _frame_origins(self, q: np.ndarray) -> np.ndarray:
         return self.kinematics.frame_origins(q)
+
+    def _hand_derivatives(self, q: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        backend = getattr(self.kinematics, "hand_derivatives", None)
+        return backend(q, weights) if backend is not None else super()._hand_derivatives(q, weights)
 
     def _hand_hessians(self, q: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
         # exact for every backend: the DH table gives the axes and columns (dh.hand_hessian)

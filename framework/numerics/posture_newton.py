@@ -5,7 +5,8 @@ by an SQP with the exact Lagrangian Hessian
 
     H = 2 W + sum_a lambda_a d2 x_a / dq2
 
-(``KinematicModel.fk_hessian`` contracted with the multipliers). Each step solves
+(``KinematicModel.fk_hessian`` contracted with the multipliers, from the same
+pass of the chain as the hand and its Jacobian). Each step solves
 the KKT system on the free joints; a joint the line search leaves at a bound is
 fixed there and released when its bound multiplier changes sign (a primal
 active set; steps stop at the first bound they reach). Far from the target the linearization is poor, so a step aims to
@@ -96,13 +97,12 @@ def newton_posture(
     at_upper, at_lower = q >= upper, q <= lower
     multipliers = np.zeros(3) if multipliers is None else np.asarray(multipliers, dtype=float)
     reach, exact = INITIAL_REACH, True
-    hand, jacobian = model.fk_jacobian(q)
+    hand, jacobian, hessian = model.fk_derivatives(q, multipliers)
     evaluations = 1
     for _ in range(max_iter):
         residual = hand - target
         distance = float(np.linalg.norm(residual))
         gradient = 2.0 * weights * (q - neutral)
-        hessian = model.fk_hessian(q, weights=multipliers) if exact else np.zeros((n, n))
         hessian[np.diag_indices(n)] += 2.0 * weights
         aim = min(1.0, reach / max(distance, 1e-300))
         step, multipliers_new = _kkt_step(hessian, gradient, jacobian, aim * residual, at_upper, at_lower)
@@ -133,7 +133,10 @@ def newton_posture(
             at_lower |= hit & (step < 0)
         moved = float(np.max(np.abs(trial - q)))
         q, multipliers = trial, multipliers_new
-        hand, jacobian = model.fk_jacobian(q)
+        if exact:
+            hand, jacobian, hessian = model.fk_derivatives(q, multipliers)
+        else:
+            (hand, jacobian), hessian = model.fk_jacobian(q), np.zeros((n, n))
         evaluations += 1
         if trial_distance <= tol and moved <= 1e-10 * (1.0 + float(np.max(np.abs(q)))):
             return NewtonPosture(q=q, multipliers=multipliers, converged=True, evaluations=evaluations)
@@ -160,9 +163,14 @@ def _kkt_step(
         free = ~(at_upper | at_lower)
         size = int(free.sum())
         kkt = np.zeros((size + 3, size + 3))
-        kkt[:size, :size] = hessian[np.ix_(free, free)]
-        kkt[:size, size:] = jacobian[:, free].T
-        kkt[size:, :size] = jacobian[:, free]
+        if size == n:
+            kkt[:n, :n] = hessian
+            kkt[:n, n:] = jacobian.T
+            kkt[n:, :n] = jacobian
+        else:
+            kkt[:size, :size] = hessian[np.ix_(free, free)]
+            kkt[:size, size:] = jacobian[:, free].T
+            kkt[size:, :size] = jacobian[:, free]
         rhs = np.concatenate([-gradient[free], -residual])
         try:
             solution = np.linalg.solve(kkt, rhs)
@@ -171,6 +179,8 @@ def _kkt_step(
         step = np.zeros(n)
         step[free] = solution[:size]
         multipliers = solution[size:]
+        if size == n:  # no joint at a bound: none to release
+            return step, multipliers
         bound_multipliers = -(gradient + hessian @ step + jacobian.T @ multipliers)
         leaving = (at_upper & (bound_multipliers < 0.0)) | (at_lower & (bound_multipliers > 0.0))
         if not np.any(leaving):
