@@ -99,18 +99,20 @@ def newton_posture(
     reach, exact = INITIAL_REACH, True
     hand, jacobian, hessian = model.fk_derivatives(q, multipliers)
     evaluations = 1
+    diagonal = np.diag_indices(n)
     for _ in range(max_iter):
         residual = hand - target
         distance = float(np.linalg.norm(residual))
         gradient = 2.0 * weights * (q - neutral)
-        hessian[np.diag_indices(n)] += 2.0 * weights
+        hessian[diagonal] += 2.0 * weights
         aim = min(1.0, reach / max(distance, 1e-300))
         step, multipliers_new = _kkt_step(hessian, gradient, jacobian, aim * residual, at_upper, at_lower)
         penalty = 1.5 * float(np.abs(multipliers_new).max()) + 1e-3
         current = float(np.sum(weights * (q - neutral) ** 2)) + penalty * distance
         slope = float(gradient @ step) - penalty * aim * distance
-        with np.errstate(divide="ignore", invalid="ignore"):
-            to_bound = np.where(step > 0, (upper - q) / step, np.where(step < 0, (lower - q) / step, np.inf))
+        to_bound = np.full(n, np.inf)  # step length to each joint's bound in the step's direction
+        np.divide(upper - q, step, out=to_bound, where=step > 0)
+        np.divide(lower - q, step, out=to_bound, where=step < 0)
         longest = min(1.0, float(np.min(to_bound, initial=np.inf)))
         alpha = longest
         while True:
