@@ -53,6 +53,17 @@ class InteriorPointOptions:
         Every bound is relaxed by this times ``max(1, |bound|)`` (IPOPT's
         ``bound_relax_factor``), so that a gap that shrinks to round-off keeps the
         barrier finite; the result is clipped back into the bounds on z.
+    acceptable_tol, acceptable_iter : float, int
+        IPOPT's acceptable level: an iterate whose optimality error is below
+        ``acceptable_tol``, with the hand within the tube at every instant, is
+        acceptable. The method stops, converged, after ``acceptable_iter``
+        acceptable iterations in a row; and where it would stop without
+        converging (a failed line search at an almost feasible point, a failed
+        restoration, the iteration limit, a stall), it ends at the last acceptable
+        iterate instead, converged. Near the optimum the reduced matrix's
+        barrier terms grow as 1/mu; where their round-off keeps the error above
+        ``tol``, this ends the run at the optimum it has reached rather than in
+        a restoration that leaves it.
     tube_margin : float
         The balls are ``||s_j||^2 <= eps (1 - tube_margin)`` (relaxed as above, relative
         to this bound), so that the hand equalities' residual left at ``tol`` keeps the
@@ -70,6 +81,11 @@ class InteriorPointOptions:
     bound_relax: float = 1e-9
     tube_margin: float = 1e-5
     kappa_sigma: float = 1e10
+    # IPOPT's acceptable termination: the error below acceptable_tol, with the hand within the tube, for
+    # acceptable_iter iterations in a row; where the method fails later, it ends at the last such point
+    acceptable_tol: float = 1e-6
+    acceptable_iter: int = 15
+    almost_feasible: float = 1e-6  # cm: a failed line search below this violation ends at the acceptable point
     # filter line search
     gamma_theta: float = 1e-5
     gamma_phi: float = 1e-8
@@ -138,19 +154,18 @@ class _Step:
 
 
 class _Filter:
-    """IPOPT's filter: pairs (theta, phi) that a trial point must not be dominated by."""
+    """IPOPT's filter: pairs (theta, phi) that a trial point must not be dominated by (a few, so a list)."""
 
     def __init__(self, theta_max: float) -> None:
-        self.thetas, self.phis = np.zeros(0), np.zeros(0)
+        self.entries: list[tuple[float, float]] = []
         self.theta_max = theta_max
 
     def blocks(self, theta: float, phi: float) -> bool:
-        return theta > self.theta_max or bool(np.any((theta >= self.thetas) & (phi >= self.phis)))
+        return theta > self.theta_max or any(theta >= kept and phi >= value for kept, value in self.entries)
 
     def add(self, theta: float, phi: float) -> None:
-        kept = ~((self.thetas >= theta) & (self.phis >= phi))
-        self.thetas = np.append(self.thetas[kept], theta)
-        self.phis = np.append(self.phis[kept], phi)
+        self.entries = [(kept, value) for kept, value in self.entries if not (kept >= theta and value >= phi)]
+        self.entries.append((theta, phi))
 
 
 def interior_point(
@@ -181,6 +196,8 @@ class _Solver:
         self.limits = lifted.limit_bound + relax * np.maximum(1.0, np.abs(lifted.limit_bound))
         self.evaluations = 0
         self.delta_last = 0.0
+        self.acceptable: tuple[_Iterate, int] | None = None  # the last acceptable iterate and its iteration
+        self.acceptable_run = 0
 
     # ---------------------------------------------------------------- start
 
@@ -234,8 +251,7 @@ class _Solver:
 
     def _gaps(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Distances to the bounds (1 where none) and slacks of the sampled limits."""
-        lower_gap = np.where(self.has_lower, z - self.lower, 1.0)
-        upper_gap = np.where(self.has_upper, self.upper - z, 1.0)
+        lower_gap, upper_gap = lifted_kernels.bound_gaps(z, self.lower, self.upper, self.has_lower, self.has_upper)
         slack = self.limits - self.rows @ z if self.rows.shape[0] else np.zeros(0)
         return lower_gap, upper_gap, slack
 
@@ -304,10 +320,12 @@ class _Solver:
         lifted, o = self.lifted, self.options
         lower_gap, upper_gap, slack = self._iterate_gaps(it)
         base = lifted.objective_hessian(it.z)
-        barrier = np.where(self.has_lower, it.z_lower / lower_gap, 0.0) + np.where(
-            self.has_upper, it.z_upper / upper_gap, 0.0
+        _add_to_diagonal(
+            base,
+            lifted_kernels.bound_barrier_diagonal(
+                it.z_lower, it.z_upper, lower_gap, upper_gap, self.has_lower, self.has_upper
+            ),
         )
-        _add_to_diagonal(base, barrier)
         if self.rows.shape[0]:
             base += self.rows.T @ ((it.nu / slack)[:, None] * self.rows)
         curvature = lifted.contracted_hessians(point.chain, point.jacobian, it.y)
@@ -323,7 +341,7 @@ class _Solver:
                 if regularization is None:
                     regularization = lifted.pull_back(
                         lifted.joint_matrices(
-                            np.zeros_like(curvature), point.jacobian, it.sigma, np.ones(count), np.full(count, 4.0)
+                            np.zeros(curvature.shape), point.jacobian, it.sigma, np.ones(count), np.full(count, 4.0)
                         )
                     )
                     _add_to_diagonal(regularization, 1.0)
@@ -414,17 +432,17 @@ class _Solver:
             if theta < 0.99 * best_theta:
                 best_theta, best_at = theta, iteration
             elif best_theta > o.stall_violation and iteration - best_at >= o.stall_iterations:
-                return self._outcome(
+                return self._failed(
                     it,
                     "STALLED",
-                    False,
                     "interior point stopped: the path constraints' violation "
                     f"has not fallen for {o.stall_iterations} iterations (hand up to "
                     f"{self._max_distance(point):.3g} cm off the path)",
                     iteration,
                 )
             error = self._error(it, point)
-            if _barrier_error(error, 0.0) <= o.tol:
+            optimality = _barrier_error(error, 0.0)
+            if optimality <= o.tol:
                 return self._outcome(
                     it,
                     "CONVERGED",
@@ -433,31 +451,38 @@ class _Solver:
                     f"({iteration} iterations, {restorations} restorations)",
                     iteration,
                 )
+            if self._note_acceptable(it, point, optimality, iteration):
+                return self._outcome(
+                    it,
+                    "ACCEPTABLE",
+                    True,
+                    f"interior point converged to the acceptable level: optimality error below "
+                    f"{o.acceptable_tol:g} for {o.acceptable_iter} iterations ({iteration} iterations, "
+                    f"{restorations} restorations)",
+                    iteration,
+                )
             while _barrier_error(error, mu) <= o.kappa_eps * mu and mu > o.tol / 10.0:
                 mu = max(o.tol / 10.0, min(o.kappa_mu * mu, mu**o.theta_mu))
                 filter_ = _Filter(filter_.theta_max)
             tau = max(o.tau_min, 1.0 - mu)
             system = self._factor(it, point, mu)
             if system is None:
-                return self._outcome(
-                    it,
-                    "INERTIA_FAILED",
-                    False,
-                    "interior point stopped: the Hessian could not be regularized",
-                    iteration,
+                return self._failed(
+                    it, "INERTIA_FAILED", "interior point stopped: the Hessian could not be regularized", iteration
                 )
             hand_residual, ball_residual = self._residuals(it, point)
             step = self._direction(it, point, mu, system, hand_residual, ball_residual)
             accepted = self._line_search(it, point, mu, tau, system, step, filter_, theta_min)
             if accepted is None:
+                if self.acceptable is not None and theta <= o.almost_feasible:
+                    return self._failed(it, "LINE_SEARCH_FAILED", "the line search failed", iteration)
                 restorations += 1
                 filter_.add(self._theta(it, point), self._phi(it, point, mu))
                 restored = self._restore(it, point, mu, filter_)
                 if restored is None:
-                    return self._outcome(
+                    return self._failed(
                         it,
                         "RESTORATION_FAILED",
-                        False,
                         "interior point stopped: the restoration "
                         "phase found no acceptable point (the path may be out of reach here)",
                         iteration,
@@ -466,12 +491,37 @@ class _Solver:
                 continue
             it, point = accepted
             self._safeguard(it, mu)
+        return self._failed(
+            it, "MAXITER_REACHED", f"interior point stopped: {o.max_iter} iterations without convergence", o.max_iter
+        )
+
+    def _note_acceptable(self, it: _Iterate, point: _Point, optimality: float, iteration: int) -> bool:
+        """Keep the iterate when it is acceptable (``options.acceptable_tol``, the hand within the tube); True
+        after ``options.acceptable_iter`` acceptable iterations in a row."""
+        offsets = point.hand - self.lifted.path
+        if optimality <= self.options.acceptable_tol and np.max(np.einsum("ta,ta->t", offsets, offsets)) <= (
+            self.lifted.eps
+        ):
+            self.acceptable = (it, iteration)
+            self.acceptable_run += 1
+        else:
+            self.acceptable_run = 0
+        return self.acceptable_run >= self.options.acceptable_iter
+
+    def _failed(self, it: _Iterate, status: str, message: str, iterations: int) -> SolverOutcome:
+        """The outcome of a run that stops without converging at ``it``: the last acceptable iterate, converged,
+        where there was one."""
+        if self.acceptable is None:
+            return self._outcome(it, status, False, message, iterations)
+        kept, at = self.acceptable
+        reason = message.removeprefix("interior point stopped: ")
         return self._outcome(
-            it,
-            "MAXITER_REACHED",
-            False,
-            f"interior point stopped: {o.max_iter} iterations without convergence",
-            o.max_iter,
+            kept,
+            "ACCEPTABLE",
+            True,
+            f"interior point converged to the acceptable level: ended at iteration {at}, the last with an "
+            f"optimality error below {self.options.acceptable_tol:g}, after {reason} at iteration {iterations}",
+            iterations,
         )
 
     def _line_search(
@@ -489,14 +539,8 @@ class _Solver:
         o = self.options
         theta, phi = self._theta(it, point), self._phi(it, point, mu)
         lower_gap, upper_gap, slack = self._iterate_gaps(it)
-        slope = float(
-            point.gradient @ step.z
-            - mu
-            * (
-                np.sum(step.z[self.has_lower] / lower_gap[self.has_lower])
-                - np.sum(step.z[self.has_upper] / upper_gap[self.has_upper])
-                - np.sum(step.w / (self.bound - it.w))
-            )
+        slope = lifted_kernels.barrier_slope(
+            point.gradient, step.z, step.w, lower_gap, upper_gap, self.bound - it.w, self.has_lower, self.has_upper, mu
         )
         if self.rows.shape[0]:
             slope += mu * float(np.sum((self.rows @ step.z) / slack))
@@ -606,10 +650,9 @@ class _Solver:
         """Keep each bound multiplier within a factor kappa_sigma of its primal-dual value mu / gap (in place)."""
         k = self.options.kappa_sigma
         lower_gap, upper_gap, slack = self._iterate_gaps(it)
-        gap = self.bound - it.w
-        it.v = np.clip(it.v, mu / (k * gap), k * mu / gap)
-        it.z_lower = np.where(self.has_lower, np.clip(it.z_lower, mu / (k * lower_gap), k * mu / lower_gap), 0.0)
-        it.z_upper = np.where(self.has_upper, np.clip(it.z_upper, mu / (k * upper_gap), k * mu / upper_gap), 0.0)
+        it.v, it.z_lower, it.z_upper = lifted_kernels.safeguard(
+            it.v, self.bound - it.w, it.z_lower, lower_gap, it.z_upper, upper_gap, self.has_lower, self.has_upper, mu, k
+        )
         if slack.size:
             it.nu = np.clip(it.nu, mu / (k * slack), k * mu / slack)
 
