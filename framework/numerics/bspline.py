@@ -7,8 +7,10 @@ from functools import lru_cache
 import numpy as np
 from motionpred.framework.trajectory import ORDERS, TrajectoryMaps
 
-#: Basis arrays kept by :func:`bspline_basis` (distinct instants and spline sizes).
-BASES_KEPT = 8
+#: Basis arrays kept by :func:`bspline_basis` (distinct instants and spline sizes): a batch worker uses two,
+#: the problem's instants and the dense grid of the metrics; at most 4 x 32 MB at the bounds of
+#: :mod:`motionpred.framework.config.limits` (10 x 999 + 1 dense instants, 100 coefficients).
+BASES_KEPT = 4
 
 
 def clamped_knots(n_coeffs: int, degree: int) -> np.ndarray:
