@@ -152,7 +152,7 @@ def test_part_groups_keep_first_appearance_order():
 
 def zigzag_on_every_sample(x: np.ndarray, threshold: float) -> list[int]:
     """The zig-zag filter of turning_points written out on every sample (the reference)."""
-    if len(x) == 0 or np.ptp(x) < threshold:
+    if len(x) == 0 or np.max(x) - np.min(x) < threshold:
         return []
     pivots, high, low, trend, extreme = [], 0, 0, 0, 0
     for index in range(1, len(x)):
@@ -171,13 +171,16 @@ def zigzag_on_every_sample(x: np.ndarray, threshold: float) -> list[int]:
     return pivots + [extreme] if trend != 0 else pivots
 
 
-@pytest.mark.parametrize("kind", ["walk", "ties", "smooth"])
+@pytest.mark.parametrize("kind", ["walk", "ties", "smooth", "gaps"])
 def test_turning_points_on_the_turn_samples_are_those_on_every_sample(kind):
-    rng = np.random.default_rng({"walk": 1, "ties": 2, "smooth": 3}[kind])
+    rng = np.random.default_rng({"walk": 1, "ties": 2, "smooth": 3, "gaps": 4}[kind])
     for _ in range(400):
         size = int(rng.integers(0, 60))
         if kind == "walk":
             x = rng.normal(size=size).cumsum()
+        elif kind == "gaps":  # NaN samples (a failed solve's trajectory)
+            x = rng.normal(size=size).cumsum()
+            x[rng.random(size) < 0.1] = np.nan
         elif kind == "ties":  # plateaus and repeated extremes
             x = rng.integers(-2, 3, size=size).cumsum().astype(float)
         else:

@@ -122,7 +122,7 @@ def swing_reversals(q: np.ndarray, thresholds: np.ndarray) -> np.ndarray:
         return counts
     spans = np.max(q, axis=0) - np.min(q, axis=0)
     kept = turn_samples(q)
-    for joint in np.flatnonzero(spans >= thresholds):
+    for joint in np.flatnonzero(~(spans < thresholds)):  # as turning_points (a NaN span goes through the filter)
         counts[joint] = max(0, len(_zigzag(q[kept[:, joint], joint].tolist(), thresholds[joint])) - 2)
     return counts
 
