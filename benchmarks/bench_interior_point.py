@@ -1,4 +1,4 @@
-"""The lifted interior point against the Gauss-Newton SQP: time, iterations, optimum and feasibility.
+"""The lifted interior point against the Gauss-Newton SQP and IPOPT: time, iterations, optimum and feasibility.
 
 Problems: the seed 21-DOF example (default config: santos21, 43 instants,
 84 design variables, eps = 1e-4 cm^2) from its initial guess and from 4
@@ -6,8 +6,10 @@ perturbed starts (:func:`motionpred.framework.numerics.restarts.perturbed_starts
 1e-4 rad, seed 1), and a few targets of ``+experiment=sweep_targets`` from
 their initial guess. Methods: ``solver=sqp`` with ``solver.library=gauss_newton``
 and with ``solver.library=interior_point`` (objective scales ``[1.0]``, the
-default, and ``[1.0, 0.3]``), each through the solver's ``solve`` as a run calls
-it (retries and fallback included where they run).
+default, ``[0.1]`` and ``[1.0, 0.3]``) and, where cyipopt is installed, with
+``solver.library=ipopt`` (IPOPT on the same lifted problem, objective scales
+``[1.0]`` and ``[0.1]``), each through the solver's ``solve`` as a run calls it
+(retries and fallback included where they run: not for ipopt).
 
 Time per solve: median of ``--repeats`` solves after one warm-up solve, so that
 numba's compilation (or loading of its cache) is excluded. The compile time is
@@ -20,9 +22,14 @@ each by the Gauss-Newton SQP and by the interior point at objective scales 0.1,
 0.3 and of all three, and counts how often each ends within 1 % of the best that
 any of them found.
 
+``--hard`` instead solves the targets where the interior point at objective
+scale 1 alone does not converge, once each by IPOPT and by the interior point
+(alone) at objective scales 1 and 0.1: is the failure the problem's or the
+solver's? (needs cyipopt)
+
 Run (one BLAS thread)::
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_interior_point.py [--repeats 7] [--no-compile] [--grid]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_interior_point.py [--repeats 7] [--no-compile] [--grid | --hard]
 """
 
 from __future__ import annotations
@@ -33,6 +40,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
+import importlib.util  # noqa: E402
 import itertools  # noqa: E402
 import statistics  # noqa: E402
 import subprocess  # noqa: E402
@@ -50,7 +58,13 @@ from motionpred.framework.testing import composed_config  # noqa: E402
 METHODS = {
     "gauss_newton": {"name": "sqp", "library": "gauss_newton"},
     "interior_point": {"name": "sqp", "library": "interior_point"},
+    "ip scale 0.1": {"name": "sqp", "library": "interior_point", "objective_scales": [0.1]},
     "ip scales [1, 0.3]": {"name": "sqp", "library": "interior_point", "objective_scales": [1.0, 0.3]},
+}
+#: IPOPT on the lifted problem, where cyipopt is installed.
+IPOPT_METHODS = {
+    "ipopt": {"name": "sqp", "library": "ipopt"},
+    "ipopt scale 0.1": {"name": "sqp", "library": "ipopt", "objective_scales": [0.1]},
 }
 TARGETS = [(20, -65, 0), (20, -65, 25), (35, -65, 25), (50, -40, 25), (35, -15, 0)]
 #: What a fresh process runs to time the first solve (compilation or cache loading included).
@@ -149,11 +163,38 @@ def grid_study() -> None:
         )
 
 
+#: Targets of ``sweep_targets`` where the interior point at objective scale 1 alone does not converge.
+HARD_TARGETS = [(20, -20, 45), (32, -25, 40), (24, -30, 25), (48, -30, 35), (24, -20, 30), (52, -55, 0)]
+
+
+def hard_targets() -> None:
+    """IPOPT and the interior point, each alone, at objective scales 1 and 0.1 on :data:`HARD_TARGETS`; one
+    solve each, after a warm-up solve of each library on the seed example."""
+    seed = problem_of([])
+    for library in ("ipopt", "interior_point"):
+        REGISTRY.create("solver", {"name": "sqp", "library": library, **ALONE}).solve(seed)
+    print(f"{'target / method':<40} {'status':<28} {'iters':>6} {'objective':>10} {'max mm':>8} {'ms':>8}")
+    for target in HARD_TARGETS:
+        problem = problem_of(["+experiment=sweep_targets", *(f"grid.{a}={v}" for a, v in zip("xyz", target))])
+        for scale in (1.0, 0.1):
+            for library in ("ipopt", "interior_point"):
+                method = {"name": "sqp", "library": library, "objective_scales": [scale], **ALONE}
+                began = time.perf_counter()
+                result = REGISTRY.create("solver", method).solve(problem)
+                seconds = time.perf_counter() - began
+                print(
+                    f"{f'{target} {library} scale {scale:g}':<40} {result.status:<28} {result.iterations:>6d} "
+                    f"{result.objective:>10.3f} {10 * problem.max_distance(result.z):>8.4f} {1e3 * seconds:>8.1f}",
+                    flush=True,
+                )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7, help="timed solves per start (default 7)")
     parser.add_argument("--no-compile", action="store_true", help="skip the compile-time measurement")
     parser.add_argument("--grid", action="store_true", help="the 27-target objective-scale study instead")
+    parser.add_argument("--hard", action="store_true", help="IPOPT on the targets where the interior point fails")
     args = parser.parse_args()
     print(
         f"load average {', '.join(f'{v:.2f}' for v in os.getloadavg())}; "
@@ -162,9 +203,17 @@ def main() -> None:
     if args.grid:
         grid_study()
         return
+    if args.hard:
+        hard_targets()
+        return
     if not args.no_compile:
         print("numba compile time (a fresh process, the small test problem):")
         compile_times()
+    methods = dict(METHODS)
+    if importlib.util.find_spec("cyipopt") is None:
+        print("cyipopt is not installed: no IPOPT rows (pip install 'motionpred[ipopt]')")
+    else:
+        methods |= IPOPT_METHODS
     header = f"{'method / start':<40} {'iters':>6} {'objective':>11} {'ms':>9} {'max mm':>9} {'ok':>5}"
     seed = problem_of([])
     starts = [("initial guess", seed.maps.z0)] + [
@@ -172,7 +221,7 @@ def main() -> None:
     ]
     print("\nseed 21-DOF example (default config; best known optimum 109.903):")
     print(header)
-    for name, method in METHODS.items():
+    for name, method in methods.items():
         for label, start in starts:
             seconds, result = timed(method, seed, start, args.repeats)
             print(row(f"{name}: {label}", seconds, result, seed), flush=True)
@@ -180,7 +229,7 @@ def main() -> None:
     print(header)
     for target in TARGETS:
         problem = problem_of(["+experiment=sweep_targets", *(f"grid.{a}={v}" for a, v in zip("xyz", target))])
-        for name, method in METHODS.items():
+        for name, method in methods.items():
             seconds, result = timed(method, problem, problem.maps.z0, max(1, args.repeats // 3))
             print(row(f"{target}: {name}", seconds, result, problem), flush=True)
     print(f"\nload average at the end {', '.join(f'{v:.2f}' for v in os.getloadavg())}")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 from dataclasses import replace
 from functools import lru_cache
 
@@ -18,8 +19,23 @@ from scipy.optimize import least_squares
 
 #: Options to try per solver; any other registered solver runs with its defaults.
 LIBRARIES = {"sqp": sqp.LIBRARIES, "penalty": penalty.LIBRARIES}
-CONFIGS = [(name, library) for name in REGISTRY.names("solver") for library in LIBRARIES.get(name, (None,))]
-IDS = [name if library is None else f"{name}-{library}" for name, library in CONFIGS]
+#: Libraries that need an optional package: their tests skip where it is not installed.
+OPTIONAL = {"ipopt": "cyipopt"}
+
+
+def needs(library: str | None) -> list:
+    """The skip mark of a library whose optional package is not installed (none otherwise)."""
+    package = OPTIONAL.get(library)
+    if package is None or importlib.util.find_spec(package) is not None:
+        return []
+    return [pytest.mark.skip(reason=f"{package} is not installed")]
+
+
+CONFIGS = [
+    pytest.param(name, library, marks=needs(library), id=name if library is None else f"{name}-{library}")
+    for name in REGISTRY.names("solver")
+    for library in LIBRARIES.get(name, (None,))
+]
 #: The small problem, as in motionpred.framework.testing's example: bspline 10 coefficients, zero end velocities,
 #: 21 instants, eps = 1e-2 cm^2, neutral posture 0 and unit weights (seed None), displacement objective.
 PROBLEM = {"n_time": 21, "eps": 1e-2, "seed": None}
@@ -42,7 +58,7 @@ def _solved(name: str, library: str | None, trajectory: str) -> SolveResult:
 
 
 @pytest.mark.parametrize("trajectory", ["bspline", "poly6"])
-@pytest.mark.parametrize("name, library", CONFIGS, ids=IDS)
+@pytest.mark.parametrize("name, library", CONFIGS)
 def test_result_passes_the_contract(name: str, library: str | None, trajectory: str) -> None:
     problem = problem_for(trajectory)
     result = solved(name, library, trajectory)
@@ -55,7 +71,7 @@ def test_result_passes_the_contract(name: str, library: str | None, trajectory: 
     assert np.all(result.q >= problem.context.lower - 1e-8) and np.all(result.q <= problem.context.upper + 1e-8)
 
 
-@pytest.mark.parametrize("name, library", CONFIGS, ids=IDS)
+@pytest.mark.parametrize("name, library", CONFIGS)
 def test_solver_starts_from_a_given_point(name: str, library: str | None) -> None:
     """Restarted at its own optimum, a solver stays there."""
     problem = problem_for()
@@ -68,7 +84,7 @@ def test_solver_starts_from_a_given_point(name: str, library: str | None) -> Non
     np.testing.assert_allclose(again.q, first.q, atol=np.radians(0.5))
 
 
-@pytest.mark.parametrize("library", LIBRARIES["sqp"])
+@pytest.mark.parametrize("library", [pytest.param(library, marks=needs(library)) for library in LIBRARIES["sqp"]])
 def test_sqp_is_feasible_and_successful(library: str) -> None:
     problem = problem_for()
     result = solved("sqp", library)

@@ -120,7 +120,7 @@ CASES = [
     (["solver.max_iter=0"], r"solver\.max_iter must be an integer >= 1; got 0"),
     (
         ["solver.library=snopt"],
-        r"solver\.library 'snopt' is not known; accepted: interior_point, gauss_newton, nlopt, scipy",
+        r"solver\.library 'snopt' is not known; accepted: interior_point, gauss_newton, ipopt, nlopt, scipy",
     ),
     (
         ["initial_posture=sitting"],

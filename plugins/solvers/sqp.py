@@ -1,6 +1,6 @@
 """Constrained optimization (the seed's SNOPT role): the lifted interior point (default) or the Gauss-Newton SQP,
-with seeded retries, an SLSQP fallback and a least-squares path fit where nothing converges, or nlopt's LD_SLSQP /
-scipy's SLSQP alone."""
+with seeded retries, an SLSQP fallback and a least-squares path fit where nothing converges, or IPOPT on the lifted
+problem, nlopt's LD_SLSQP or scipy's SLSQP alone."""
 
 from __future__ import annotations
 
@@ -16,9 +16,12 @@ from motionpred.framework.numerics.optimizers import LibraryOutcome, nlopt_minim
 from motionpred.framework.numerics.restarts import perturbed_starts
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import register
-from motionpred.framework.solver import Solver, SolveResult, make_result, ranking
+from motionpred.framework.solver import Solver, SolveResult, SolverOutcome, make_result, ranking
 
-LIBRARIES = ("interior_point", "gauss_newton", "nlopt", "scipy")
+LIBRARIES = ("interior_point", "gauss_newton", "ipopt", "nlopt", "scipy")
+#: The libraries that solve the lifted problem (:mod:`motionpred.framework.numerics.lifted_problem`), once per
+#: objective scale.
+LIFTED_LIBRARIES = ("interior_point", "ipopt")
 #: The libraries with retries, fallback and path fit where they do not converge.
 FAST_LIBRARIES = ("interior_point", "gauss_newton")
 #: What may solve again where the fast library does not converge.
@@ -38,17 +41,23 @@ class SQPSolver(Solver):
         ``"interior_point"`` (default; the primal-dual interior point on the lifted
         problem, :mod:`motionpred.framework.numerics.interior_point`, with compiled
         kinematics), ``"gauss_newton"`` (:mod:`motionpred.plugins.solvers.gauss_newton`),
-        ``"nlopt"`` (LD_SLSQP) or ``"scipy"`` (SLSQP).
+        ``"ipopt"`` (IPOPT itself on the same lifted problem,
+        :mod:`motionpred.framework.numerics.ipopt_lifted`; needs the optional
+        cyipopt, ``pip install 'motionpred[ipopt]'``, checked here), ``"nlopt"``
+        (LD_SLSQP) or ``"scipy"`` (SLSQP). ipopt, nlopt and scipy solve once (per
+        objective scale for ipopt): no retries, fallback or path fit, so that
+        ipopt's result is IPOPT's own, the reference the interior point is
+        measured against.
     ftol_rel : float
-        Relative tolerance on the objective (all but interior_point).
+        Relative tolerance on the objective (all but interior_point and ipopt).
     xtol_rel : float
         Relative tolerance on the design variables (nlopt and gauss_newton).
     max_iter : int
-        Iteration limit (nlopt: evaluation limit; interior_point: per objective scale).
+        Iteration limit (nlopt: evaluation limit; interior_point and ipopt: per objective scale).
     tol : float
-        interior_point: tolerance on its scaled optimality error (IPOPT's ``tol``; default 1e-8).
+        interior_point and ipopt: tolerance on the scaled optimality error (IPOPT's ``tol``; default 1e-8).
     objective_scales : list of float
-        interior_point: solve with the objective multiplied by each of these (the
+        interior_point and ipopt: solve with the objective multiplied by each of these (the
         barrier's path, and so the local minimum reached, depends on the scale;
         docs/performance.md) and keep the best (:func:`motionpred.framework.solver.ranking`).
         Default ``[1.0]``.
@@ -91,6 +100,10 @@ class SQPSolver(Solver):
         objective_scales: Sequence[float] = (1.0,),
     ) -> None:
         self.library = one_of("solver.library", library, LIBRARIES)
+        if self.library == "ipopt":
+            from motionpred.framework.numerics.ipopt_lifted import require_cyipopt
+
+            require_cyipopt()
         self.ftol_rel = positive("solver.ftol_rel", ftol_rel)
         self.xtol_rel = positive("solver.xtol_rel", xtol_rel)
         self.max_iter = positive_integer("solver.max_iter", max_iter)
@@ -126,8 +139,8 @@ class SQPSolver(Solver):
 
     def _solve_with(self, library: str, problem: MotionProblem, start: np.ndarray, label: str = "") -> SolveResult:
         """One attempt by ``library`` from ``start``; ``label`` goes before its message."""
-        if library == "interior_point":
-            return self._interior_point(problem, start, label)
+        if library in LIFTED_LIBRARIES:
+            return self._lifted(library, problem, start, label)
         began = time.perf_counter()
         if library == "gauss_newton":
             from motionpred.plugins.solvers.gauss_newton import gauss_newton_sqp
@@ -144,17 +157,28 @@ class SQPSolver(Solver):
             problem, z, status, converged, label + message, iterations, evaluations, time.perf_counter() - began
         )
 
-    def _interior_point(self, problem: MotionProblem, start: np.ndarray, label: str) -> SolveResult:
-        """The lifted interior point from ``start`` with each objective scale; the best, with the counts and
-        time of all."""
-        from motionpred.framework.numerics.interior_point import InteriorPointOptions, interior_point
+    def _lifted(self, library: str, problem: MotionProblem, start: np.ndarray, label: str) -> SolveResult:
+        """The lifted interior point or IPOPT from ``start`` with each objective scale; the best, with the counts
+        and time of all."""
         from motionpred.framework.numerics.lifted_problem import LiftedProblem
 
-        options = InteriorPointOptions(tol=self.tol, max_iter=self.max_iter)
+        if library == "ipopt":
+            from motionpred.framework.numerics.ipopt_lifted import ipopt_lifted
+
+            def method(lifted: LiftedProblem) -> SolverOutcome:
+                return ipopt_lifted(lifted, start, self.tol, self.max_iter)
+        else:
+            from motionpred.framework.numerics.interior_point import InteriorPointOptions, interior_point
+
+            options = InteriorPointOptions(tol=self.tol, max_iter=self.max_iter)
+
+            def method(lifted: LiftedProblem) -> SolverOutcome:
+                return interior_point(lifted, start, options)
+
         results = []
         for scale in self.objective_scales:
             began = time.perf_counter()
-            outcome = interior_point(LiftedProblem(problem, scale), start, options)
+            outcome = method(LiftedProblem(problem, scale))
             prefix = f"{label}objective scale {scale:g}: " if len(self.objective_scales) > 1 else label
             results.append(
                 make_result(

@@ -1,0 +1,242 @@
+"""IPOPT itself (through cyipopt) on the lifted motion problem: the reference for the own interior point.
+
+Variables ``x = (z, s)``: the design vector z (N,) and the hand offsets
+``s_j`` from the path points (T, 3) cm, flattened instant by instant. Constraints
+(:mod:`motionpred.framework.numerics.lifted_problem`), in this order::
+
+    x_j(z) - p_j - s_j = 0        3 T rows, Jacobian [J_j Phi_j, -I]
+    ||s_j||^2 <= eps              T rows, Jacobian 2 s_j^T
+    A z <= b                      L rows (the sampled joint limits), Jacobian A
+    lower <= z <= upper           IPOPT's variable bounds
+
+The Hessian of the Lagrangian is exact for the kinematics:
+``obj_factor H_f + sum_j Phi_j^T (sum_a y_ja d2 x_ja / dq^2) Phi_j`` in z (the
+objective Hessian H_f is :meth:`LiftedProblem.objective_hessian`: exact for the
+quadratic terms) and ``2 lambda_j I`` on s_j, passed as its lower triangle.
+
+cyipopt is an optional dependency (``pip install 'motionpred[ipopt]'``);
+:func:`require_cyipopt` checks that it imports.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from motionpred.framework.errors import UserError
+from motionpred.framework.numerics.lifted_problem import LiftedProblem
+from motionpred.framework.solver import SolverOutcome
+
+#: IPOPT's ApplicationReturnStatus codes (IpReturnCodes_inc.h) by value: the status names a result reports.
+STATUS_NAMES = {
+    0: "Solve_Succeeded",
+    1: "Solved_To_Acceptable_Level",
+    2: "Infeasible_Problem_Detected",
+    3: "Search_Direction_Becomes_Too_Small",
+    4: "Diverging_Iterates",
+    5: "User_Requested_Stop",
+    6: "Feasible_Point_Found",
+    -1: "Maximum_Iterations_Exceeded",
+    -2: "Restoration_Failed",
+    -3: "Error_In_Step_Computation",
+    -4: "Maximum_CpuTime_Exceeded",
+    -5: "Maximum_WallTime_Exceeded",
+    -10: "Not_Enough_Degrees_Of_Freedom",
+    -11: "Invalid_Problem_Definition",
+    -12: "Invalid_Option",
+    -13: "Invalid_Number_Detected",
+    -100: "Unrecoverable_Exception",
+    -101: "NonIpopt_Exception_Thrown",
+    -102: "Insufficient_Memory",
+    -199: "Internal_Error",
+}
+
+INSTALL_HINT = (
+    "pip install 'motionpred[ipopt]' (Linux x86_64, CPython 3.11-3.13: cyipopt-wheels, which bundles IPOPT); "
+    "elsewhere install cyipopt with its own IPOPT, e.g. conda install -c conda-forge cyipopt"
+)
+
+
+def require_cyipopt() -> None:
+    """Raise :class:`UserError` (one line naming ``solver.library`` and how to install) where cyipopt does not
+    import."""
+    try:
+        import cyipopt  # noqa: F401
+    except ImportError:
+        raise UserError(f"solver.library=ipopt needs cyipopt, which is not installed: {INSTALL_HINT}") from None
+
+
+class LiftedNLP:
+    """The lifted problem in cyipopt's callback form (``objective``, ``gradient``, ``constraints``,
+    ``jacobian``, ``jacobianstructure``, ``hessian``, ``hessianstructure``, ``intermediate``).
+
+    The kinematics (hand positions, Jacobians and the chain the hand Hessian
+    needs) are evaluated once per point and kept for the callbacks at the same x.
+
+    Parameters
+    ----------
+    lifted : LiftedProblem
+
+    Attributes
+    ----------
+    n_variables, n_constraints : int
+        N + 3 T and 4 T + L.
+    lower, upper : ndarray, shape (n_variables,)
+        Variable bounds (infinite on s).
+    constraint_lower, constraint_upper : ndarray, shape (n_constraints,)
+    evaluations : int
+        Kinematics evaluations (distinct points).
+    iterations : int
+        IPOPT's iteration count at its last intermediate callback.
+    """
+
+    def __init__(self, lifted: LiftedProblem) -> None:
+        self.lifted = lifted
+        n_design, n_time, m = lifted.n_design, lifted.n_time, lifted.n_free
+        limits = lifted.limit_rows.shape[0]
+        self.n_design, self.n_time = n_design, n_time
+        self.n_variables = n_design + 3 * n_time
+        self.n_constraints = 4 * n_time + limits
+        free = np.full(3 * n_time, np.inf)
+        self.lower = np.concatenate([lifted.lower, -free])
+        self.upper = np.concatenate([lifted.upper, free])
+        self.constraint_lower = np.concatenate([np.zeros(3 * n_time), np.full(n_time + limits, -np.inf)])
+        self.constraint_upper = np.concatenate([np.zeros(3 * n_time), np.full(n_time, lifted.eps), lifted.limit_bound])
+        # hand rows: entry (3 j + a, i m + k) = J[j, a, i] basis[j, k], for the coefficients k that instant j uses
+        instant, coefficient = np.nonzero(lifted.basis)
+        self._instant = np.repeat(instant, 3 * lifted.n_joints)
+        self._axis = np.tile(np.repeat(np.arange(3), lifted.n_joints), instant.size)
+        self._joint = np.tile(np.arange(lifted.n_joints), 3 * instant.size)
+        self._coefficient = np.repeat(coefficient, 3 * lifted.n_joints)
+        offsets = n_design + np.arange(3 * n_time)
+        limit_row, limit_column = np.nonzero(lifted.limit_rows)
+        self._limit_values = lifted.limit_rows[limit_row, limit_column]
+        self._jacobian_structure = (
+            np.concatenate(
+                [3 * self._instant + self._axis, np.arange(3 * n_time), 3 * n_time + np.arange(3 * n_time) // 3]
+                + [4 * n_time + limit_row]
+            ),
+            np.concatenate([self._joint * m + self._coefficient, offsets, offsets, limit_column]),
+        )
+        self._tril = np.tril_indices(n_design)
+        self._hessian_structure = (
+            np.concatenate([self._tril[0], offsets]),
+            np.concatenate([self._tril[1], offsets]),
+        )
+        self._key: bytes | None = None
+        self._kinematics: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self.evaluations = 0
+        self.iterations = 0
+
+    def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """z (N,) and s (T, 3) of x."""
+        return x[: self.n_design], x[self.n_design :].reshape(self.n_time, 3)
+
+    def _at(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Hand (T, 3) cm, joint-space Jacobians (T, 3, n) and chain at x, evaluated once per point."""
+        key = x.tobytes()
+        if key != self._key:
+            self._kinematics = self.lifted.hand_jacobians(np.ascontiguousarray(x[: self.n_design]))
+            self._key = key
+            self.evaluations += 1
+        return self._kinematics
+
+    # ---------------------------------------------------------------- cyipopt's callbacks
+
+    def objective(self, x: np.ndarray) -> float:
+        return self.lifted.objective(np.ascontiguousarray(x[: self.n_design]))[0]
+
+    def gradient(self, x: np.ndarray) -> np.ndarray:
+        gradient = np.zeros(self.n_variables)
+        gradient[: self.n_design] = self.lifted.objective(np.ascontiguousarray(x[: self.n_design]))[1]
+        return gradient
+
+    def constraints(self, x: np.ndarray) -> np.ndarray:
+        z, offset = self.split(x)
+        hand = self._at(x)[0]
+        parts = [(hand - self.lifted.path - offset).ravel(), np.einsum("ta,ta->t", offset, offset)]
+        if self._limit_values.size:
+            parts.append(self.lifted.limit_rows @ z)
+        return np.concatenate(parts)
+
+    def jacobianstructure(self) -> tuple[np.ndarray, np.ndarray]:
+        return self._jacobian_structure
+
+    def jacobian(self, x: np.ndarray) -> np.ndarray:
+        jacobian = self._at(x)[1]
+        hand = jacobian[self._instant, self._axis, self._joint] * self.lifted.basis[self._instant, self._coefficient]
+        offset = self.split(x)[1]
+        return np.concatenate([hand, -np.ones(3 * self.n_time), 2.0 * offset.ravel(), self._limit_values])
+
+    def hessianstructure(self) -> tuple[np.ndarray, np.ndarray]:
+        return self._hessian_structure
+
+    def hessian(self, x: np.ndarray, multipliers: np.ndarray, obj_factor: float) -> np.ndarray:
+        hand, jacobian, chain = self._at(x)
+        z = np.ascontiguousarray(x[: self.n_design])
+        count = self.n_time
+        hand_multipliers = np.ascontiguousarray(multipliers[: 3 * count].reshape(count, 3))
+        curvature = self.lifted.contracted_hessians(chain, jacobian, hand_multipliers)
+        design = obj_factor * self.lifted.objective_hessian(z) + self.lifted.pull_back(curvature)
+        ball = np.repeat(2.0 * multipliers[3 * count : 4 * count], 3)
+        return np.concatenate([design[self._tril], ball])
+
+    def intermediate(self, alg_mod: int, iter_count: int, *progress: float) -> bool:
+        self.iterations = int(iter_count)
+        return True
+
+
+def ipopt_lifted(lifted: LiftedProblem, z0: np.ndarray, tol: float = 1e-8, max_iter: int = 3000) -> SolverOutcome:
+    """Minimize the lifted problem by IPOPT from ``z0`` (N,), the hand offsets starting at zero.
+
+    IPOPT runs with its defaults but for ``tol``, ``max_iter``, the exact Hessian,
+    no output (print level 0, no banner, no files) and ``bound_relax_factor`` 0:
+    IPOPT relaxes each bound by that factor times ``max(1, |bound|)``, so its
+    default 1e-8 moves the balls' bound eps = 1e-4 cm^2 (the seed's) by 1e-4 of
+    itself, and a smaller eps by more; without it the hand ends within the tube.
+    Against the default, on the seed example (objective scales 0.1, 1, 3) and 11 targets of
+    ``sweep_targets`` (scales 0.1, 1): the same status on all 25 solves, at most
+    18 iterations apart, the same optimum (within 0.003) on 24 and another local
+    minimum on one.
+
+    Returns
+    -------
+    SolverOutcome
+        ``z`` IPOPT's last point clipped into the bounds; ``status`` IPOPT's
+        return status name (:data:`STATUS_NAMES`); ``converged`` only for
+        ``Solve_Succeeded``: ``Solved_To_Acceptable_Level`` met IPOPT's looser
+        ``acceptable_tol`` (1e-6), not ``tol``, and counts as not converged;
+        ``evaluations`` counts kinematics evaluations.
+    """
+    import cyipopt
+
+    nlp = LiftedNLP(lifted)
+    solver = cyipopt.Problem(
+        n=nlp.n_variables,
+        m=nlp.n_constraints,
+        problem_obj=nlp,
+        lb=nlp.lower,
+        ub=nlp.upper,
+        cl=nlp.constraint_lower,
+        cu=nlp.constraint_upper,
+    )
+    for name, value in (
+        ("print_level", 0),
+        ("sb", "yes"),
+        ("tol", float(tol)),
+        ("max_iter", int(max_iter)),
+        ("hessian_approximation", "exact"),
+        ("bound_relax_factor", 0.0),
+    ):
+        solver.add_option(name, value)
+    start = np.concatenate([np.clip(z0, lifted.lower, lifted.upper), np.zeros(3 * lifted.n_time)])
+    x, info = solver.solve(start)
+    code = int(info["status"])
+    status = STATUS_NAMES.get(code, f"status {code}")
+    text = info["status_msg"].decode() if isinstance(info["status_msg"], bytes) else str(info["status_msg"])
+    return SolverOutcome(
+        z=np.clip(nlp.split(x)[0], lifted.lower, lifted.upper),
+        status=status,
+        converged=code == 0,
+        message=f"IPOPT {status} after {nlp.iterations} iterations: {text}",
+        iterations=nlp.iterations,
+        evaluations=nlp.evaluations,
+    )
