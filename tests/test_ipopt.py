@@ -4,9 +4,10 @@ The motion problems have close local minima, and which one a solver reaches
 depends on its barrier path (docs/performance.md, Local minima): IPOPT and the
 interior point reach the same one on some problems and different ones on others,
 so the comparisons assert what holds on each: at objective scale 1 the interior
-point ends at most 1 % above IPOPT everywhere measured (below it on the three
-sweep targets here), and at scale 0.1 on the seed example and on (20, -65, 25)
-both end in the same local minimum.
+point ends at most 1 % above IPOPT on the seed example and the three sweep targets
+here (below it on all four; not on every target: docs/performance.md), and at
+scale 0.1 on the seed example and on (20, -65, 25) both end in the same local
+minimum.
 """
 
 from __future__ import annotations
@@ -96,6 +97,18 @@ def test_iteration_limit_is_reported_not_converged() -> None:
     assert (outcome.status, outcome.converged, outcome.iterations) == ("Maximum_Iterations_Exceeded", False, 3)
     assert outcome.message.startswith("IPOPT Maximum_Iterations_Exceeded after 3 iterations: Maximum number")
     assert np.all(outcome.z >= problem.maps.lower) and np.all(outcome.z <= problem.maps.upper)
+
+
+def test_acceptable_level_counts_as_converged() -> None:
+    """A tolerance IPOPT cannot reach (1e-20): it stops at its acceptable level (error below 1e-6 for 15
+    iterations), a success at the optimum that tol 1e-8 reaches."""
+    problem = small_problem(n_time=21, seed=None)
+    strict = REGISTRY.create("solver", {"name": "sqp", "library": "ipopt"}).solve(problem)
+    assert strict.status == "Solve_Succeeded", strict.message
+    acceptable = REGISTRY.create("solver", {"name": "sqp", "library": "ipopt", "tol": 1e-20}).solve(problem)
+    assert acceptable.status == "Solved_To_Acceptable_Level", acceptable.message
+    assert acceptable.success
+    assert acceptable.objective == pytest.approx(strict.objective, rel=1e-6)
 
 
 def dense(nlp: LiftedNLP, values: np.ndarray, structure: tuple[np.ndarray, np.ndarray], shape) -> np.ndarray:

@@ -48,6 +48,8 @@ STATUS_NAMES = {
     -102: "Insufficient_Memory",
     -199: "Internal_Error",
 }
+#: The codes that count as converged: Solve_Succeeded and Solved_To_Acceptable_Level (see :func:`ipopt_lifted`).
+CONVERGED = (0, 1)
 
 INSTALL_HINT = (
     "pip install 'motionpred[ipopt]' (Linux x86_64, CPython 3.11-3.13: cyipopt-wheels, which bundles IPOPT); "
@@ -201,9 +203,13 @@ def ipopt_lifted(lifted: LiftedProblem, z0: np.ndarray, tol: float = 1e-8, max_i
     -------
     SolverOutcome
         ``z`` IPOPT's last point clipped into the bounds; ``status`` IPOPT's
-        return status name (:data:`STATUS_NAMES`); ``converged`` only for
-        ``Solve_Succeeded``: ``Solved_To_Acceptable_Level`` met IPOPT's looser
-        ``acceptable_tol`` (1e-6), not ``tol``, and counts as not converged;
+        return status name (:data:`STATUS_NAMES`); ``converged`` for
+        ``Solve_Succeeded`` and ``Solved_To_Acceptable_Level`` (the optimality
+        error below IPOPT's ``acceptable_tol``, 1e-6, for 15 iterations in a row:
+        the acceptable level of :mod:`motionpred.framework.numerics.interior_point`
+        too, so that both count the same points as converged;
+        :func:`motionpred.framework.solver.make_result` still requires the hand
+        within the tube), not for any other;
         ``evaluations`` counts kinematics evaluations.
     """
     import cyipopt
@@ -235,7 +241,7 @@ def ipopt_lifted(lifted: LiftedProblem, z0: np.ndarray, tol: float = 1e-8, max_i
     return SolverOutcome(
         z=np.clip(nlp.split(x)[0], lifted.lower, lifted.upper),
         status=status,
-        converged=code == 0,
+        converged=code in CONVERGED,
         message=f"IPOPT {status} after {nlp.iterations} iterations: {text}",
         iterations=nlp.iterations,
         evaluations=nlp.evaluations,
