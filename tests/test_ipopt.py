@@ -37,10 +37,10 @@ TARGETS = [(20, -65, 25), (35, -65, 25), (50, -40, 25)]
 
 
 @lru_cache(maxsize=None)
-def problem_of(target: tuple[int, int, int] | None = None) -> MotionProblem:
-    """The seed 21-DOF example (default config) or a sweep target's problem."""
+def problem_of(target: tuple[int, int, int] | None = None, objective: str = "displacement") -> MotionProblem:
+    """The seed 21-DOF example (default config) or a sweep target's problem, with the objective terms given."""
     overrides = [] if target is None else ["+experiment=sweep_targets", "target=[{},{},{}]".format(*target)]
-    config = composed_config(overrides)
+    config = composed_config([*overrides, f"objective=[{objective}]"])
     problem, _, _ = build_problem(config, build_plugins(config))
     return problem
 
@@ -134,14 +134,18 @@ def central_differences(function, x: np.ndarray, step: float) -> np.ndarray:
     return np.array(columns).T
 
 
-@pytest.mark.parametrize("case", ["seed", "sampled limits"])
+@pytest.mark.parametrize("case", ["seed", "discomfort", "sampled limits"])
 def test_derivatives_match_finite_differences(case: str) -> None:
     """Gradient, constraint Jacobian and the Lagrangian Hessian at a random point with random multipliers: the
-    seed example (compiled DH kinematics) and the small problem with the polynomial (sampled joint limits, A z <= b)."""
-    problem = problem_of() if case == "seed" else small_problem(trajectory="poly6", n_time=21, seed=None)
-    nlp = LiftedNLP(LiftedProblem(problem, 0.3))
+    seed example (compiled DH kinematics), the same with discomfort added (an objective Hessian that varies) and
+    the small problem with the polynomial (sampled joint limits, A z <= b)."""
     if case == "sampled limits":
-        assert nlp.lifted.limit_rows.shape[0] > 0
+        problem = small_problem(trajectory="poly6", n_time=21, seed=None)
+    else:
+        problem = problem_of(objective="displacement" if case == "seed" else "displacement,discomfort")
+    nlp = LiftedNLP(LiftedProblem(problem, 0.3))
+    assert nlp.lifted.quadratic == (case != "discomfort")
+    assert (nlp.lifted.limit_rows.shape[0] > 0) == (case == "sampled limits")
     x = random_point(nlp, problem, 7)
     multipliers = np.random.default_rng(8).standard_normal(nlp.n_constraints)
     obj_factor = 0.7
