@@ -401,7 +401,10 @@ def target_map(summary: pd.DataFrame) -> tuple[Figure, str] | None:
         fig.colorbar(ScalarMappable(norm=norm, cmap=TARGET_CMAP), ax=fig.axes, shrink=0.8, label="solve time (s)")
     counts = ", ".join(f"{count} {name}" for name, count in status_counts(table).items())
     fig.suptitle(f"Targets ({counts})")
-    return fig, "Targets coloured by solve time where the solve succeeded; squares: not converged, x: error, diamonds: crashed, +: missing"
+    return (
+        fig,
+        "Targets coloured by solve time where the solve succeeded; squares: not converged, x: error, diamonds: crashed, +: missing",
+    )
 
 
 def _scatter_targets(
