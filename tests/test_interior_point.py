@@ -234,6 +234,16 @@ def test_acceptable_iterations_in_a_row_end_the_run() -> None:
     assert problem.max_distance(outcome.z) ** 2 <= problem.eps * (1 + 1e-4)
 
 
+def test_a_line_search_the_filter_blocks_at_an_almost_feasible_point_goes_on_after_a_filter_reset() -> None:
+    """On (48, -30, 35) the filter blocks every trial near the optimum (the hand 1e-12 cm from feasible, the error
+    not yet at tol): without the reset a restoration left the optimum and failed; with it the run converges to
+    tol without a restoration, on the path."""
+    problem = built(sweep((48, -30, 35)))
+    outcome = interior_point(LiftedProblem(problem), problem.maps.z0, InteriorPointOptions(max_iter=1000))
+    assert outcome.status == "CONVERGED" and "0 restorations" in outcome.message, outcome.message
+    assert problem.max_distance(outcome.z) ** 2 <= problem.eps * (1 + 1e-4)
+
+
 def test_a_path_the_trajectory_cannot_follow_stops_unconverged() -> None:
     """The polynomial (one free coefficient per joint) cannot keep the small arm's hand within 0.1 cm."""
     problem = small_problem(trajectory="poly6", n_time=21, eps=1e-2, seed=None)

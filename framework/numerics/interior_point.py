@@ -21,8 +21,10 @@ dense N x N system in dz,
 solved by Cholesky. Its factorization succeeding is the inertia test: delta
 (added to every primal variable, as in IPOPT) grows until it does.
 The step is accepted by a filter line search on (constraint violation,
-barrier function) with second-order corrections and, where the search fails,
-a restoration phase (Levenberg-Marquardt steps toward the tube). The barrier
+barrier function) with second-order corrections; where the search fails at an
+almost feasible point, the filter is reset and the search tried once more
+(near the optimum the filter's entries can block every trial), and where it
+fails otherwise, a restoration phase (Levenberg-Marquardt steps toward the tube). The barrier
 parameter follows IPOPT's monotone rule.
 """
 
@@ -473,6 +475,9 @@ class _Solver:
             hand_residual, ball_residual = self._residuals(it, point)
             step = self._direction(it, point, mu, system, hand_residual, ball_residual)
             accepted = self._line_search(it, point, mu, tau, system, step, filter_, theta_min)
+            if accepted is None and theta <= o.almost_feasible and filter_.entries:
+                filter_ = _Filter(filter_.theta_max)
+                accepted = self._line_search(it, point, mu, tau, system, step, filter_, theta_min)
             if accepted is None:
                 if self.acceptable is not None and theta <= o.almost_feasible:
                     return self._failed(it, "LINE_SEARCH_FAILED", "the line search failed", iteration)
