@@ -181,3 +181,17 @@ def test_missing_cyipopt_is_one_line_before_any_solve(monkeypatch, tmp_path: Pat
     status, _, stderr = run_app(["solver.library=ipopt", "plots=false"], tmp_path, capsys)
     assert status == 2
     assert stderr.strip() == f"motionpred: error: {message}"
+    with pytest.raises(UserError, match=r"^solver\.fallback=ipopt needs cyipopt, which is not installed: "):
+        REGISTRY.create("solver", {"name": "sqp", "fallback": "ipopt"})
+
+
+def test_ipopt_runs_as_the_fallback_where_the_fast_library_does_not_converge() -> None:
+    """solver.fallback=ipopt: after the interior point stops at its iteration limit (no retries), IPOPT solves
+    from the same start, and the result's message names both attempts."""
+    solver = REGISTRY.create(
+        "solver", {"name": "sqp", "retries": 0, "max_iter": 5, "fallback": "ipopt", "path_fit": False}
+    )
+    result = solver.solve(problem_of())
+    first, _, then = result.message.partition("; then ")
+    assert first.startswith("interior point stopped: 5 iterations without convergence"), result.message
+    assert then.startswith("IPOPT "), result.message

@@ -8,5 +8,5 @@ tol: 1.0e-8             # interior_point, ipopt: tolerance on the scaled optimal
 objective_scales: [1.0] # interior_point, ipopt: solve with the objective times each scale, keep the best (e.g. [1.0, 0.3])
 retries: 2              # where the fast library does not converge, solve again from up to this many perturbed starts
 retry_scale: 1.0e-4     # rad: standard deviation of those perturbations (seeded)
-fallback: scipy         # where it and its retries fail, solve again by: scipy | nlopt | none; keep the best
+fallback: scipy         # where it and its retries fail, solve again by: scipy | nlopt | ipopt | none; keep the best
 path_fit: true          # where no attempt succeeds, fit the hand to the path (least squares), solve from there

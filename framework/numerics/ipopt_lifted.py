@@ -57,13 +57,13 @@ INSTALL_HINT = (
 )
 
 
-def require_cyipopt() -> None:
-    """Raise :class:`UserError` (one line naming ``solver.library`` and how to install) where cyipopt does not
-    import."""
+def require_cyipopt(field: str = "solver.library") -> None:
+    """Raise :class:`UserError` (one line naming ``field``, e.g. ``solver.library``, and how to install) where
+    cyipopt does not import."""
     try:
         import cyipopt  # noqa: F401
     except ImportError:
-        raise UserError(f"solver.library=ipopt needs cyipopt, which is not installed: {INSTALL_HINT}") from None
+        raise UserError(f"{field}=ipopt needs cyipopt, which is not installed: {INSTALL_HINT}") from None
 
 
 class LiftedNLP:

@@ -25,7 +25,7 @@ LIFTED_LIBRARIES = ("interior_point", "ipopt")
 #: The libraries with retries, fallback and path fit where they do not converge.
 FAST_LIBRARIES = ("interior_point", "gauss_newton")
 #: What may solve again where the fast library does not converge.
-FALLBACKS = ("scipy", "nlopt", "none")
+FALLBACKS = ("scipy", "nlopt", "ipopt", "none")
 #: Seed of the retries' perturbations: not the seed of ``restarts`` (0) or of the benchmarks (1), so that a
 #: retry never repeats the start of another restart.
 RETRY_SEED = 2004
@@ -72,8 +72,8 @@ class SQPSolver(Solver):
         default 1e-4). The perturbations are seeded: a run repeats exactly.
     fallback : str
         Where the fast library and its retries do not converge, the library
-        (``"scipy"``, default, or ``"nlopt"``) that solves again from the start; the
-        best of all attempts is kept (:func:`motionpred.framework.solver.ranking`). ``"none"``:
+        (``"scipy"``, default, ``"nlopt"`` or ``"ipopt"``, with every objective scale) that solves again
+        from the start; the best of all attempts is kept (:func:`motionpred.framework.solver.ranking`). ``"none"``:
         no such try.
     path_fit : bool
         Where no attempt succeeds, also fit the hand to the path by least squares
@@ -100,10 +100,12 @@ class SQPSolver(Solver):
         objective_scales: Sequence[float] = (1.0,),
     ) -> None:
         self.library = one_of("solver.library", library, LIBRARIES)
-        if self.library == "ipopt":
-            from motionpred.framework.numerics.ipopt_lifted import require_cyipopt
+        self.fallback = one_of("solver.fallback", fallback, FALLBACKS)
+        for field, choice in (("solver.library", self.library), ("solver.fallback", self.fallback)):
+            if choice == "ipopt":
+                from motionpred.framework.numerics.ipopt_lifted import require_cyipopt
 
-            require_cyipopt()
+                require_cyipopt(field)
         self.ftol_rel = positive("solver.ftol_rel", ftol_rel)
         self.xtol_rel = positive("solver.xtol_rel", xtol_rel)
         self.max_iter = positive_integer("solver.max_iter", max_iter)
@@ -111,7 +113,6 @@ class SQPSolver(Solver):
         self.objective_scales = _scales(objective_scales)
         self.retries = non_negative_integer("solver.retries", retries)
         self.retry_scale = positive("solver.retry_scale", retry_scale)
-        self.fallback = one_of("solver.fallback", fallback, FALLBACKS)
         self.path_fit = path_fit
 
     def solve(self, problem: MotionProblem, z0: np.ndarray | None = None) -> SolveResult:
