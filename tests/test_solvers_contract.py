@@ -310,5 +310,5 @@ def test_bad_retry_settings_raise_user_error(field: str, value, message: str) ->
 
 
 def test_unknown_fallback_raises_user_error() -> None:
-    with pytest.raises(UserError, match=r"solver\.fallback 'ipopt' is not known; accepted: scipy, nlopt, none"):
-        REGISTRY.create("solver", {"name": "sqp", "fallback": "ipopt"})
+    with pytest.raises(UserError, match=r"solver\.fallback 'cplex' is not known; accepted: scipy, nlopt, ipopt, none"):
+        REGISTRY.create("solver", {"name": "sqp", "fallback": "cplex"})
