@@ -49,13 +49,12 @@ def test_seed_15dof_penalty_fast_path_matches_lbfgsb(tmp_path: Path) -> None:
     assert fast["metrics"]["max_distance_cm"] == pytest.approx(plain["metrics"]["max_distance_cm"], rel=1e-2)
 
 
-@pytest.mark.parametrize("target", [(20, -65, 0), (20, -65, 25), (35, -65, 25)])
+@pytest.mark.parametrize("target", [(20, -65, 0), (20, -65, 25), (35, -65, 0)])
 def test_fast_path_is_within_1_percent_of_slsqp_on_other_targets(target: tuple[int, int, int]) -> None:
-    """The targets of ``+experiment=sweep_targets`` where scipy's SLSQP ends feasible (3 of its 27).
+    """Targets of ``+experiment=sweep_targets`` where scipy's SLSQP ends feasible (5 of its 27; which ones moves
+    with round-off, as SLSQP's LSQ subproblem fails on the others).
 
-    The fast path solves from the initial guess and 4 perturbed starts: from the
-    initial guess alone it ends 1.8 % above SLSQP on (20, -65, 25), in another
-    local minimum, and within 1 % on the other two.
+    The fast path solves from the initial guess and 4 perturbed starts (the problems have close local minima).
     """
     sweep = ["+experiment=sweep_targets", *(f"grid.{axis}={value}" for axis, value in zip("xyz", target))]
     plain = run(composed_config([*sweep, "solver.library=scipy"])).result

@@ -27,8 +27,9 @@ from motionpred.plugins.solvers.gauss_newton import gauss_newton_sqp
 #: At most this much above the plain path's optimum.
 ABOVE = 1.01
 SEED = ["+experiment=seed_21dof_sqp"]
-#: Three targets of +experiment=sweep_targets (those of tests/test_fast_path_optima.py).
-TARGETS = [(20, -65, 0), (20, -65, 25), (35, -65, 25)]
+#: Three targets of +experiment=sweep_targets where the Gauss-Newton SQP (the plain reference) converges from the
+#: initial guess (on (20, -65, 25) it stops off the path).
+TARGETS = [(20, -65, 0), (35, -65, 0), (35, -65, 25)]
 
 
 @lru_cache(maxsize=None)
@@ -195,15 +196,30 @@ def test_seed_example_reaches_the_best_known_optimum_with_objective_scale_0_3() 
         assert problem.objective(outcome.z)[0] == pytest.approx(109.903, abs=5e-3)
 
 
-def test_an_optimum_the_error_cannot_reach_tol_at_ends_at_the_acceptable_level() -> None:
-    """On (20, -20, 45) the optimality error stalls between 1e-7 and 1e-2 near the optimum (the barrier terms'
-    round-off) and the line search fails there: the run ends at its last acceptable iterate, the hand within
-    the tube, at a point SLSQP started there does not improve on by 0.1 %; without the acceptable level
-    (acceptable_tol = 0) the same run does not converge."""
-    problem = built(sweep((20, -20, 45)))
-    outcome = interior_point(LiftedProblem(problem), problem.maps.z0, InteriorPointOptions(max_iter=1000))
+def test_acceptable_iterations_in_a_row_end_the_run() -> None:
+    """Three iterations in a row below acceptable_tol = 1e-2 (the hand in the tube) end the seed's run before tol
+    is met, converged, on the path and at the optimum the run to tol reaches (within 1e-8)."""
+    problem = built(tuple(SEED))
+    reference = interior_point(LiftedProblem(problem), problem.maps.z0)
+    assert reference.status == "CONVERGED"
+    options = InteriorPointOptions(acceptable_tol=1e-2, acceptable_iter=3)
+    outcome = interior_point(LiftedProblem(problem), problem.maps.z0, options)
+    assert outcome.status == "ACCEPTABLE" and "for 3 iterations" in outcome.message, outcome.message
+    assert outcome.converged and outcome.iterations < reference.iterations
+    assert problem.max_distance(outcome.z) ** 2 <= problem.eps * (1 + 1e-4)
+    assert problem.objective(outcome.z)[0] == pytest.approx(problem.objective(reference.z)[0], rel=1e-8)
+
+
+def test_a_run_that_fails_after_an_acceptable_iterate_ends_there() -> None:
+    """A run stopped by its iteration limit (40, where tol needs 46) after acceptable iterates (acceptable_tol =
+    1e-2, never 1000 in a row) ends at the last one, converged, on the path, at a point SLSQP started there does
+    not improve on by 0.01 %; without the acceptable level (acceptable_tol = 0) it ends not converged."""
+    problem = built(tuple(SEED))
+    options = InteriorPointOptions(max_iter=40, acceptable_tol=1e-2, acceptable_iter=1000)
+    outcome = interior_point(LiftedProblem(problem), problem.maps.z0, options)
     assert outcome.converged and outcome.status == "ACCEPTABLE", outcome.message
-    assert problem.max_distance(outcome.z) ** 2 <= problem.eps * (1 + 1e-4)  # bounds relaxed by 1e-9
+    assert "after 40 iterations without convergence at iteration 40" in outcome.message
+    assert problem.max_distance(outcome.z) ** 2 <= problem.eps * (1 + 1e-4)
     value = problem.objective(outcome.z)[0]
     rows, bound = problem.limit_constraints()
     limits = [lambda z: (rows @ z - bound, rows)] if rows.shape[0] else []
@@ -218,20 +234,9 @@ def test_an_optimum_the_error_cannot_reach_tol_at_ends_at_the_acceptable_level()
         ftol=1e-10,
     )
     assert problem.max_violation(polished.x) <= 1e-2 * problem.eps
-    assert problem.objective(polished.x)[0] >= value * (1 - 1e-3)
-    strict = interior_point(
-        LiftedProblem(problem), problem.maps.z0, InteriorPointOptions(max_iter=1000, acceptable_tol=0.0)
-    )
-    assert not strict.converged, strict.message
-
-
-def test_acceptable_iterations_in_a_row_end_the_run() -> None:
-    """On (24, -20, 30) the error stays below acceptable_tol from iteration 43 without reaching tol: 15
-    acceptable iterations in a row end the run, converged, on the path."""
-    problem = built(sweep((24, -20, 30)))
-    outcome = interior_point(LiftedProblem(problem), problem.maps.z0, InteriorPointOptions(max_iter=1000))
-    assert outcome.status == "ACCEPTABLE" and "for 15 iterations" in outcome.message, outcome.message
-    assert problem.max_distance(outcome.z) ** 2 <= problem.eps * (1 + 1e-4)
+    assert problem.objective(polished.x)[0] >= value * (1 - 1e-4)
+    strict = InteriorPointOptions(max_iter=40, acceptable_tol=0.0)
+    assert interior_point(LiftedProblem(problem), problem.maps.z0, strict).status == "MAXITER_REACHED"
 
 
 def test_a_line_search_the_filter_blocks_at_an_almost_feasible_point_goes_on_after_a_filter_reset() -> None:

@@ -96,10 +96,26 @@ def test_bspline_basis_is_kept_per_instants_and_read_only() -> None:
     for basis, times in zip(bases, (TIMES, dense, TIMES[::-1])):
         assert basis.shape == (4, times.shape[0], 8)
         for order in range(4):
-            np.testing.assert_array_equal(basis[order], BSpline(knots, np.eye(8), 3).derivative(order)(times))
-    np.testing.assert_array_equal(bspline_basis(9, 3, TIMES)[0], BSpline(clamped_knots(9, 3), np.eye(9), 3)(TIMES))
+            reference = BSpline(knots, np.eye(8), 3).derivative(order)(times)
+            np.testing.assert_allclose(basis[order], reference, rtol=0, atol=1e-13 * np.abs(reference).max())
+    reference = BSpline(clamped_knots(9, 3), np.eye(9), 3)(TIMES)
+    np.testing.assert_allclose(bspline_basis(9, 3, TIMES)[0], reference, rtol=0, atol=1e-15)
     with pytest.raises(ValueError):
         bases[0][0, 0, 0] = 1.0
+
+
+@pytest.mark.parametrize("n_coeffs, degree", [(5, 1), (6, 2), (4, 3), (13, 3), (10, 5)])
+def test_bspline_basis_and_derivatives_equal_scipys(n_coeffs: int, degree: int) -> None:
+    """Cox-de Boor against scipy's BSpline, derivatives of orders 0-3, at the ends, on the knots and beyond them."""
+    knots = clamped_knots(n_coeffs, degree)
+    times = np.concatenate([np.linspace(0.0, 1.0, 43), knots, [-0.1, 1.05]])
+    basis = bspline_basis(n_coeffs, degree, times)
+    spline = BSpline(knots, np.eye(n_coeffs), degree)
+    for order in range(4):
+        reference = (spline.derivative(order) if order else spline)(times) if order <= degree else 0.0 * basis[order]
+        np.testing.assert_allclose(
+            basis[order], reference, rtol=0, atol=1e-13 * max(1.0, float(np.abs(reference).max()))
+        )
 
 
 def test_bspline_coefficients_fix_the_ends() -> None:

@@ -33,15 +33,40 @@ def bspline_basis(n_coeffs: int, degree: int, times: np.ndarray) -> np.ndarray:
 
 @lru_cache(maxsize=BASES_KEPT)
 def _basis(n_coeffs: int, degree: int, times_bytes: bytes) -> np.ndarray:
-    from scipy.interpolate import BSpline
-
+    """Cox-de Boor: the basis functions of degrees 0 to ``degree`` at the instants, then each derivative from
+    those of one degree lower, ``d N_{i,p} = p (N_{i,p-1} / (u_{i+p} - u_i) - N_{i+1,p-1} / (u_{i+p+1} - u_{i+1}))``
+    (0 where a denominator is). Times outside the knots extend the end pieces, as scipy's ``BSpline`` does."""
     times = np.frombuffer(times_bytes)
-    spline = BSpline(clamped_knots(n_coeffs, degree), np.eye(n_coeffs), degree)
+    knots = clamped_knots(n_coeffs, degree)
+    span = np.clip(np.searchsorted(knots, times, side="right") - 1, degree, n_coeffs - 1)
+    degrees = [(np.arange(knots.shape[0] - 1)[None, :] == span[:, None]).astype(float)]  # degree 0, (T, m - 1)
+    for order in range(1, degree + 1):
+        lower = degrees[-1]
+        count = knots.shape[0] - order - 1
+        left = _ratio(times[:, None] - knots[None, :count], knots[order : order + count] - knots[:count])
+        right = _ratio(
+            knots[None, order + 1 : order + 1 + count] - times[:, None],
+            knots[order + 1 : order + 1 + count] - knots[1 : 1 + count],
+        )
+        degrees.append(left * lower[:, :count] + right * lower[:, 1 : count + 1])
     basis = np.zeros((ORDERS, times.shape[0], n_coeffs))
-    for order in range(min(ORDERS, degree + 1)):
-        basis[order] = (spline.derivative(order) if order else spline)(times)
+    for derivative in range(min(ORDERS, degree + 1)):
+        values = degrees[degree - derivative]
+        for order in range(degree - derivative + 1, degree + 1):
+            count = knots.shape[0] - order - 1
+            values = order * (
+                _ratio(values[:, :count], knots[order : order + count] - knots[:count])
+                - _ratio(values[:, 1 : count + 1], knots[order + 1 : order + 1 + count] - knots[1 : 1 + count])
+            )
+        basis[derivative] = values
     basis.flags.writeable = False
     return basis
+
+
+def _ratio(numerator: np.ndarray, denominator: np.ndarray) -> np.ndarray:
+    """``numerator / denominator`` (broadcast over the last axis), 0 where the denominator is 0."""
+    safe = np.where(denominator == 0.0, 1.0, denominator)
+    return np.where(denominator == 0.0, 0.0, numerator / safe)
 
 
 def bspline_maps(
