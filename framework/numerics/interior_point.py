@@ -503,10 +503,7 @@ class _Solver:
     def _note_acceptable(self, it: _Iterate, point: _Point, optimality: float, iteration: int) -> bool:
         """Keep the iterate when it is acceptable (``options.acceptable_tol``, the hand within the tube); True
         after ``options.acceptable_iter`` acceptable iterations in a row."""
-        offsets = point.hand - self.lifted.path
-        if optimality <= self.options.acceptable_tol and np.max(np.einsum("ta,ta->t", offsets, offsets)) <= (
-            self.lifted.eps
-        ):
+        if optimality <= self.options.acceptable_tol and self._max_squared_distance(point) <= self.lifted.eps:
             self.acceptable = (it, iteration)
             self.acceptable_run += 1
         else:
@@ -752,9 +749,13 @@ class _Solver:
             nu=mu / slack if slack.size else np.zeros(0),
         )
 
-    def _max_distance(self, point: _Point) -> float:
+    def _max_squared_distance(self, point: _Point) -> float:
+        """The largest ``||x_j - p_j||^2`` over the instants, cm^2."""
         offsets = point.hand - self.lifted.path
-        return float(np.sqrt(np.max(np.einsum("ta,ta->t", offsets, offsets))))
+        return float(np.max(np.einsum("ta,ta->t", offsets, offsets)))
+
+    def _max_distance(self, point: _Point) -> float:
+        return float(np.sqrt(self._max_squared_distance(point)))
 
     def _outcome(self, it: _Iterate, status: str, converged: bool, message: str, iterations: int) -> SolverOutcome:
         z = np.clip(it.z, self.lifted.lower, self.lifted.upper)  # within the relaxation of the bounds

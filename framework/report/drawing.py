@@ -70,6 +70,14 @@ VIEW = (12.0, -60.0)
 DPI = 110
 JOINT_COLOR = "#333333"
 TARGET_COLOR = "black"
+#: The target's marker: an open black circle (on the figure and in its legend, in their own sizes).
+TARGET_MARKER = {
+    "linestyle": "",
+    "marker": "o",
+    "markerfacecolor": "none",
+    "markeredgecolor": TARGET_COLOR,
+    "markeredgewidth": 1.5,
+}
 PATH_COLOR = "#222222"
 SHADOW_COLOR = "#c8c8c8"
 
@@ -287,13 +295,9 @@ def draw_postures(
             [point[0]],
             [point[1]],
             [point[2]],
-            linestyle="",
-            marker="o",
             markersize=11,
-            markerfacecolor="none",
-            markeredgecolor=TARGET_COLOR,
-            markeredgewidth=1.5,
             zorder=4,
+            **TARGET_MARKER,
         )
         mark.set_gid("target")
         if shadow:
@@ -431,13 +435,9 @@ def _finish(fig: Figure, model: KinematicModel, title: str | None, target: bool,
             Line2D(
                 [],
                 [],
-                linestyle="",
-                marker="o",
                 markersize=9,
-                markerfacecolor="none",
-                markeredgecolor=TARGET_COLOR,
-                markeredgewidth=1.5,
                 label="target",
+                **TARGET_MARKER,
             )
         )
     if path:
