@@ -24,6 +24,7 @@ reversal_threshold: 2.0       # deg: a joint's direction reversal counts when it
 limit_margin: 0.05            # share of a joint's range within which it counts as near its limit
 threads: 1                    # BLAS and OpenMP threads per process for a solve (small problems: 1 is fastest)
 plots: true                   # write PNG plots and motion.gif beside result.json
+export: []                    # also write the motion for other tools: osim (model.osim, motion.mot, markers.trc), trc, bvh, c3d, or all
 resume: false                 # true: skip a job whose folder holds its complete result.json (same config)
 allow_targets: false          # true: a plugin node may name its class by _target_ instead of name (trusted configs only)
 score: null                   # a metric of result.json the app returns to an optimizing sweeper (Optuna), e.g. integrated_sq_jerk

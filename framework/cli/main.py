@@ -47,12 +47,16 @@ register_resolver()
 def predict(config: dict[str, Any], directory: Path) -> dict[str, Any]:
     """Run one configured motion prediction and write its files into ``directory``; returns the metrics.
 
-    The plots come first and result.json last, so a folder with a complete result.json holds the whole run.
+    The plots and the exports (config field ``export``: a list of formats of
+    :data:`motionpred.framework.export.writers.FORMATS`, checked before the solve) come first and
+    result.json last, so a folder with a complete result.json holds the whole run.
     """
+    from motionpred.framework.export.writers import checked_formats
     from motionpred.framework.results.files import write_run
     from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings
     from motionpred.framework.run.pipeline import run
 
+    formats = checked_formats("export", config.get("export", []))
     solved = run(config)
     dense = dense_trajectory(solved)
     settings = realism_settings(config)
@@ -61,6 +65,13 @@ def predict(config: dict[str, Any], directory: Path) -> dict[str, Any]:
         from motionpred.framework.report.motion_plots import write_motion_plots
 
         write_motion_plots(directory, solved, dense, settings.duration)
+    if formats:
+        from motionpred.framework.export.run_motion import run_motion
+        from motionpred.framework.export.writers import write_exports
+        from motionpred.framework.results.files import problem_record, trajectory_table
+
+        motion = run_motion(problem_record(solved, config), trajectory_table(solved), settings.duration)
+        write_exports(directory, motion, formats)
     write_run(directory, solved, metrics, config)
     return {"success": solved.result.success, "message": solved.result.message, "metrics": metrics}
 
