@@ -84,6 +84,13 @@ def hand_cm(folder: Path) -> np.ndarray:
     return trajectory(folder)[["hand_x_cm", "hand_y_cm", "hand_z_cm"]].to_numpy()
 
 
+def opensim_module():
+    """OpenSim, logging to the console only (not to opensim.log in the working folder); skips without it."""
+    osim = pytest.importorskip("opensim", reason=MISSING["opensim"])
+    osim.Logger.removeFileSink()
+    return osim
+
+
 def opensim_states(osim, folder: Path):
     """The model of model.osim and, per instant of :data:`INSTANTS`, a state at the coordinates of motion.mot."""
     model = osim.Model(str(folder / "model.osim"))
@@ -103,7 +110,7 @@ def opensim_states(osim, folder: Path):
 
 
 def test_opensim_forward_kinematics_of_the_exported_model_matches_the_hand(exported):
-    osim = pytest.importorskip("opensim", reason=MISSING["opensim"])
+    osim = opensim_module()
     table = trajectory(exported)
     expected = y_up_metres(hand_cm(exported))
     checked = 0
@@ -116,7 +123,7 @@ def test_opensim_forward_kinematics_of_the_exported_model_matches_the_hand(expor
 
 
 def test_opensim_coordinates_keep_the_joint_types_limits_and_units(exported):
-    osim = pytest.importorskip("opensim", reason=MISSING["opensim"])
+    osim = opensim_module()
     problem = load_run_motion(exported)
     model = osim.Model(str(exported / "model.osim"))
     model.initSystem()
@@ -138,7 +145,7 @@ def test_opensim_coordinates_keep_the_joint_types_limits_and_units(exported):
 
 
 def test_trc_markers_read_by_opensim_sit_on_the_models_markers_and_the_hand(exported):
-    osim = pytest.importorskip("opensim", reason=MISSING["opensim"])
+    osim = opensim_module()
     markers = osim.TimeSeriesTableVec3(str(exported / "markers.trc"))
     labels = list(markers.getColumnLabels())
     assert labels == ["torso", "clavicle", "shoulder", "elbow", "wrist", "hand"]

@@ -63,9 +63,8 @@ def _run(folder: Path, names: list[str]) -> int:
     formats = checked_formats("--format", names)
     began = time.perf_counter()
     written = export_run(folder, formats)
-    print(
-        f"{PROG}: {len(written)} files in {time.perf_counter() - began:.2f} s: {', '.join(str(path) for path in written)}"
-    )
+    seconds = time.perf_counter() - began
+    print(f"{PROG}: wrote {', '.join(path.name for path in written)} into {folder} ({seconds:.2f} s)")
     return 0
 
 

@@ -40,8 +40,14 @@ def frame_name(index: int) -> str:
 
 
 def build_model(motion: RunMotion):
-    """The OpenSim model (``opensim.Model``) of the run's chain, with its markers, connections finalized."""
+    """The OpenSim model (``opensim.Model``) of the run's chain, with its markers, connections finalized.
+
+    OpenSim's log then goes to the console only: its default file, opensim.log in the working folder, is
+    not opened.
+    """
     import opensim as osim
+
+    osim.Logger.removeFileSink()
 
     table = motion.table
     model = osim.Model()
