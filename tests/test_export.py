@@ -295,3 +295,14 @@ def test_a_run_with_the_export_field_writes_its_formats(tmp_path, capsys):
     assert export_main([str(tmp_path), "--format", "trc"]) == 0  # the command writes the same file from the folder
     assert (tmp_path / "markers.trc").read_text() == written
     assert len(motion.times) == 11
+
+
+def test_a_problem_json_without_a_dh_table_is_one_line(tmp_path, capsys):
+    folder = make_run(tmp_path / "run", "santos15")
+    problem = json.loads((folder / "problem.json").read_text())
+    del problem["model"]["dh"]
+    write_json(folder / "problem.json", problem)
+    assert export_main([str(folder), "--format", "bvh"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"motionpred-export: error: RUN: {folder / 'problem.json'} is not a motionpred problem.json")
+    assert err.count("\n") == 1 and not (folder / "motion.bvh").exists()

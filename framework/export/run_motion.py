@@ -175,4 +175,10 @@ def load_run_motion(folder: Path) -> RunMotion:
     if not isinstance(problem, dict) or "model" not in problem:
         raise UserError(f"RUN: {folder / PROBLEM_FILE} is not a motionpred problem.json (no model)")
     duration = config.get("duration", DEFAULT_DURATION) if isinstance(config, dict) else DEFAULT_DURATION
-    return run_motion(problem, trajectory, float(duration))
+    try:
+        return run_motion(problem, trajectory, float(duration))
+    except (KeyError, TypeError, ValueError) as error:
+        raise UserError(
+            f"RUN: {folder / PROBLEM_FILE} is not a motionpred problem.json ({type(error).__name__}: {error}); "
+            "run the job again"
+        ) from None
