@@ -306,3 +306,24 @@ def test_a_problem_json_without_a_dh_table_is_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.startswith(f"motionpred-export: error: RUN: {folder / 'problem.json'} is not a motionpred problem.json")
     assert err.count("\n") == 1 and not (folder / "motion.bvh").exists()
+
+
+def test_the_models_link_cylinders_join_each_body_to_its_parent(exported):
+    osim = opensim_module()
+    model = osim.Model(str(exported / "model.osim"))
+    state = model.initSystem()  # q = 0: the prismatic links have their drawn length
+    bodies = [model.getBodySet().get(index).getName() for index in range(model.getBodySet().getSize())]
+    drawn = 0
+    for child, parent in zip(bodies[1:], bodies[:-1]):
+        path = f"/bodyset/{child}/{child}_segment"
+        if not model.hasComponent(path):
+            continue
+        frame = osim.PhysicalOffsetFrame.safeDownCast(model.getComponent(path))
+        half = osim.Cylinder.safeDownCast(frame.get_attached_geometry(0)).get_half_height()
+        ends = [
+            frame.findStationLocationInGround(state, osim.Vec3(0.0, sign * half, 0.0)).to_numpy() for sign in (-1, 1)
+        ]
+        origins = [model.getBodySet().get(name).getPositionInGround(state).to_numpy() for name in (child, parent)]
+        np.testing.assert_allclose(ends, origins, rtol=0, atol=1e-12)
+        drawn += 1
+    assert drawn >= 6  # lumbar to thorax, spine to shoulder, upper arm, forearm, hand, ...

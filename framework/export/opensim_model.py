@@ -10,7 +10,8 @@ A weld joint places ``frame_0`` in the ground: OpenSim's ground is Y up (X forwa
 the project's base frame z up (:data:`~motionpred.framework.export.axes.Y_UP`). Lengths are in
 metres. The bodies carry a nominal mass and inertia (:data:`NOMINAL_MASS`, :data:`NOMINAL_INERTIA`;
 OpenSim refuses a chain of massless bodies): the model is for kinematics (visualizing, inverse
-kinematics on the markers), not for OpenSim's dynamics tools. The virtual markers of
+kinematics on the markers), not for OpenSim's dynamics tools. A sphere marks each DH frame and a cylinder each link (its
+length at q = 0 for a prismatic joint). The virtual markers of
 :func:`~motionpred.framework.export.markers.marker_frames` sit on their bodies.
 """
 
@@ -30,8 +31,11 @@ _X_ONTO_Z = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
 #: The mass of every body, kg, and its principal moments of inertia about its origin, kg m^2: nominal values.
 NOMINAL_MASS = 1e-3
 NOMINAL_INERTIA = 1e-6
-#: Radius of the sphere drawn at each DH frame, m.
+#: Radius of the sphere drawn at each DH frame and of the cylinder drawn along each link, m.
 _SPHERE_RADIUS = 0.01
+_SEGMENT_RADIUS = 0.006
+#: Links shorter than this get no cylinder, cm.
+_SHORTEST_SEGMENT = 1e-6
 
 
 def frame_name(index: int) -> str:
@@ -76,6 +80,13 @@ def build_model(motion: RunMotion):
         coordinate.setDefaultValue(0.0)
         model.addJoint(joint)
     model.addJoint(_weld(osim, "tool", bodies[-2], _trans_xyz(table.tool), bodies[-1], np.eye(4)))
+    for i in range(table.dof):
+        _attach_segment(
+            osim,
+            bodies[i + 1],
+            np.linalg.inv(_trans(2, table.d[i]) @ _trans(0, table.a[i]) @ _rot_x(table.alpha[i]))[:3, 3],
+        )
+    _attach_segment(osim, bodies[-1], -table.tool)
     for label, frame in marker_frames(motion):
         model.addMarker(osim.Marker(label, bodies[frame], osim.Vec3(0.0)))
     model.addMarker(osim.Marker(HAND, bodies[-1], osim.Vec3(0.0)))
@@ -99,6 +110,29 @@ def _body(osim, name: str):
     body = osim.Body(name, NOMINAL_MASS, osim.Vec3(0.0), osim.Inertia(NOMINAL_INERTIA))
     body.attachGeometry(osim.Sphere(_SPHERE_RADIUS))
     return body
+
+
+def _attach_segment(osim, body, parent_origin: np.ndarray) -> None:
+    """Draw a cylinder from the origin of ``body`` to its parent's origin, ``parent_origin`` (3,) cm in the
+    body's frame (at q = 0 for a prismatic joint); none where the two coincide."""
+    length = float(np.linalg.norm(parent_origin))
+    if length < _SHORTEST_SEGMENT:
+        return
+    along = parent_origin / length  # the cylinder's axis is its frame's y axis
+    helper = np.eye(3)[int(np.argmin(np.abs(along)))]
+    x_axis = np.cross(along, helper)
+    x_axis /= np.linalg.norm(x_axis)
+    pose = np.eye(4)
+    pose[:3, :3] = np.column_stack([x_axis, along, np.cross(x_axis, along)])
+    pose[:3, 3] = parent_origin / 2.0
+    location, orientation = _offset(pose)
+    frame = osim.PhysicalOffsetFrame()
+    frame.setName(f"{body.getName()}_segment")
+    frame.setParentFrame(body)
+    frame.set_translation(location)
+    frame.set_orientation(orientation)
+    body.addComponent(frame)
+    frame.attachGeometry(osim.Cylinder(_SEGMENT_RADIUS, length / CM_PER_METRE / 2.0))
 
 
 def _weld(osim, name: str, parent, in_parent: np.ndarray, child, in_child: np.ndarray):
