@@ -115,7 +115,7 @@ def test_newton_step_solves_the_linearized_kkt_equations() -> None:
     it.w = np.full(it.w.shape, 0.5 * lifted.eps)
     point = solver._evaluate(it.z)
     system = solver._factor(it, point, mu)
-    delta = system[1]
+    delta = system[2]
     assert delta > 0.0
     hand_residual, ball_residual = solver._residuals(it, point)
     step = solver._direction(it, point, mu, system, hand_residual, ball_residual)

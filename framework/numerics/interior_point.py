@@ -13,12 +13,13 @@ Each iteration takes one Newton step on the primal-dual equations of the
 barrier problem with the exact Hessian of the Lagrangian,
 ``H = H_f + sum_j Phi_j^T (sum_a y_ja d2 x_ja / dq^2) Phi_j``. sigma, w and
 their multipliers are eliminated per instant (3 x 3 blocks), which leaves one
-dense N x N system in dz,
+N x N system in dz,
 
     (H + sum_j Phi_j^T J_j^T S_j J_j Phi_j + Sigma_bounds + delta I) dz = rhs,
     S_j = (2 eta_j + delta) I + 4 (v_j / (b - w_j) + delta) sigma_j sigma_j^T,
 
-solved by Cholesky. Its factorization succeeding is the inertia test: delta
+solved by Cholesky: dense, or banded where the B-spline basis makes the system block-banded by
+coefficient (:mod:`motionpred.framework.numerics.banded`). Its factorization succeeding is the inertia test: delta
 (added to every primal variable, as in IPOPT) grows until it does.
 The step is accepted by a filter line search on (constraint violation,
 barrier function) with second-order corrections; where the search fails at an
@@ -36,7 +37,7 @@ import numpy as np
 from motionpred.framework.numerics import lifted_kernels
 from motionpred.framework.numerics.lifted_problem import LiftedProblem
 from motionpred.framework.solver import SolverOutcome
-from scipy.linalg.lapack import dpotrf
+from scipy.linalg.lapack import dpbtrf, dpotrf
 
 
 @dataclass(frozen=True)
@@ -317,23 +318,35 @@ class _Solver:
         """Assemble and factor the reduced matrix, with the inertia correction; returns the system's parts.
 
         The matrix is affine in delta: ``M(delta) = M0 + delta (P + I)``, with P the pulled-back
-        ``J^T (I + 4 sigma sigma^T) J / r^2``, so each trial delta costs one Cholesky.
+        ``J^T (I + 4 sigma sigma^T) J / r^2``, so each trial delta costs one Cholesky: dense, or banded
+        in the coefficient-major order where the lifted problem has a band layout
+        (:mod:`motionpred.framework.numerics.banded`) and the objective Hessian lies within it.
         """
         lifted, o = self.lifted, self.options
         lower_gap, upper_gap, slack = self._iterate_gaps(it)
-        base = lifted.objective_hessian(it.z)
-        _add_to_diagonal(
-            base,
-            lifted_kernels.bound_barrier_diagonal(
-                it.z_lower, it.z_upper, lower_gap, upper_gap, self.has_lower, self.has_upper
-            ),
+        diagonal = lifted_kernels.bound_barrier_diagonal(
+            it.z_lower, it.z_upper, lower_gap, upper_gap, self.has_lower, self.has_upper
         )
-        if self.rows.shape[0]:
-            base += self.rows.T @ ((it.nu / slack)[:, None] * self.rows)
+        limits = self.rows.T @ ((it.nu / slack)[:, None] * self.rows) if self.rows.shape[0] else None
+        hessian = lifted.objective_hessian_band(it.z) if lifted.layout is not None else None
+        if hessian is not None:
+            order = lifted.layout.order
+            pull_back, factorize = lifted.pull_back_band, _band_cholesky
+            base = hessian
+            base[0] += diagonal[order]
+            if limits is not None:
+                base += lifted.to_band(limits)[0]
+        else:
+            order = _DENSE
+            pull_back, factorize = lifted.pull_back, _dense_cholesky
+            base = lifted.objective_hessian(it.z)
+            _add_to_diagonal(base, diagonal)
+            if limits is not None:
+                base += limits
         curvature = lifted.contracted_hessians(point.chain, point.jacobian, it.y)
         sigma_w = it.v / (self.bound - it.w)
         count = it.w.shape[0]
-        matrix0 = base + lifted.pull_back(
+        matrix0 = base + pull_back(
             lifted.joint_matrices(curvature, point.jacobian, it.sigma, 2.0 * it.eta, 4.0 * sigma_w)
         )
         regularization = None
@@ -341,17 +354,20 @@ class _Solver:
         while True:
             if delta:
                 if regularization is None:
-                    regularization = lifted.pull_back(
+                    regularization = pull_back(
                         lifted.joint_matrices(
                             np.zeros(curvature.shape), point.jacobian, it.sigma, np.ones(count), np.full(count, 4.0)
                         )
                     )
-                    _add_to_diagonal(regularization, 1.0)
+                    if order.size:
+                        regularization[0] += 1.0
+                    else:
+                        _add_to_diagonal(regularization, 1.0)
                 matrix = matrix0 + delta * regularization
             else:
                 matrix = matrix0
-            factor, info = dpotrf(matrix, lower=1, clean=0, overwrite_a=0)
-            if info == 0 and np.isfinite(factor[-1, -1]):
+            factor = factorize(matrix)
+            if factor is not None:
                 break
             if delta == 0.0:
                 delta = o.delta_first if self.delta_last == 0.0 else max(1e-20, o.delta_shrink * self.delta_last)
@@ -363,7 +379,7 @@ class _Solver:
             self.delta_last = delta
         s_scalar = 2.0 * it.eta + delta
         s_outer = 4.0 * (sigma_w + delta)
-        return factor, delta, s_scalar, s_outer, sigma_w, lower_gap, upper_gap, slack
+        return factor, order, delta, s_scalar, s_outer, sigma_w, lower_gap, upper_gap, slack
 
     def _direction(
         self, it: _Iterate, point: _Point, mu: float, system, hand_residual: np.ndarray, ball_residual: np.ndarray
@@ -371,10 +387,11 @@ class _Solver:
         """The Newton direction for the given constraint residuals (the current ones, or a second-order
         correction's)."""
         lifted = self.lifted
-        factor, delta, s_scalar, s_outer, sigma_w, lower_gap, upper_gap, slack = system
+        factor, order, delta, s_scalar, s_outer, sigma_w, lower_gap, upper_gap, slack = system
         extra = -(self.rows.T @ (mu / slack)) if self.rows.shape[0] else np.zeros(it.z.shape[0])
         dz, d_sigma, dw, dy, d_eta, dv, dz_lower, dz_upper = lifted_kernels.newton_direction(
             factor,
+            order,
             point.gradient,
             extra,
             point.jacobian,
@@ -760,6 +777,24 @@ class _Solver:
     def _outcome(self, it: _Iterate, status: str, converged: bool, message: str, iterations: int) -> SolverOutcome:
         z = np.clip(it.z, self.lifted.lower, self.lifted.upper)  # within the relaxation of the bounds
         return SolverOutcome(z, status, converged, message, iterations, self.evaluations)
+
+
+#: The ``order`` of a dense factor (no permutation) in the Newton step's system.
+_DENSE = np.zeros(0, dtype=np.int64)
+
+
+def _dense_cholesky(matrix: np.ndarray) -> np.ndarray | None:
+    """The lower Cholesky factor of a symmetric (N, N) matrix (LAPACK dpotrf; the upper triangle left as it
+    was), None where the matrix is not positive definite."""
+    factor, info = dpotrf(matrix, lower=1, clean=0, overwrite_a=0)
+    return factor if info == 0 and np.isfinite(factor[-1, -1]) else None
+
+
+def _band_cholesky(band: np.ndarray) -> np.ndarray | None:
+    """The lower band Cholesky factor (width, N) of a symmetric band matrix in lower band storage (LAPACK
+    dpbtrf), None where the matrix is not positive definite."""
+    factor, info = dpbtrf(band, lower=1, overwrite_ab=0)
+    return factor if info == 0 and np.isfinite(factor[0, -1]) else None
 
 
 def _add_to_diagonal(matrix: np.ndarray, values: np.ndarray | float) -> None:

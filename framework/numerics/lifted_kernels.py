@@ -11,6 +11,7 @@ import math
 
 import numpy as np  # noqa: E402
 from motionpred.framework.numerics import numba_cache  # noqa: F401  (sets the cache folder before numba compiles)
+from motionpred.framework.numerics.banded import band_cholesky_solve
 from numba import njit  # noqa: E402
 
 
@@ -113,6 +114,7 @@ def cholesky_solve(factor, rhs):  # pragma: no cover - compiled
 @njit(cache=True)
 def newton_direction(
     factor,
+    order,
     gradient,
     extra_rhs,
     jacobian,
@@ -147,6 +149,9 @@ def newton_direction(
     ``dw = 2 sigma . d sigma + c_ball``, ``eta + d eta = (sigma_w + delta) dw + mu / (b - w)``,
     ``v + dv = mu / (b - w) + sigma_w dw``, bound duals ``z + dz_B = mu / gap -+ z dz / gap``.
 
+    ``factor`` is the dense lower Cholesky factor (N, N) of K where ``order`` is empty, else the lower band
+    factor (width, N) of K permuted by ``order`` (N,) (:mod:`motionpred.framework.numerics.banded`).
+
     Returns dz (N,), d sigma (T, 3), dw (T,), dy (T, 3), d eta (T,), dv (T,), dz_L (N,), dz_U (N,).
     """
     count = sigma.shape[0]
@@ -168,7 +173,7 @@ def newton_direction(
             rhs[i] += mu / lower_gap[i]
         if has_upper[i]:
             rhs[i] -= mu / upper_gap[i]
-    dz = cholesky_solve(factor, rhs)
+    dz = band_cholesky_solve(factor, order, rhs) if order.shape[0] else cholesky_solve(factor, rhs)
     d_sigma = jacobian_times(jacobian, dz, basis)
     dy = np.empty((count, 3))
     dw = np.empty(count)

@@ -21,8 +21,11 @@ from __future__ import annotations
 import numpy as np
 from motionpred.framework.kinematics.dh import DHTable
 from motionpred.framework.kinematics.dh_numba import CompiledDHKinematics
-from motionpred.framework.numerics import lifted_kernels
+from motionpred.framework.numerics import banded, lifted_kernels
 from motionpred.framework.problem import MotionProblem
+
+#: The accepted values of :class:`LiftedProblem`'s ``factorization``.
+FACTORIZATIONS = ("auto", "dense", "banded")
 
 
 class _ModelKinematics:
@@ -50,6 +53,11 @@ class LiftedProblem:
     compiled : bool
         Use the compiled DH kernels where the model has a DH table (default);
         False: the model's numpy kinematics.
+    factorization : {"auto", "dense", "banded"}
+        How the interior point factors its reduced matrix: "auto" (default) banded
+        where the band is narrow enough to be the faster
+        (:data:`motionpred.framework.numerics.banded.BAND_FRACTION`), dense otherwise;
+        "dense" always; "banded" wherever the basis is local (a B-spline's), however wide the band.
 
     Attributes
     ----------
@@ -64,9 +72,16 @@ class LiftedProblem:
         Bounds on z (infinite where none).
     limit_rows, limit_bound : ndarray, shapes (L, N), (L,)
         Sampled joint limits ``limit_rows @ z <= limit_bound`` (L = 0 when the bounds suffice).
+    layout : BandLayout or None
+        The band that holds the reduced matrix (:mod:`motionpred.framework.numerics.banded`), None where the
+        interior point factors it dense.
     """
 
-    def __init__(self, problem: MotionProblem, objective_scale: float = 1.0, compiled: bool = True) -> None:
+    def __init__(
+        self, problem: MotionProblem, objective_scale: float = 1.0, compiled: bool = True, factorization: str = "auto"
+    ) -> None:
+        if factorization not in FACTORIZATIONS:
+            raise ValueError(f"factorization must be one of {', '.join(FACTORIZATIONS)}, not {factorization!r}")
         self.problem = problem
         self.scale = float(objective_scale)
         maps = problem.maps
@@ -86,6 +101,23 @@ class LiftedProblem:
         active = [term for term in problem.objectives if term.weight != 0.0]
         self.quadratic = all(term.constant_hessian for term in active)
         self._anchor: tuple[np.ndarray, float, np.ndarray, np.ndarray] | None = None
+        self._hessian_band: np.ndarray | None = None
+        self.layout = self._band_layout(problem.maps.z0, factorization)
+
+    def _band_layout(self, z0: np.ndarray, factorization: str) -> banded.BandLayout | None:
+        """The band layout, None for the dense factorization: the basis's band widened to the coupling of the
+        objective Hessian (at z0) and of the sampled limits."""
+        force = {"auto": None, "dense": False, "banded": True}[factorization]
+        if force is False or banded.band_layout(self.basis, self.n_joints, 0, force) is None:
+            return None
+        coupling = banded.coefficient_bandwidth(self.objective_hessian(z0), self.n_joints, self.n_free)
+        if self.limit_rows.shape[0]:
+            rows = self.limit_rows != 0.0
+            coupling = max(
+                coupling,
+                banded.coefficient_bandwidth((rows.T.astype(float) @ rows), self.n_joints, self.n_free),
+            )
+        return banded.band_layout(self.basis, self.n_joints, coupling, force)
 
     # ---------------------------------------------------------------- kinematics
 
@@ -130,6 +162,16 @@ class LiftedProblem:
         flat = matrices.reshape(self.n_time, n * n).T @ self._basis_pairs  # (n n, m m)
         return flat.reshape(n, n, m, m).transpose(0, 2, 1, 3).reshape(n * m, n * m)
 
+    def pull_back_band(self, matrices: np.ndarray) -> np.ndarray:
+        """:meth:`pull_back` in the band storage of :attr:`layout`, shape (width, N)."""
+        layout = self.layout
+        return banded.pull_back_band(matrices, self.basis, layout.first, layout.count, layout.width)
+
+    def to_band(self, matrix: np.ndarray) -> tuple[np.ndarray, float]:
+        """A symmetric (N, N) matrix in the band storage of :attr:`layout`, shape (width, N), and the largest
+        ``|entry|`` the band leaves out (0 where it holds the matrix)."""
+        return banded.gather_band(matrix, self.layout.order, self.layout.width)
+
     # ---------------------------------------------------------------- objective
 
     def objective(self, z: np.ndarray) -> tuple[float, np.ndarray]:
@@ -151,3 +193,13 @@ class LiftedProblem:
             self.objective(z)
             return self.scale * self._anchor[3]
         return self.scale * self.problem.objective_hessian(z)
+
+    def objective_hessian_band(self, z: np.ndarray) -> np.ndarray | None:
+        """:meth:`objective_hessian` in the band storage of :attr:`layout` (width, N), a new array; None where
+        the Hessian at z has entries outside the band (then only the dense factorization holds it)."""
+        if self.quadratic:
+            if self._hessian_band is None:
+                self._hessian_band, _ = self.to_band(self.objective_hessian(z))
+            return self._hessian_band.copy(order="F")
+        band, outside = self.to_band(self.objective_hessian(z))
+        return band if outside == 0.0 else None
