@@ -33,9 +33,10 @@ class SolveResult:
     max_violation : float
         Largest constraint violation at z (cm^2 for the path distances).
     solve_seconds : float
-        Wall time of the solve.
-    posture_seconds, total_seconds : float
-        Filled by the pipeline: posture prediction and the whole run.
+        Wall time of the solve (the pipeline takes the loading of compiled kernels out of it).
+    posture_seconds, kernel_seconds, total_seconds : float
+        Filled by the pipeline: posture prediction, the loading and compiling of numba kernels
+        (:mod:`motionpred.framework.numerics.kernel_timing`) and the whole run.
     starts : list of dict
         With restarts (:mod:`motionpred.framework.numerics.restarts`): every start's ``objective``,
         ``success``, ``iterations`` and ``solve_seconds``; empty for one start.
@@ -52,6 +53,7 @@ class SolveResult:
     max_violation: float
     solve_seconds: float
     posture_seconds: float = field(default=0.0)
+    kernel_seconds: float = field(default=0.0)
     total_seconds: float = field(default=0.0)
     starts: list[dict] = field(default_factory=list)
 

@@ -77,7 +77,8 @@ def summary_lines(outcome: dict[str, Any], directory: Path) -> list[str]:
         f"{m['reversals']} (arm {m['reversals_arm']})  wasted motion {100 * m['wasted_motion_fraction']:.0f} %  "
         f"trunk range {m['trunk_range_deg']:.1f} deg",
         f"  {m['n_design_vars']} design variables, {m['iterations']} iterations, {m['evaluations']} evaluations; "
-        f"solve {1000 * m['solve_seconds']:.1f} ms, posture prediction {1000 * m['posture_seconds']:.1f} ms",
+        f"solve {1000 * m['solve_seconds']:.1f} ms, posture prediction {1000 * m['posture_seconds']:.1f} ms, "
+        f"kernel loading {1000 * m['kernel_seconds']:.0f} ms",
         f"  output: {directory}",
     ]
 
@@ -105,6 +106,7 @@ def app(cfg: DictConfig) -> float | None:
     Returns the metric named by the config field ``score`` (see :func:`score`). The modules a solve needs are
     imported here, so that a mistake on the command line is reported before they load.
     """
+    from motionpred.framework.numerics.kernel_timing import announce_compiles
     from motionpred.framework.results.files import RESULT_FILE, error_record, write_json
     from motionpred.framework.run.resume import NO_RESULT, completed
 
@@ -123,6 +125,7 @@ def app(cfg: DictConfig) -> float | None:
                 return score(config.get("score"), record)
             if reason != NO_RESULT:
                 print(f"motionpred: resume: running {directory} again: {reason}")
+        announce_compiles(sys.stderr)
         outcome = predict(config, directory)
         value = score(config.get("score"), outcome)
     except (UserError, OSError) as error:

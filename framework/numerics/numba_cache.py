@@ -4,7 +4,8 @@ numba's ``cache=True`` writes beside the source file by default, which fails
 (and recompiles on every run) where the package is installed read-only, as
 from a wheel into a system or shared environment. Unless the user has set
 ``NUMBA_CACHE_DIR``, the kernels go to ``$XDG_CACHE_HOME/motionpred/numba``
-(``~/.cache/motionpred/numba`` without it). Import this module before defining kernels.
+(``~/.cache/motionpred/numba`` without it). Import this module before defining kernels; it also
+starts the clock of kernel loading (:mod:`motionpred.framework.numerics.kernel_timing`).
 """
 
 from __future__ import annotations
@@ -29,3 +30,7 @@ if "numba" in sys.modules:  # imported already (by another package): its config 
 
     if not _numba_config.CACHE_DIR:
         _numba_config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
+
+from motionpred.framework.numerics.kernel_timing import start_clock  # noqa: E402
+
+start_clock()

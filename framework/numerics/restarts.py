@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 from motionpred.framework.checks import non_negative_integer, positive
+from motionpred.framework.numerics.kernel_timing import kernel_seconds
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.solver import Solver, SolveResult, ranking
 
@@ -54,10 +55,11 @@ def solve_with_restarts(
         lowest objective, else the one nearest to feasible). Its ``iterations``,
         ``evaluations`` and ``solve_seconds`` are those of all starts together (the
         work the run did, counted as the ``sqp`` solver counts its attempts), and ``starts`` lists every
-        start's objective, success, iterations and time.
+        start's objective, success, iterations and time. The times leave out the loading and compiling of
+        compiled kernels (:mod:`motionpred.framework.numerics.kernel_timing`).
     """
     starts = [problem.maps.z0] + perturbed_starts(problem.maps.z0, restarts, scale, seed)
-    results = [solver.solve(problem, start) for start in starts]
+    results = [_solve_without_loading(solver, problem, start) for start in starts]
     best = min(results, key=ranking)
     if restarts:
         best.starts = [
@@ -73,3 +75,12 @@ def solve_with_restarts(
         best.evaluations = sum(result.evaluations for result in results)
         best.solve_seconds = sum(result.solve_seconds for result in results)
     return best
+
+
+def _solve_without_loading(solver: Solver, problem: MotionProblem, start: np.ndarray) -> SolveResult:
+    """``solver.solve(problem, start)``, with the time numba spent loading or compiling kernels during it taken
+    out of its ``solve_seconds``."""
+    loaded = kernel_seconds()
+    result = solver.solve(problem, start)
+    result.solve_seconds -= kernel_seconds() - loaded
+    return result

@@ -128,6 +128,7 @@ def compute_metrics(
         "starts": max(1, len(result.starts)),
         "posture_seconds": result.posture_seconds,
         "solve_seconds": result.solve_seconds,
+        "kernel_seconds": result.kernel_seconds,
         "total_seconds": result.total_seconds,
         **realism_metrics(run, dense, settings or RealismSettings()),
     }

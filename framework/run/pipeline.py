@@ -13,6 +13,7 @@ from motionpred.framework.config.loading import plain
 from motionpred.framework.config.targets import check_targets
 from motionpred.framework.errors import UserError
 from motionpred.framework.model import KinematicModel
+from motionpred.framework.numerics.kernel_timing import kernel_seconds
 from motionpred.framework.numerics.restarts import restart_settings, solve_with_restarts
 from motionpred.framework.objective import MotionContext, Objective
 from motionpred.framework.part_weights import checked_part_weights, weights_by_part
@@ -149,7 +150,7 @@ def build_problem(config: Mapping[str, Any], plugins: Plugins) -> tuple[MotionPr
         model.weights,
         model.weights,
     )
-    began = time.perf_counter()
+    began, loaded = time.perf_counter(), kernel_seconds()
     if q_init is None:
         q_init = predict_posture(model, points[0], eps, weights=weights, aim=END_POSTURE_TIGHTENING).q
     elif np.sum((model.fk(q_init) - points[0]) ** 2) > eps:
@@ -169,7 +170,7 @@ def build_problem(config: Mapping[str, Any], plugins: Plugins) -> tuple[MotionPr
         aim=END_POSTURE_TIGHTENING,
         reference=q_init if reference == "initial" else None,
     ).q
-    posture_seconds = time.perf_counter() - began
+    posture_seconds = time.perf_counter() - began - (kernel_seconds() - loaded)
     maps = plugins.trajectory.maps(q_init, q_final, times, model.lower, model.upper)
     if maps.n_design > MAX_DESIGN_VARIABLES:
         raise UserError(
@@ -183,8 +184,12 @@ def build_problem(config: Mapping[str, Any], plugins: Plugins) -> tuple[MotionPr
 
 
 def run(config: Mapping[str, Any]) -> Run:
-    """Build and solve the motion problem a (composed) config describes."""
-    began = time.perf_counter()
+    """Build and solve the motion problem a (composed) config describes.
+
+    The solve and posture times exclude the loading and compiling of compiled kernels, reported apart as
+    ``kernel_seconds`` (:func:`kernel_seconds`).
+    """
+    began, kernels = time.perf_counter(), kernel_seconds()
     config = plain(config)
     restarts, restart_scale = restart_settings(config)
     plugins = build_plugins(config)
@@ -192,5 +197,6 @@ def run(config: Mapping[str, Any]) -> Run:
         problem, target, posture_seconds = build_problem(config, plugins)
         result = solve_with_restarts(plugins.solver, problem, restarts, restart_scale)
     result.posture_seconds = posture_seconds
+    result.kernel_seconds = kernel_seconds() - kernels
     result.total_seconds = time.perf_counter() - began
     return Run(plugins=plugins, problem=problem, result=result, target=target)
