@@ -15,6 +15,7 @@ from typing import Any, Iterator, Mapping, Sequence
 import numpy as np
 import yaml
 from motionpred.framework.errors import UserError
+from motionpred.framework.numerics.kernel_timing import kernel_seconds
 from motionpred.framework.numerics.restarts import restart_settings, solve_with_restarts
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.results.aggregate import flatten_result
@@ -53,7 +54,7 @@ def solve_target(
     (``cold``, ``warm``, ``cold_after_warm``) and the metric ``discarded_iterations`` the iterations of
     the attempt that was not kept (its time is in ``solve_seconds`` too). A success is added to ``warm``.
     """
-    began = time.perf_counter()
+    began, loaded = time.perf_counter(), kernel_seconds()
     job = {**config, "target": [float(value) for value in target]}
     try:
         problem, final, posture_seconds = build_problem(job, plugins)
@@ -64,6 +65,7 @@ def solve_target(
         else:
             problem, result, start, discarded = _solve_warm(plugins.solver, problem, restarts, warm, job["target"])
         result.posture_seconds = posture_seconds
+        result.kernel_seconds = kernel_seconds() - loaded
         solved = Run(plugins=plugins, problem=problem, result=result, target=final)
         metrics = compute_metrics(solved, dense_trajectory(solved), realism_settings(job))
         result.total_seconds = time.perf_counter() - began
