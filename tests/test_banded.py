@@ -89,10 +89,28 @@ def test_band_cholesky_solve_equals_numpy_solve() -> None:
     )
 
 
+def sampled_limits(lifted: LiftedProblem) -> tuple[np.ndarray, np.ndarray]:
+    """Upper limits on every joint's position at every instant, ``q_i(t_j) <= q_i(t_j at z0) + 1`` (rad), as rows
+    on z (a B-spline's own sampled limits would look the same; its maps bound the coefficients instead)."""
+    rows = np.zeros((lifted.n_time * lifted.n_joints, lifted.n_design))
+    for t in range(lifted.n_time):
+        for i in range(lifted.n_joints):
+            rows[t * lifted.n_joints + i, i * lifted.n_free : (i + 1) * lifted.n_free] = lifted.basis[t]
+    keep = np.abs(rows).sum(axis=1) > 0.0  # the instants whose postures are fixed have none
+    rows = rows[keep]
+    return rows, rows @ lifted.problem.maps.z0 + 1.0
+
+
 @pytest.mark.parametrize(
-    "overrides", [(*SEED, "trajectory.n_coeffs=20"), ("+experiment=natural",)], ids=["20 coefficients", "natural"]
+    ("overrides", "limits"),
+    [
+        ((*SEED, "trajectory.n_coeffs=20"), False),
+        (("+experiment=natural",), False),
+        ((*SEED, "trajectory.n_coeffs=20"), True),
+    ],
+    ids=["20 coefficients", "natural", "sampled limits"],
 )
-def test_banded_newton_step_equals_the_dense_one(overrides: tuple[str, ...]) -> None:
+def test_banded_newton_step_equals_the_dense_one(overrides: tuple[str, ...], limits: bool) -> None:
     """At an interior iterate with random multipliers (on the seed's objective the curvature is indefinite, so the
     inertia correction runs), the two
     factorizations give the same delta and the same step (natural: a non-quadratic objective, whose
@@ -101,6 +119,8 @@ def test_banded_newton_step_equals_the_dense_one(overrides: tuple[str, ...]) -> 
     steps = {}
     for factorization in ("dense", "banded"):
         lifted = LiftedProblem(problem, 0.5, factorization=factorization)
+        if limits:
+            lifted.limit_rows, lifted.limit_bound = sampled_limits(lifted)
         solver = _Solver(lifted, InteriorPointOptions())
         it = solver._start(problem.maps.z0 + 0.05)
         rng = np.random.default_rng(11)

@@ -57,7 +57,7 @@ class LiftedProblem:
         How the interior point factors its reduced matrix: "auto" (default) banded
         where the band is narrow enough to be the faster
         (:data:`motionpred.framework.numerics.banded.BAND_FRACTION`), dense otherwise;
-        "dense" always; "banded" wherever the basis is local (a B-spline's), however wide the band.
+        "dense" always; "banded" always, the band as wide as the problem needs (up to the whole matrix).
 
     Attributes
     ----------
