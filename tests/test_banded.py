@@ -11,6 +11,7 @@ from functools import lru_cache
 
 import numpy as np
 import pytest
+from interior_iterates import random_interior_iterate
 from motionpred.framework.numerics import banded
 from motionpred.framework.numerics.interior_point import InteriorPointOptions, _Solver, interior_point
 from motionpred.framework.numerics.lifted_problem import LiftedProblem
@@ -122,12 +123,7 @@ def test_banded_newton_step_equals_the_dense_one(overrides: tuple[str, ...], lim
         if limits:
             lifted.limit_rows, lifted.limit_bound = sampled_limits(lifted)
         solver = _Solver(lifted, InteriorPointOptions())
-        it = solver._start(problem.maps.z0 + 0.05)
-        rng = np.random.default_rng(11)
-        it.y = rng.normal(scale=0.3, size=it.y.shape)
-        it.eta = 1.0 + rng.random(it.eta.shape)
-        it.sigma = rng.normal(scale=0.002, size=it.sigma.shape)
-        it.w = np.full(it.w.shape, 0.5 * lifted.eps)
+        it = random_interior_iterate(solver, problem.maps.z0)
         point = solver._evaluate(it.z)
         system = solver._factor(it, point, 0.05)
         assert system[1].size == (0 if factorization == "dense" else problem.n_design)

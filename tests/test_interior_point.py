@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from interior_iterates import random_interior_iterate
 from motionpred.framework.config.loading import load_model
 from motionpred.framework.kinematics.dh_numba import CompiledDHKinematics
 from motionpred.framework.numerics import numba_cache
@@ -107,12 +108,7 @@ def test_newton_step_solves_the_linearized_kkt_equations() -> None:
     scale, mu = 0.5, 0.05
     lifted = LiftedProblem(problem, scale)
     solver = _Solver(lifted, InteriorPointOptions())
-    it = solver._start(problem.maps.z0 + 0.05)
-    rng = np.random.default_rng(11)
-    it.y = rng.normal(scale=0.3, size=it.y.shape)
-    it.eta = 1.0 + rng.random(it.eta.shape)
-    it.sigma = rng.normal(scale=0.002, size=it.sigma.shape)
-    it.w = np.full(it.w.shape, 0.5 * lifted.eps)
+    it = random_interior_iterate(solver, problem.maps.z0)
     point = solver._evaluate(it.z)
     system = solver._factor(it, point, mu)
     delta = system[2]

@@ -1,0 +1,19 @@
+"""An interior iterate of the lifted interior point with random multipliers, for tests of its Newton step."""
+
+from __future__ import annotations
+
+import numpy as np
+from motionpred.framework.numerics.interior_point import _Iterate, _Solver
+
+
+def random_interior_iterate(solver: _Solver, z0: np.ndarray, seed: int = 11) -> _Iterate:
+    """The start from ``z0 + 0.05`` with random hand multipliers y (T, 3), ball multipliers eta in [1, 2),
+    offsets sigma of about 0.002 cm and slacks w at half of eps: indefinite curvature on the seed's problem,
+    so that the inertia correction runs."""
+    it = solver._start(z0 + 0.05)
+    rng = np.random.default_rng(seed)
+    it.y = rng.normal(scale=0.3, size=it.y.shape)
+    it.eta = 1.0 + rng.random(it.eta.shape)
+    it.sigma = rng.normal(scale=0.002, size=it.sigma.shape)
+    it.w = np.full(it.w.shape, 0.5 * solver.lifted.eps)
+    return it
