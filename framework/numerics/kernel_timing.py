@@ -86,5 +86,7 @@ def kernel_seconds() -> float:
 
 def announce_compiles(stream: TextIO) -> None:
     """Print one line to ``stream`` when numba next compiles a kernel in this process (not when it loads one
-    from its cache); does not import numba."""
-    _STREAMS.append(stream)
+    from its cache); does not import numba. Asking again for the same stream (a sweep's jobs in one process)
+    still prints one line."""
+    if stream not in _STREAMS:
+        _STREAMS.append(stream)
