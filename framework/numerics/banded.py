@@ -23,9 +23,10 @@ from motionpred.framework.numerics import numba_cache  # noqa: F401  (sets the c
 from numba import njit  # noqa: E402
 
 #: The banded factorization is used where the band holds at most this fraction of the matrix's columns
-#: (``width <= BAND_FRACTION N``); below it the dense Cholesky (LAPACK's blocked dpotrf) is as fast or
-#: faster. Measured by ``benchmarks/bench_coefficients.py`` (see docs/performance.md).
-BAND_FRACTION = 0.5
+#: (``width <= BAND_FRACTION N``); at half (12 coefficients of a cubic B-spline) the dense Cholesky (LAPACK's
+#: blocked dpotrf) and its pull-back are as fast, within the noise, so the tested dense path stays there.
+#: Measured by ``benchmarks/bench_coefficients.py`` (see docs/performance.md).
+BAND_FRACTION = 0.4
 
 
 @dataclass(frozen=True)
@@ -104,7 +105,7 @@ def pull_back_band(matrices, basis, first, count, width):  # pragma: no cover - 
                     q = h * n + j
                     start = j if k == h else 0
                     for i in range(start, n):
-                        columns[q, k * n + i - q] += weight * matrices[t, i, j]
+                        columns[q, k * n + i - q] += weight * matrices[t, j, i]  # M symmetric: row j, read in order
     return columns.T
 
 
