@@ -36,7 +36,8 @@ def permuted(matrix: np.ndarray, order: np.ndarray) -> np.ndarray:
 
 def test_layout_is_chosen_by_size_and_only_for_local_bases() -> None:
     """Cubic B-splines couple 4 coefficients: a band of 4 x 21 rows; at 8 coefficients (4 free) that is the
-    whole matrix (dense), at 12 half of it (dense, the crossover), at 20 (16 free) a quarter (banded); poly6's basis is global (dense)."""
+    whole matrix (dense), at 12 half of it (dense, the crossover), at 20 (16 free) a quarter (banded);
+    poly6's basis is global (dense)."""
     assert LiftedProblem(built(SEED)).layout is None
     assert LiftedProblem(built((*SEED, "trajectory.n_coeffs=12"))).layout is None  # half the matrix: dense
     layout = LiftedProblem(built((*SEED, "trajectory.n_coeffs=20"))).layout
