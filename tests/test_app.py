@@ -89,6 +89,7 @@ def test_command_line_writes_outputs_and_plots(tmp_path: Path) -> None:
         "overlay.png",
         "path.png",
         "motion.gif",
+        "viewer.html",
     ):
         assert (tmp_path / name).stat().st_size > 0, name
 

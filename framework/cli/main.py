@@ -60,7 +60,9 @@ def predict(config: dict[str, Any], directory: Path) -> dict[str, Any]:
     if config.get("plots", True):
         from motionpred.framework.report.motion_plots import write_motion_plots
 
-        write_motion_plots(directory, solved, dense, settings.duration)
+        write_motion_plots(
+            directory, solved, dense, settings.duration, obstacles=config.get("obstacles"), load=config.get("load")
+        )
     write_run(directory, solved, metrics, config)
     return {"success": solved.result.success, "message": solved.result.message, "metrics": metrics}
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Mapping, Sequence
 
 import matplotlib
 
@@ -13,6 +13,7 @@ import numpy as np  # noqa: E402
 from motionpred.framework.model import BODY_PARTS  # noqa: E402
 from motionpred.framework.report.animation import FRAMES, write_animation  # noqa: E402
 from motionpred.framework.report.drawing import overlay_figure, posture_figure, save_figure  # noqa: E402
+from motionpred.framework.report.viewer import VIEWER_FILE, viewer_job, write_viewer  # noqa: E402
 from motionpred.framework.results.metrics import DenseTrajectory  # noqa: E402
 from motionpred.framework.run.pipeline import Run  # noqa: E402
 
@@ -84,10 +85,18 @@ def path_figure(run: Run, dense: DenseTrajectory) -> plt.Figure:
     return fig
 
 
-def write_motion_plots(directory: Path, run: Run, dense: DenseTrajectory, duration: float = 1.0) -> list[Path]:
-    """Write joints.png, snapshots.png, overlay.png, path.png and motion.gif into ``directory``; returns their paths.
+def write_motion_plots(
+    directory: Path,
+    run: Run,
+    dense: DenseTrajectory,
+    duration: float = 1.0,
+    obstacles: Mapping[str, Any] | None = None,
+    load: Mapping[str, Any] | None = None,
+) -> list[Path]:
+    """Write the figures, motion.gif and viewer.html into ``directory``; returns their paths.
 
-    ``duration`` (s) labels the animation's frames in seconds.
+    ``duration`` (s) turns normalized time into seconds; ``obstacles`` and ``load`` are drawn
+    in the viewer (see :func:`motionpred.framework.report.viewer.viewer_job`).
     """
     directory = Path(directory)
     model = run.problem.model
@@ -115,4 +124,15 @@ def write_motion_plots(directory: Path, run: Run, dense: DenseTrajectory, durati
             duration=duration,
         )
     )
+    job = viewer_job(
+        model,
+        duration * dense.times,
+        dense.q[0],
+        dense.q[1] / duration,
+        dense.path,
+        run.target,
+        obstacles=obstacles,
+        load=load,
+    )
+    written.append(write_viewer(directory / VIEWER_FILE, [job]))
     return written

@@ -1,0 +1,71 @@
+"""``motionpred-view``: open a run's or a sweep's interactive viewer in the web browser.
+
+Usage::
+
+    motionpred-view RUN_OR_SWEEP [--no-open]
+
+For a run folder (one holding ``viewer.html``, written by a run with
+``plots=true``) it opens that page. For a sweep folder (job folders below it
+holding their own ``viewer.html``) it first writes the sweep's ``viewer.html``,
+one page that switches between the jobs. A folder that is neither prints one
+line on stderr and exits with 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import webbrowser
+from pathlib import Path
+from typing import Sequence
+
+from motionpred.framework.cli.errors import os_error_line
+from motionpred.framework.errors import UserError
+
+PROG = "motionpred-view"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog=PROG,
+        description="Open the interactive 3-D viewer (viewer.html) of a run folder, or write and open one that "
+        "switches between the jobs of a sweep folder.",
+    )
+    parser.add_argument(
+        "folder", type=Path, metavar="RUN_OR_SWEEP", help="a run folder (hydra.run.dir) or a multirun folder"
+    )
+    parser.add_argument("--no-open", action="store_true", help="write the page and print its path; open no browser")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``motionpred-view``; returns the exit status (0, or 2 on a user error)."""
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as stop:  # argparse has printed its usage line and message
+        return int(stop.code or 0)
+    try:
+        page = viewer_page(args.folder)
+    except (UserError, OSError) as error:
+        print(f"{PROG}: error: {os_error_line(error) if isinstance(error, OSError) else error}", file=sys.stderr)
+        return 2
+    print(f"{PROG}: {page}")
+    if not args.no_open and not webbrowser.open(page.resolve().as_uri()):
+        print(f"{PROG}: no web browser found; open the file above in one")
+    return 0
+
+
+def viewer_page(folder: Path) -> Path:
+    """The page to open for ``folder``: a run's own ``viewer.html``, or a sweep's, written now."""
+    from motionpred.framework.report.viewer import VIEWER_FILE, write_sweep_viewer
+    from motionpred.framework.results.aggregate import job_folders
+
+    if not folder.is_dir():
+        raise UserError(f"RUN_OR_SWEEP: {folder} is not a folder; give a run folder or a multirun folder")
+    if (folder / VIEWER_FILE).is_file() and not job_folders(folder):
+        return folder / VIEWER_FILE
+    return write_sweep_viewer(folder)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

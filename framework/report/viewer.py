@@ -1,0 +1,233 @@
+"""``viewer.html``: one self-contained page that plays a motion in 3-D, offline.
+
+The page (the template :data:`TEMPLATE`, package data beside this module) is a
+small hand-written canvas renderer: an orthographic view draws a capsule as a
+thick line with round caps and a sphere as a disc, exactly, in depth order, so
+the page needs no WebGL and no library. The motion's data are embedded in the
+page as JSON (``<script type="application/json" id="motion-data">``): one job for
+a run, or several for a sweep (:func:`write_sweep_viewer`), between which the
+page switches. It makes no network request.
+
+The data of one job (:func:`viewer_job`): the body of :mod:`motionpred.framework.report.body_shape`
+at up to :data:`MAX_FRAMES` instants, the hand path and the target, optional
+obstacles and a load at the hand, the joint trajectories with their limits and
+the hand speed, all against time in seconds.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from importlib import resources
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+from motionpred.framework.errors import UserError
+from motionpred.framework.model import KinematicModel
+from motionpred.framework.report.body_shape import body_shape
+from motionpred.framework.report.profiles import hand_speed, peak
+from motionpred.framework.results.aggregate import job_folders
+from motionpred.framework.results.atomic import write_atomic
+
+VIEWER_FILE = "viewer.html"
+TEMPLATE = "viewer_page.html"
+#: Most frames of the body the page holds (the curves keep every sample).
+MAX_FRAMES = 121
+#: The obstacle kinds the page draws and the fields (with their lengths) each entry needs.
+OBSTACLE_FIELDS: dict[str, dict[str, int]] = {
+    "spheres": {"center": 3, "radius": 1},
+    "boxes": {"center": 3, "size": 3},
+    "capsules": {"a": 3, "b": 3, "radius": 1},
+    "half_spaces": {"normal": 3, "offset": 1},
+}
+_DATA = re.compile(r'<script type="application/json" id="motion-data">(.*?)</script>', re.S)
+
+
+def viewer_job(
+    model: KinematicModel,
+    seconds: np.ndarray,
+    q: np.ndarray,
+    dq: np.ndarray,
+    path: np.ndarray,
+    target: Sequence[float],
+    title: str | None = None,
+    obstacles: Mapping[str, Any] | None = None,
+    load: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
+    """The data of one motion for the page.
+
+    Parameters
+    ----------
+    model : KinematicModel
+    seconds : ndarray, shape (D,)
+        Sample times, s (``duration`` times the normalized time).
+    q, dq : ndarray, shape (D, n)
+        Joint positions (rad; cm for prismatic joints) and their derivatives per second.
+    path : ndarray, shape (D, 3)
+        The path the hand follows, cm.
+    target : sequence of 3 floats
+        cm.
+    title : str, optional
+        Shown above the view; the model's label by default.
+    obstacles : mapping, optional
+        Lists under the keys of :data:`OBSTACLE_FIELDS` (cm; a box's ``rotation``, a 3x3 matrix whose
+        columns are its axes, is optional; a half-space holds the points x with ``normal . x <= offset``).
+    load : mapping, optional
+        A load at the hand: ``mass_kg`` and/or ``force_N`` (3 numbers), and an optional ``label``.
+
+    Returns
+    -------
+    dict
+        JSON-ready.
+    """
+    seconds = np.asarray(seconds, dtype=float)
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    step = max(1, math.ceil((len(seconds) - 1) / (MAX_FRAMES - 1)))
+    frames = np.unique(np.append(np.arange(0, len(seconds), step), len(seconds) - 1))
+    body = body_shape(model, q[frames])
+    speed = hand_speed(model, q, dq)
+    speed_peak = peak(seconds, speed)
+    joints = []
+    for index, name in enumerate(model.joint_names):
+        revolute = bool(model.revolute[index])
+        scale = 180.0 / np.pi if revolute else 1.0
+        joints.append(
+            {
+                "name": name,
+                "part": model.parts[index],
+                "unit": "deg" if revolute else "cm",
+                "values": _rounded(scale * q[:, index], 3),
+                "lower": _finite(scale * model.lower[index]),
+                "upper": _finite(scale * model.upper[index]),
+            }
+        )
+    return {
+        "title": title if title is not None else model.label,
+        "frame_seconds": _rounded(seconds[frames], 4),
+        "points": _rounded(body.points, 2),
+        "capsules": [[i, j, round(r, 2), colour] for i, j, r, colour in body.capsules],
+        "spheres": [[i, round(r, 2), colour] for i, r, colour in body.spheres],
+        "hand": body.hand,
+        "path": _rounded(np.asarray(path, dtype=float), 2),
+        "target": _rounded(np.asarray(target, dtype=float).reshape(3), 3),
+        "seconds": _rounded(seconds, 4),
+        "joints": joints,
+        "hand_speed": _rounded(speed, 3),
+        "hand_speed_peak": {"time": round(speed_peak.time, 4), "value": round(speed_peak.value, 3)},
+        "obstacles": checked_obstacles(obstacles),
+        "load": checked_load(load),
+    }
+
+
+def checked_obstacles(obstacles: Mapping[str, Any] | None) -> dict[str, list[dict[str, Any]]]:
+    """The obstacle lists, each entry checked against :data:`OBSTACLE_FIELDS`; a bad one raises a UserError."""
+    checked: dict[str, list[dict[str, Any]]] = {kind: [] for kind in OBSTACLE_FIELDS}
+    if obstacles is None:
+        return checked
+    unknown = sorted(set(obstacles) - set(OBSTACLE_FIELDS))
+    if unknown:
+        raise UserError(f"obstacles: unknown kind {unknown[0]!r}; accepted: {', '.join(OBSTACLE_FIELDS)}")
+    for kind, entries in obstacles.items():
+        for number, entry in enumerate(entries or []):
+            item = {}
+            for field, size in OBSTACLE_FIELDS[kind].items():
+                item[field] = _numbers(f"obstacles.{kind}[{number}].{field}", entry.get(field), size)
+            if kind == "boxes" and entry.get("rotation") is not None:
+                rotation = _numbers(f"obstacles.boxes[{number}].rotation", np.ravel(entry["rotation"]).tolist(), 9)
+                item["rotation"] = np.reshape(rotation, (3, 3)).tolist()
+            checked[kind].append(item)
+    return checked
+
+
+def checked_load(load: Mapping[str, Any] | None) -> dict[str, Any] | None:
+    """A load at the hand with its label (e.g. ``"2 kg"``), or None; a bad field raises a UserError."""
+    if load is None:
+        return None
+    mass = load.get("mass_kg")
+    force = load.get("force_N")
+    if mass is None and force is None:
+        raise UserError("load: give mass_kg (kg) and/or force_N (3 numbers, N)")
+    checked: dict[str, Any] = {}
+    words = []
+    if mass is not None:
+        checked["mass_kg"] = _numbers("load.mass_kg", mass, 1)
+        words.append(f"{checked['mass_kg']:g} kg")
+    if force is not None:
+        checked["force_N"] = _numbers("load.force_N", force, 3)
+        words.append(f"{np.linalg.norm(checked['force_N']):.3g} N")
+    checked["label"] = str(load.get("label") or ", ".join(words))
+    return checked
+
+
+def page(jobs: Sequence[Mapping[str, Any]]) -> str:
+    """The page holding ``jobs`` (each from :func:`viewer_job`, with a ``name`` for a sweep's menu)."""
+    template = resources.files("motionpred.framework.report").joinpath(TEMPLATE).read_text(encoding="utf-8")
+    data = json.dumps({"jobs": list(jobs)}, separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
+    return template.replace("/*MOTION_DATA*/", data)
+
+
+def write_viewer(path: str | Path, jobs: Sequence[Mapping[str, Any]]) -> Path:
+    """Write the page of ``jobs`` to ``path`` atomically; returns the path."""
+    path = Path(path)
+    text = page(jobs)
+    write_atomic(path, lambda stream: stream.write(text))
+    return path
+
+
+def read_jobs(path: str | Path) -> list[dict[str, Any]]:
+    """The jobs embedded in a ``viewer.html``; a file that holds none raises a UserError."""
+    path = Path(path)
+    match = _DATA.search(path.read_text(encoding="utf-8"))
+    if match is None:
+        raise UserError(f"{path}: not a motionpred viewer page (no motion data in it)")
+    return json.loads(match.group(1).replace("<\\/", "</"))["jobs"]
+
+
+def write_sweep_viewer(sweep_dir: str | Path) -> Path:
+    """One page for a sweep folder that switches between its jobs' viewers; returns its path.
+
+    The jobs are the sweep's job folders (:func:`~motionpred.framework.results.aggregate.job_folders`) that
+    hold a ``viewer.html``, in folder order; each is named by its folder and its overrides.
+    """
+    sweep_dir = Path(sweep_dir)
+    folders = [folder for folder in job_folders(sweep_dir) if (folder / VIEWER_FILE).is_file()]
+    if not folders:
+        raise UserError(
+            f"{sweep_dir}: neither a run folder with a {VIEWER_FILE} nor a sweep folder with jobs that have one "
+            "(run with plots=true)"
+        )
+    jobs = []
+    for folder in folders:
+        overrides = _overrides(folder)
+        name = folder.name + (": " + " ".join(overrides) if overrides else "")
+        jobs.extend({**job, "name": name} for job in read_jobs(folder / VIEWER_FILE))
+    return write_viewer(sweep_dir / VIEWER_FILE, jobs)
+
+
+def _overrides(folder: Path) -> list[str]:
+    """A job's command-line overrides as Hydra recorded them (``.hydra/overrides.yaml``)."""
+    import yaml
+
+    listed = yaml.safe_load((folder / ".hydra" / "overrides.yaml").read_text(encoding="utf-8"))
+    return [str(item) for item in listed or []]
+
+
+def _numbers(field: str, value: Any, size: int) -> Any:
+    try:
+        array = np.asarray(value, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        array = np.empty(0)
+    if array.size != size or not np.all(np.isfinite(array)):
+        wanted = "a finite number" if size == 1 else f"{size} finite numbers"
+        raise UserError(f"{field} must be {wanted}; got {value!r}")
+    return float(array[0]) if size == 1 else array.tolist()
+
+
+def _rounded(values: np.ndarray, digits: int) -> list:
+    return np.round(np.asarray(values, dtype=float), digits).tolist()
+
+
+def _finite(value: float) -> float | None:
+    return round(float(value), 3) if np.isfinite(value) else None
