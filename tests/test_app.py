@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from motionpred.framework.cli.main import predict
+from motionpred.framework.report.motion_plots import FIGURES
 from motionpred.framework.testing import composed_config
 
 REPO = Path(__file__).resolve().parents[1]
@@ -84,10 +85,7 @@ def test_command_line_writes_outputs_and_plots(tmp_path: Path) -> None:
         "result.json",
         "trajectory.csv",
         "problem.json",
-        "joints.png",
-        "snapshots.png",
-        "overlay.png",
-        "path.png",
+        *(f"{figure}.{kind}" for figure in FIGURES for kind in ("png", "svg")),
         "motion.gif",
         "viewer.html",
     ):

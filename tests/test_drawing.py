@@ -57,8 +57,12 @@ def test_draw_postures_lines_follow_joint_positions(arm):
     (target,) = [line for line in ax.get_lines() if line.get_gid() == "target"]
     np.testing.assert_allclose(np.column_stack(target.get_data_3d()), [[20.0, 30.0, 0.0]])
     # equal scaling: the three axis ranges have the same length
-    spans = [np.ptp(ax.get_xlim()), np.ptp(ax.get_ylim()), np.ptp(ax.get_zlim())]
-    np.testing.assert_allclose(spans, spans[0])
+    # equal scaling: each axis range is in proportion to the box's side along it
+    spans = np.array([np.ptp(ax.get_xlim()), np.ptp(ax.get_ylim()), np.ptp(ax.get_zlim())])
+    ratios = spans / np.asarray(ax.get_box_aspect())
+    np.testing.assert_allclose(ratios, ratios[0])
+    # the box holds the chain and the target; the flat arm's z side is the shortest allowed
+    assert spans[2] == pytest.approx(drawing.MIN_SIDE_SHARE * spans.max())
     assert "cm" in ax.get_xlabel() and "cm" in ax.get_zlabel()
 
 

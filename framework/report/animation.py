@@ -9,12 +9,14 @@ from typing import Sequence
 
 import numpy as np
 from matplotlib.animation import PillowWriter
+from matplotlib.lines import Line2D
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.report.drawing import (
+    PANEL_HEIGHT_SHARE,
     add_3d_axes,
     draw_postures,
+    legend_handles,
     new_figure,
-    part_legend_handles,
     posture_points,
 )
 
@@ -22,9 +24,10 @@ from motionpred.framework.report.drawing import (
 FRAMES = 25
 #: Frames per second of the GIF: the 25 frames of a 1 s movement play in 2 s.
 FPS = 12
-#: Size (inches) and resolution of the animation.
-SIZE = 4.6
-ANIMATION_DPI = 80
+#: Width (inches) and resolution of the animation: 640 x 580 pixels.
+SIZE = 6.4
+ANIMATION_DPI = 100
+TRACE_COLOR = "#c44e52"
 
 
 def write_animation(
@@ -69,9 +72,11 @@ def write_animation(
     extent += [] if target is None else [np.asarray(target, dtype=float).reshape(1, 3)]
     extent += [] if hand_path is None else [np.asarray(hand_path, dtype=float).reshape(-1, 3)]
     extent = np.concatenate(extent)
-    fig = new_figure(SIZE, SIZE + 0.4)
-    fig.legend(handles=part_legend_handles(model), loc="lower center", ncol=3, frameon=False, fontsize=8)
-    fig.subplots_adjust(left=0.0, right=1.0, bottom=0.1, top=0.92)
+    fig = new_figure(SIZE, PANEL_HEIGHT_SHARE * SIZE + 1.0)
+    handles = legend_handles(model, target is not None, hand_path is not None)
+    handles.append(Line2D([], [], color=TRACE_COLOR, linewidth=1.2, label="hand so far"))
+    fig.legend(handles=handles, loc="lower center", ncol=int(np.ceil(len(handles) / 2)), frameon=False, fontsize=9)
+    fig.subplots_adjust(left=0.0, right=1.0, bottom=0.12, top=0.94)
     writer = PillowWriter(fps=fps)
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, scratch = tempfile.mkstemp(suffix=".gif", prefix=f".{path.stem}.", dir=path.parent)
@@ -85,7 +90,7 @@ def write_animation(
                 ax = add_3d_axes(fig, 1, 1, 1)
                 draw_postures(ax, model, q[frame], target=target, path=hand_path, extent=extent, linewidth=2.5)
                 trace = points[: frame + 1, -1]
-                ax.plot(trace[:, 0], trace[:, 1], trace[:, 2], color="#c44e52", linewidth=1.2, gid="trace")
+                ax.plot(trace[:, 0], trace[:, 1], trace[:, 2], color=TRACE_COLOR, linewidth=1.2, gid="trace")
                 ax.set_title(f"{model.label}: t = {times[frame] * duration:.2f} s", fontsize=10)
                 writer.grab_frame()
         os.replace(scratch, path)

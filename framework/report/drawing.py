@@ -79,6 +79,12 @@ TARGET_MARKER = {
     "markeredgewidth": 1.5,
 }
 PATH_COLOR = "#222222"
+#: Shortest side of a 3-D box as a share of its longest (:func:`set_equal_limits`).
+MIN_SIDE_SHARE = 0.35
+#: Height of a 3-D panel as a share of its width: a reach seen from the front-right is wider than high.
+PANEL_HEIGHT_SHARE = 0.75
+#: mplot3d's zoom of a 3-D box in its axes.
+BOX_ZOOM = 1.2
 SHADOW_COLOR = "#c8c8c8"
 
 
@@ -130,19 +136,24 @@ def posture_points(model: KinematicModel, postures: np.ndarray) -> np.ndarray:
 
 
 def set_equal_limits(ax, points: np.ndarray, margin: float = 0.08) -> None:
-    """Make ``ax`` a cube (equal scale on x, y, z) holding all ``points`` (shape (..., 3)) with a margin."""
+    """Fit ``ax`` to all ``points`` (shape (..., 3)) with a margin, at equal scale on x, y and z.
+
+    The box takes the shape of the points' extent (its aspect is the three ranges), so a flat
+    or long motion does not sit small inside a cube; no side is shorter than
+    :data:`MIN_SIDE_SHARE` of the longest.
+    """
     points = np.asarray(points, dtype=float).reshape(-1, 3)
     points = points[np.all(np.isfinite(points), axis=1)]
     if points.size == 0:
         points = np.zeros((1, 3))
     low, high = points.min(axis=0), points.max(axis=0)
     centre = 0.5 * (low + high)
-    half = 0.5 * float(np.max(high - low)) * (1.0 + 2.0 * margin)
-    half = max(half, 1.0)
-    ax.set_xlim(centre[0] - half, centre[0] + half)
-    ax.set_ylim(centre[1] - half, centre[1] + half)
-    ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_box_aspect((1.0, 1.0, 1.0), zoom=0.88)
+    half = 0.5 * (high - low) * (1.0 + 2.0 * margin)
+    half = np.maximum(half, max(MIN_SIDE_SHARE * float(half.max()), 1.0))
+    ax.set_xlim(centre[0] - half[0], centre[0] + half[0])
+    ax.set_ylim(centre[1] - half[1], centre[1] + half[1])
+    ax.set_zlim(centre[2] - half[2], centre[2] + half[2])
+    ax.set_box_aspect(tuple(half), zoom=BOX_ZOOM)
 
 
 def draw_postures(
@@ -321,7 +332,7 @@ def posture_figure(
     target: Sequence[float] | None = None,
     path: np.ndarray | None = None,
     suptitle: str | None = None,
-    panel_size: float = 4.2,
+    panel_size: float = 4.8,
     view: tuple[float, float] = VIEW,
 ) -> Figure:
     """Postures side by side, one 3-D subplot each, on common axis limits.
@@ -357,7 +368,7 @@ def posture_figure(
     if path is not None:
         extent.append(np.asarray(path, dtype=float).reshape(-1, 3))
     extent = np.concatenate(extent)
-    fig = new_figure(panel_size * count, panel_size + 0.6)
+    fig = new_figure(panel_size * count, PANEL_HEIGHT_SHARE * panel_size + 1.0)
     for k in range(count):
         ax = add_3d_axes(fig, 1, count, k + 1, view=view)
         draw_postures(ax, model, q[k], target=target, path=path, extent=extent)
@@ -403,7 +414,7 @@ def overlay_figure(
     """
     q = np.atleast_2d(np.asarray(postures, dtype=float))
     alphas = np.linspace(min_alpha, 1.0, q.shape[0]) if q.shape[0] > 1 else np.ones(1)
-    fig = new_figure(size, size + 0.4)
+    fig = new_figure(size, PANEL_HEIGHT_SHARE * size + 1.0)
     ax = add_3d_axes(fig, 1, 1, 1, view=view)
     draw_postures(ax, model, q, target=target, path=path, alphas=alphas)
     _finish(fig, model, title, target is not None, path is not None)
@@ -419,6 +430,13 @@ def save_figure(fig: Figure, path: str | Path, dpi: int = DPI) -> Path:
     return path
 
 
+def save_png_and_svg(fig: Figure, path: str | Path, dpi: int = DPI) -> list[Path]:
+    """Write ``fig`` as a PNG at ``path`` and as an SVG beside it (same stem), atomically, and close it."""
+    svg = Path(path).with_suffix(".svg")
+    write_atomic(svg, lambda stream: fig.savefig(stream, format="svg"), mode="wb")
+    return [save_figure(fig, path, dpi=dpi), svg]
+
+
 def part_legend_handles(model: KinematicModel) -> list[Line2D]:
     """Legend entries for the segment kinds the model has, in chain order."""
     seen: list[str] = []
@@ -428,20 +446,18 @@ def part_legend_handles(model: KinematicModel) -> list[Line2D]:
     return [Line2D([], [], color=SEGMENT_COLORS[kind], linewidth=3, label=kind) for kind in seen]
 
 
-def _finish(fig: Figure, model: KinematicModel, title: str | None, target: bool, path: bool) -> None:
+def legend_handles(model: KinematicModel, target: bool, path: bool) -> list[Line2D]:
+    """Legend entries for the model's segment kinds and, where drawn, the target and the hand path."""
     handles = part_legend_handles(model)
     if target:
-        handles.append(
-            Line2D(
-                [],
-                [],
-                markersize=9,
-                label="target",
-                **TARGET_MARKER,
-            )
-        )
+        handles.append(Line2D([], [], markersize=9, label="target", **TARGET_MARKER))
     if path:
         handles.append(Line2D([], [], linestyle="--", color=PATH_COLOR, label="hand path"))
+    return handles
+
+
+def _finish(fig: Figure, model: KinematicModel, title: str | None, target: bool, path: bool) -> None:
+    handles = legend_handles(model, target, path)
     width_in = fig.get_figwidth()
     ncol = len(handles) if width_in >= 1.3 * len(handles) else int(np.ceil(len(handles) / 2))
     fig.legend(handles=handles, loc="lower center", ncol=ncol, frameon=False, fontsize=9)
