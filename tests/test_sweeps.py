@@ -158,6 +158,8 @@ def test_one_job_with_plots_and_an_interrupted_sweep(tmp_path: Path) -> None:
     sweep(directory, "n_time=11", "plots=true")
     assert (directory / "0" / "overlay.png").stat().st_size > 0
     check_report(directory)
+    assert 'href="viewer.html"' in (directory / "report.html").read_text()
+    assert (directory / "viewer.html").stat().st_size > 0
     # A job killed before its result.json, and a planned job that never started: listed as missing.
     shutil.copytree(directory / "0", directory / "1")
     (directory / "1" / "result.json").unlink()

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
 from motionpred.framework.cli.view import main as view_main
 from motionpred.framework.errors import UserError
 from motionpred.framework.registry import REGISTRY
-from motionpred.framework.report import viewer
+from motionpred.framework.report import scene, viewer
 from motionpred.framework.report.body_shape import HEAD_RADIUS, SEGMENT_RADIUS, body_shape
 from motionpred.framework.report.profiles import hand_speed, joint_velocities, peak
 from motionpred.framework.testing import composed_config
@@ -145,17 +146,21 @@ def test_job_data_and_page_round_trip(arm, tmp_path) -> None:
         ({"spheres": [{"center": [1, 2], "radius": 1}]}, "obstacles.spheres[0].center must be 3 finite numbers"),
         ({"capsules": [{"a": [0, 0, 0], "b": [1, 1, 1]}]}, "obstacles.capsules[0].radius must be a finite number"),
         ({"cones": []}, "obstacles: unknown kind 'cones'; accepted: spheres, boxes, capsules, half_spaces"),
+        ({"boxes": [[0, 0, 0]]}, "obstacles.boxes[0] must be a mapping with center, size; got [0, 0, 0]"),
+        ([1, 2], "obstacles must map kinds (spheres, boxes, capsules, half_spaces) to lists; got [1, 2]"),
     ],
 )
 def test_bad_obstacles_name_the_field(obstacles, field) -> None:
-    with pytest.raises(UserError, match=field.replace("[", r"\[").replace("]", r"\]").replace(".", r"\.")):
-        viewer.checked_obstacles(obstacles)
+    with pytest.raises(UserError, match=re.escape(field)):
+        scene.checked_obstacles(obstacles)
 
 
 def test_load_needs_mass_or_force() -> None:
     with pytest.raises(UserError, match="load: give mass_kg"):
-        viewer.checked_load({"label": "box"})
-    assert viewer.checked_load({"force_N": [3, 0, -4]})["label"] == "5 N"
+        scene.checked_load({"label": "box"})
+    with pytest.raises(UserError, match="load must be a mapping"):
+        scene.checked_load(2.0)
+    assert scene.checked_load({"force_N": [3, 0, -4]})["label"] == "5 N"
 
 
 def write_sweep(arm, root):
@@ -187,3 +192,43 @@ def test_motionpred_view_refuses_a_folder_without_viewer_in_one_line(make, tmp_p
     assert view_main([str(folder), "--no-open"]) == 2
     err = capsys.readouterr().err.splitlines()
     assert len(err) == 1 and err[0].startswith("motionpred-view: error: ") and str(folder) in err[0]
+
+
+def test_sweep_report_links_a_viewer_of_its_jobs(arm, tmp_path) -> None:
+    import pandas as pd
+    from motionpred.framework.report.report import write_report
+
+    write_sweep(arm, tmp_path)
+    summary = pd.DataFrame({"job": [0, 1], "status": ["success", "success"], "folder": ["0", "1"]})
+    report = write_report(tmp_path, summary).read_text()
+    assert viewer.viewer_link("viewer.html") in report
+    assert [job["name"] for job in viewer.read_jobs(tmp_path / "viewer.html")] == [
+        "0: target=[1,2,3]",
+        "1: target=[4,5,6]",
+    ]
+
+
+def test_sweep_page_holds_at_most_max_sweep_jobs(arm, tmp_path, monkeypatch, capsys) -> None:
+    write_sweep(arm, tmp_path)
+    monkeypatch.setattr(viewer, "MAX_SWEEP_JOBS", 1)
+    assert view_main([str(tmp_path), "--no-open"]) == 0
+    assert (
+        capsys.readouterr().out.splitlines()[-1]
+        == "motionpred-view: the page holds the first 1 of the sweep's 2 jobs with a viewer"
+    )
+    assert len(viewer.read_jobs(tmp_path / "viewer.html")) == 1
+
+
+def test_a_bad_obstacle_ends_the_run_before_its_solve(tmp_path, monkeypatch) -> None:
+    from motionpred.framework.cli.main import predict
+    from motionpred.framework.run import pipeline
+
+    def no_solve(config):
+        raise AssertionError("the run was solved before its obstacles were checked")
+
+    monkeypatch.setattr(pipeline, "run", no_solve)
+    config = composed_config([])
+    config["obstacles"] = {"spheres": [{"center": [1, 2], "radius": 3}]}
+    with pytest.raises(UserError, match=re.escape("obstacles.spheres[0].center must be 3 finite numbers; got [1, 2]")):
+        predict(config, tmp_path)
+    assert list(tmp_path.iterdir()) == []

@@ -49,10 +49,12 @@ def predict(config: dict[str, Any], directory: Path) -> dict[str, Any]:
 
     The plots come first and result.json last, so a folder with a complete result.json holds the whole run.
     """
+    from motionpred.framework.report.scene import scene_of
     from motionpred.framework.results.files import write_run
     from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings
     from motionpred.framework.run.pipeline import run
 
+    obstacles, load = scene_of(config)  # checked before the solve: a bad entry costs no solve
     solved = run(config)
     dense = dense_trajectory(solved)
     settings = realism_settings(config)
@@ -60,9 +62,7 @@ def predict(config: dict[str, Any], directory: Path) -> dict[str, Any]:
     if config.get("plots", True):
         from motionpred.framework.report.motion_plots import write_motion_plots
 
-        write_motion_plots(
-            directory, solved, dense, settings.duration, obstacles=config.get("obstacles"), load=config.get("load")
-        )
+        write_motion_plots(directory, solved, dense, settings.duration, obstacles=obstacles, load=load)
     write_run(directory, solved, metrics, config)
     return {"success": solved.result.success, "message": solved.result.message, "metrics": metrics}
 

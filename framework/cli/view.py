@@ -50,6 +50,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{PROG}: error: {os_error_line(error) if isinstance(error, OSError) else error}", file=sys.stderr)
         return 2
     print(f"{PROG}: {page}")
+    shown = _jobs_left_out(args.folder)
+    if shown:
+        print(f"{PROG}: the page holds the first {shown[0]} of the sweep's {shown[1]} jobs with a viewer")
     if not args.no_open and not webbrowser.open(page.resolve().as_uri()):
         print(f"{PROG}: no web browser found; open the file above in one")
     return 0
@@ -65,6 +68,14 @@ def viewer_page(folder: Path) -> Path:
     if (folder / VIEWER_FILE).is_file() and not job_folders(folder):
         return folder / VIEWER_FILE
     return write_sweep_viewer(folder)
+
+
+def _jobs_left_out(folder: Path) -> tuple[int, int] | None:
+    """(jobs on the page, jobs with a viewer) for a sweep with more than the page holds, else None."""
+    from motionpred.framework.report.viewer import MAX_SWEEP_JOBS, sweep_viewer_jobs
+
+    count = len(sweep_viewer_jobs(folder))
+    return (MAX_SWEEP_JOBS, count) if count > MAX_SWEEP_JOBS else None
 
 
 if __name__ == "__main__":

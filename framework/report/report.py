@@ -43,6 +43,7 @@ from motionpred.framework.model import BODY_PARTS, KinematicModel
 from motionpred.framework.registry import REGISTRY
 from motionpred.framework.report.drawing import add_3d_axes, draw_postures, new_figure, part_legend_handles, save_figure
 from motionpred.framework.report.motion_plots import SNAPSHOT_TIMES
+from motionpred.framework.report.viewer import sweep_viewer_jobs, viewer_link, write_sweep_viewer
 from motionpred.framework.results.aggregate import CRASHED, MISSING, SUMMARY_FILE, job_config, status_counts
 from motionpred.framework.results.atomic import write_atomic
 from motionpred.framework.results.files import PROBLEM_FILE, TRAJECTORY_FILE
@@ -151,6 +152,8 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame) -> Path:
         save_figure(made[0], sweep_dir / name)
         figures.append((name, made[1]))
     page = report_html(sweep_dir, summary, figures)
+    if sweep_viewer_jobs(sweep_dir):
+        page = page.replace("</body>", f"{viewer_link(write_sweep_viewer(sweep_dir).name)}</body>")
     path = sweep_dir / REPORT_FILE
     write_atomic(path, lambda stream: stream.write(page))
     return path

@@ -16,6 +16,7 @@ the hand speed, all against time in seconds.
 
 from __future__ import annotations
 
+import html
 import json
 import math
 import re
@@ -28,6 +29,7 @@ from motionpred.framework.errors import UserError
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.report.body_shape import body_shape
 from motionpred.framework.report.profiles import hand_speed, peak
+from motionpred.framework.report.scene import checked_load, checked_obstacles
 from motionpred.framework.results.aggregate import job_folders
 from motionpred.framework.results.atomic import write_atomic
 
@@ -35,13 +37,8 @@ VIEWER_FILE = "viewer.html"
 TEMPLATE = "viewer_page.html"
 #: Most frames of the body the page holds (the curves keep every sample).
 MAX_FRAMES = 121
-#: The obstacle kinds the page draws and the fields (with their lengths) each entry needs.
-OBSTACLE_FIELDS: dict[str, dict[str, int]] = {
-    "spheres": {"center": 3, "radius": 1},
-    "boxes": {"center": 3, "size": 3},
-    "capsules": {"a": 3, "b": 3, "radius": 1},
-    "half_spaces": {"normal": 3, "offset": 1},
-}
+#: Most jobs a sweep's page holds.
+MAX_SWEEP_JOBS = 60
 _DATA = re.compile(r'<script type="application/json" id="motion-data">(.*?)</script>', re.S)
 
 
@@ -72,7 +69,7 @@ def viewer_job(
     title : str, optional
         Shown above the view; the model's label by default.
     obstacles : mapping, optional
-        Lists under the keys of :data:`OBSTACLE_FIELDS` (cm; a box's ``rotation``, a 3x3 matrix whose
+        Lists under the keys of :data:`~motionpred.framework.report.scene.OBSTACLE_FIELDS` (cm; a box's ``rotation``, a 3x3 matrix whose
         columns are its axes, is optional; a half-space holds the points x with ``normal . x <= offset``).
     load : mapping, optional
         A load at the hand: ``mass_kg`` and/or ``force_N`` (3 numbers), and an optional ``label``.
@@ -121,46 +118,6 @@ def viewer_job(
     }
 
 
-def checked_obstacles(obstacles: Mapping[str, Any] | None) -> dict[str, list[dict[str, Any]]]:
-    """The obstacle lists, each entry checked against :data:`OBSTACLE_FIELDS`; a bad one raises a UserError."""
-    checked: dict[str, list[dict[str, Any]]] = {kind: [] for kind in OBSTACLE_FIELDS}
-    if obstacles is None:
-        return checked
-    unknown = sorted(set(obstacles) - set(OBSTACLE_FIELDS))
-    if unknown:
-        raise UserError(f"obstacles: unknown kind {unknown[0]!r}; accepted: {', '.join(OBSTACLE_FIELDS)}")
-    for kind, entries in obstacles.items():
-        for number, entry in enumerate(entries or []):
-            item = {}
-            for field, size in OBSTACLE_FIELDS[kind].items():
-                item[field] = _numbers(f"obstacles.{kind}[{number}].{field}", entry.get(field), size)
-            if kind == "boxes" and entry.get("rotation") is not None:
-                rotation = _numbers(f"obstacles.boxes[{number}].rotation", np.ravel(entry["rotation"]).tolist(), 9)
-                item["rotation"] = np.reshape(rotation, (3, 3)).tolist()
-            checked[kind].append(item)
-    return checked
-
-
-def checked_load(load: Mapping[str, Any] | None) -> dict[str, Any] | None:
-    """A load at the hand with its label (e.g. ``"2 kg"``), or None; a bad field raises a UserError."""
-    if load is None:
-        return None
-    mass = load.get("mass_kg")
-    force = load.get("force_N")
-    if mass is None and force is None:
-        raise UserError("load: give mass_kg (kg) and/or force_N (3 numbers, N)")
-    checked: dict[str, Any] = {}
-    words = []
-    if mass is not None:
-        checked["mass_kg"] = _numbers("load.mass_kg", mass, 1)
-        words.append(f"{checked['mass_kg']:g} kg")
-    if force is not None:
-        checked["force_N"] = _numbers("load.force_N", force, 3)
-        words.append(f"{np.linalg.norm(checked['force_N']):.3g} N")
-    checked["label"] = str(load.get("label") or ", ".join(words))
-    return checked
-
-
 def page(jobs: Sequence[Mapping[str, Any]]) -> str:
     """The page holding ``jobs`` (each from :func:`viewer_job`, with a ``name`` for a sweep's menu)."""
     template = resources.files("motionpred.framework.report").joinpath(TEMPLATE).read_text(encoding="utf-8")
@@ -185,25 +142,38 @@ def read_jobs(path: str | Path) -> list[dict[str, Any]]:
     return json.loads(match.group(1).replace("<\\/", "</"))["jobs"]
 
 
+def sweep_viewer_jobs(sweep_dir: str | Path) -> list[Path]:
+    """The job folders of a sweep that hold a ``viewer.html``, in folder order."""
+    return [folder for folder in job_folders(Path(sweep_dir)) if (folder / VIEWER_FILE).is_file()]
+
+
 def write_sweep_viewer(sweep_dir: str | Path) -> Path:
     """One page for a sweep folder that switches between its jobs' viewers; returns its path.
 
-    The jobs are the sweep's job folders (:func:`~motionpred.framework.results.aggregate.job_folders`) that
-    hold a ``viewer.html``, in folder order; each is named by its folder and its overrides.
+    The jobs are those of :func:`sweep_viewer_jobs`, the first :data:`MAX_SWEEP_JOBS` of them
+    (the page would grow by about 170 kB a job); each is named by its folder and its overrides.
     """
     sweep_dir = Path(sweep_dir)
-    folders = [folder for folder in job_folders(sweep_dir) if (folder / VIEWER_FILE).is_file()]
+    folders = sweep_viewer_jobs(sweep_dir)
     if not folders:
         raise UserError(
             f"{sweep_dir}: neither a run folder with a {VIEWER_FILE} nor a sweep folder with jobs that have one "
             "(run with plots=true)"
         )
     jobs = []
-    for folder in folders:
+    for folder in folders[:MAX_SWEEP_JOBS]:
         overrides = _overrides(folder)
         name = folder.name + (": " + " ".join(overrides) if overrides else "")
         jobs.extend({**job, "name": name} for job in read_jobs(folder / VIEWER_FILE))
     return write_viewer(sweep_dir / VIEWER_FILE, jobs)
+
+
+def viewer_link(name: str) -> str:
+    """The HTML paragraph with which a sweep's report links its viewer page ``name``."""
+    return (
+        f'<h2>Interactive viewer</h2><p><a href="{html.escape(name)}">{html.escape(name)}</a>: '
+        "every job's motion in 3-D (play, time slider, views), one job at a time.</p>"
+    )
 
 
 def _overrides(folder: Path) -> list[str]:
@@ -212,17 +182,6 @@ def _overrides(folder: Path) -> list[str]:
 
     listed = yaml.safe_load((folder / ".hydra" / "overrides.yaml").read_text(encoding="utf-8"))
     return [str(item) for item in listed or []]
-
-
-def _numbers(field: str, value: Any, size: int) -> Any:
-    try:
-        array = np.asarray(value, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        array = np.empty(0)
-    if array.size != size or not np.all(np.isfinite(array)):
-        wanted = "a finite number" if size == 1 else f"{size} finite numbers"
-        raise UserError(f"{field} must be {wanted}; got {value!r}")
-    return float(array[0]) if size == 1 else array.tolist()
 
 
 def _rounded(values: np.ndarray, digits: int) -> list:

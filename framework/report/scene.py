@@ -1,0 +1,91 @@
+"""Scene data a run may carry for its viewer: obstacles and a load at the hand, checked.
+
+Config fields (cm, N)::
+
+    obstacles:
+      spheres:     [{center: [x, y, z], radius: r}]
+      boxes:       [{center: [x, y, z], size: [sx, sy, sz], rotation: 3x3 (optional, columns the box axes)}]
+      capsules:    [{a: [x, y, z], b: [x, y, z], radius: r}]
+      half_spaces: [{normal: [nx, ny, nz], offset: c}]    # the points x with normal . x <= c
+    load: {mass_kg: m, force_N: [fx, fy, fz], label: text}  # mass_kg and/or force_N; label optional
+
+A malformed entry raises a :class:`~motionpred.framework.errors.UserError` naming the field.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+import numpy as np
+from motionpred.framework.errors import UserError
+
+#: The obstacle kinds the page draws and the fields (with their lengths) each entry needs.
+OBSTACLE_FIELDS: dict[str, dict[str, int]] = {
+    "spheres": {"center": 3, "radius": 1},
+    "boxes": {"center": 3, "size": 3},
+    "capsules": {"a": 3, "b": 3, "radius": 1},
+    "half_spaces": {"normal": 3, "offset": 1},
+}
+
+
+def scene_of(config: Mapping[str, Any]) -> tuple[dict[str, list[dict[str, Any]]], dict[str, Any] | None]:
+    """The checked ``obstacles`` and ``load`` of a run's config (empty lists and None where absent)."""
+    return checked_obstacles(config.get("obstacles")), checked_load(config.get("load"))
+
+
+def checked_obstacles(obstacles: Mapping[str, Any] | None) -> dict[str, list[dict[str, Any]]]:
+    """The obstacle lists, each entry checked against :data:`OBSTACLE_FIELDS`; a bad one raises a UserError."""
+    checked: dict[str, list[dict[str, Any]]] = {kind: [] for kind in OBSTACLE_FIELDS}
+    if obstacles is None:
+        return checked
+    if not isinstance(obstacles, Mapping):
+        raise UserError(f"obstacles must map kinds ({', '.join(OBSTACLE_FIELDS)}) to lists; got {obstacles!r}")
+    unknown = sorted(set(obstacles) - set(OBSTACLE_FIELDS))
+    if unknown:
+        raise UserError(f"obstacles: unknown kind {unknown[0]!r}; accepted: {', '.join(OBSTACLE_FIELDS)}")
+    for kind, entries in obstacles.items():
+        for number, entry in enumerate(entries or []):
+            if not isinstance(entry, Mapping):
+                fields = ", ".join(OBSTACLE_FIELDS[kind])
+                raise UserError(f"obstacles.{kind}[{number}] must be a mapping with {fields}; got {entry!r}")
+            item = {}
+            for field, size in OBSTACLE_FIELDS[kind].items():
+                item[field] = _numbers(f"obstacles.{kind}[{number}].{field}", entry.get(field), size)
+            if kind == "boxes" and entry.get("rotation") is not None:
+                rotation = _numbers(f"obstacles.boxes[{number}].rotation", np.ravel(entry["rotation"]).tolist(), 9)
+                item["rotation"] = np.reshape(rotation, (3, 3)).tolist()
+            checked[kind].append(item)
+    return checked
+
+
+def checked_load(load: Mapping[str, Any] | None) -> dict[str, Any] | None:
+    """A load at the hand with its label (e.g. ``"2 kg"``), or None; a bad field raises a UserError."""
+    if load is None:
+        return None
+    if not isinstance(load, Mapping):
+        raise UserError(f"load must be a mapping with mass_kg and/or force_N; got {load!r}")
+    mass = load.get("mass_kg")
+    force = load.get("force_N")
+    if mass is None and force is None:
+        raise UserError("load: give mass_kg (kg) and/or force_N (3 numbers, N)")
+    checked: dict[str, Any] = {}
+    words = []
+    if mass is not None:
+        checked["mass_kg"] = _numbers("load.mass_kg", mass, 1)
+        words.append(f"{checked['mass_kg']:g} kg")
+    if force is not None:
+        checked["force_N"] = _numbers("load.force_N", force, 3)
+        words.append(f"{np.linalg.norm(checked['force_N']):.3g} N")
+    checked["label"] = str(load.get("label") or ", ".join(words))
+    return checked
+
+
+def _numbers(field: str, value: Any, size: int) -> Any:
+    try:
+        array = np.asarray(value, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        array = np.empty(0)
+    if array.size != size or not np.all(np.isfinite(array)):
+        wanted = "a finite number" if size == 1 else f"{size} finite numbers"
+        raise UserError(f"{field} must be {wanted}; got {value!r}")
+    return float(array[0]) if size == 1 else array.tolist()
