@@ -83,11 +83,12 @@ def write_animation(
     os.close(handle)
     os.chmod(scratch, 0o644)
     try:
+        ax = add_3d_axes(fig, 1, 1, 1)
         with writer.saving(fig, scratch, dpi=ANIMATION_DPI):
             for frame in range(q.shape[0]):
-                for old in fig.axes:
-                    fig.delaxes(old)
-                ax = add_3d_axes(fig, 1, 1, 1)
+                # One 3-D axes for every frame (making one costs more than drawing a frame): only its lines change.
+                for line in list(ax.lines):
+                    line.remove()
                 draw_postures(ax, model, q[frame], target=target, path=hand_path, extent=extent, linewidth=2.5)
                 trace = points[: frame + 1, -1]
                 ax.plot(trace[:, 0], trace[:, 1], trace[:, 2], color=TRACE_COLOR, linewidth=1.2, gid="trace")

@@ -123,7 +123,9 @@ def joint_figure(model: KinematicModel, seconds: np.ndarray, q: np.ndarray, colu
             ax.xaxis.set_tick_params(labelbottom=True)
             ax.set_xlabel(TIME_LABEL)
     fig.suptitle(f"Joint trajectories: {model.label} (shaded: beyond the joint's limits)")
-    fig.tight_layout()
+    # Fixed margins (inches): tight_layout costs seconds on 21 panels.
+    height = fig.get_figheight()
+    fig.subplots_adjust(left=0.06, right=0.99, bottom=0.55 / height, top=1.0 - 0.55 / height, hspace=0.45, wspace=0.22)
     return fig
 
 
