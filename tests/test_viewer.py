@@ -232,3 +232,18 @@ def test_a_bad_obstacle_ends_the_run_before_its_solve(tmp_path, monkeypatch) -> 
     with pytest.raises(UserError, match=re.escape("obstacles.spheres[0].center must be 3 finite numbers; got [1, 2]")):
         predict(config, tmp_path)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_motionpred_view_opens_the_page_in_the_web_browser(arm, tmp_path, monkeypatch, capsys) -> None:
+    import webbrowser
+
+    write_sweep(arm, tmp_path)
+    opened = []
+    monkeypatch.setattr(webbrowser, "open", lambda uri: opened.append(uri) or True)
+    assert view_main([str(tmp_path / "0")]) == 0
+    assert opened == [(tmp_path / "0" / "viewer.html").resolve().as_uri()]
+    monkeypatch.setattr(webbrowser, "open", lambda uri: False)
+    assert view_main([str(tmp_path / "0")]) == 0
+    assert (
+        capsys.readouterr().out.splitlines()[-1] == "motionpred-view: no web browser found; open the file above in one"
+    )
