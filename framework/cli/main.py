@@ -52,11 +52,13 @@ def predict(config: dict[str, Any], directory: Path) -> dict[str, Any]:
     result.json last, so a folder with a complete result.json holds the whole run.
     """
     from motionpred.framework.export.writers import checked_formats
+    from motionpred.framework.report.scene import scene_of
     from motionpred.framework.results.files import write_run
     from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings
     from motionpred.framework.run.pipeline import run
 
     formats = checked_formats("export", config.get("export", []))
+    obstacles, load = scene_of(config)  # checked before the solve: a bad entry costs no solve
     solved = run(config)
     dense = dense_trajectory(solved)
     settings = realism_settings(config)
@@ -64,7 +66,7 @@ def predict(config: dict[str, Any], directory: Path) -> dict[str, Any]:
     if config.get("plots", True):
         from motionpred.framework.report.motion_plots import write_motion_plots
 
-        write_motion_plots(directory, solved, dense, settings.duration)
+        write_motion_plots(directory, solved, dense, settings.duration, obstacles=obstacles, load=load)
     if formats:
         from motionpred.framework.export.run_motion import run_motion
         from motionpred.framework.export.writers import write_exports
