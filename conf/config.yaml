@@ -8,6 +8,7 @@ defaults:
   - trajectory: bspline
   - objective: [displacement]
   - solver: sqp
+  - subject: null             # the body for the dynamics: subject=female_p05 | male_p50 | male_p95 (conf/subject/)
   - _self_
 
 target: [41.0, -55.0, 32.0]   # cm, base frame (x forward, y left, z up)
@@ -26,6 +27,9 @@ threads: 1                    # BLAS and OpenMP threads per process for a solve 
 plots: true                   # write PNG plots and motion.gif beside result.json
 resume: false                 # true: skip a job whose folder holds its complete result.json (same config)
 allow_targets: false          # true: a plugin node may name its class by _target_ instead of name (trusted configs only)
+load:                         # what the hand carries (docs/dynamics.md); any load builds the body's dynamics
+  mass_kg: 0.0                # kg, held at the grip (0 to 50)
+  force_n: null               # N: 3 values, a force on the hand in base coordinates
 score: null                   # a metric of result.json the app returns to an optimizing sweeper (Optuna), e.g. integrated_sq_jerk
 
 hydra:

@@ -16,6 +16,7 @@ import numpy as np
 from motionpred.framework.errors import UserError
 
 if TYPE_CHECKING:
+    from motionpred.framework.dynamics.inverse import InverseDynamics
     from motionpred.framework.model import KinematicModel
 
 
@@ -33,6 +34,9 @@ class MotionContext:
         End postures, neutral posture, joint limits and the model's discomfort weights.
     parts : tuple of str, length n
         Body part of each joint.
+    dynamics : InverseDynamics or None
+        The subject's body, the load and the movement's duration, where a term or the outputs need
+        joint torques (:attr:`Objective.needs_dynamics`); None otherwise.
     """
 
     times: np.ndarray
@@ -44,10 +48,17 @@ class MotionContext:
     upper: np.ndarray
     weights: np.ndarray
     parts: tuple[str, ...]
+    dynamics: InverseDynamics | None = None
 
     @classmethod
     def of_model(
-        cls, model: KinematicModel, times: np.ndarray, path: np.ndarray, q_init: np.ndarray, q_final: np.ndarray
+        cls,
+        model: KinematicModel,
+        times: np.ndarray,
+        path: np.ndarray,
+        q_init: np.ndarray,
+        q_final: np.ndarray,
+        dynamics: InverseDynamics | None = None,
     ) -> MotionContext:
         """The context of a motion of ``model`` from ``q_init`` to ``q_final`` along ``path`` (T, 3) at ``times`` (T,)."""
         return cls(
@@ -60,6 +71,7 @@ class MotionContext:
             upper=model.upper,
             weights=model.weights,
             parts=tuple(model.parts),
+            dynamics=dynamics,
         )
 
 
@@ -111,10 +123,19 @@ class SampleHessian:
     hand : ndarray, shape (T,) or None
         ``h_j`` where d^2 f / d x(t_j)^2 = h_j I (3 x 3); the problem forms the
         Gauss-Newton term J^T h_j J with the hand Jacobian.
+    gauss_newton : ndarray, shape (T, r, 4, n), or None
+        For a term that is (about) a sum of squared residuals coupling the joints: ``G_j``, the
+        Jacobian of r residuals of instant j with respect to that instant's samples (all 4 orders);
+        the curvature is ``sum_j G_j^T G_j`` (with ``gauss_newton_mix``: of the mixed residuals).
+    gauss_newton_mix : ndarray, shape (R, T), or None
+        Residuals that mix the instants: residual set k is ``sum_j mix[k, j] g_j`` for the
+        per-instant residuals g_j whose Jacobians are ``gauss_newton`` (e.g. differences in time).
     """
 
     q: np.ndarray
     hand: np.ndarray | None = field(default=None)
+    gauss_newton: np.ndarray | None = field(default=None)
+    gauss_newton_mix: np.ndarray | None = field(default=None)
 
 
 class Objective(ABC):
@@ -130,6 +151,8 @@ class Objective(ABC):
     #: True where :meth:`hessian` does not depend on the samples (a term quadratic in the joint
     #: samples): the problem then pulls it back to the design variables once.
     constant_hessian: bool = False
+    #: True for a term of the joint torques: the problem's context then carries the body's dynamics.
+    needs_dynamics: bool = False
 
     def __init__(self, weight: float = 1.0) -> None:
         if not isinstance(weight, (int, float)) or not np.isfinite(weight) or weight < 0:

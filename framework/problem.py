@@ -109,6 +109,8 @@ class MotionProblem:
             blocks += term.weight * np.einsum("ktm,kti,ktp->imp", self.maps.basis, curvature.q, self.maps.basis)
             if curvature.hand is not None:
                 hand += term.weight * curvature.hand
+            if curvature.gauss_newton is not None:
+                total += term.weight * self._gauss_newton(curvature.gauss_newton, curvature.gauss_newton_mix)
         for joint in range(n):
             total[joint * m : (joint + 1) * m, joint * m : (joint + 1) * m] += blocks[joint]
         if np.any(hand):
@@ -116,6 +118,17 @@ class MotionProblem:
             flat = jz.reshape(-1, self.n_design)
             total += flat.T @ flat
         return total
+
+    def _gauss_newton(self, residuals: np.ndarray, mix: np.ndarray | None) -> np.ndarray:
+        """``J^T J`` (N, N) for residual Jacobians in sample space (T, r, 4, n), mixed over instants by ``mix`` (R, T)."""
+        orders = residuals.shape[2]
+        jz = np.einsum("trki,ktm->trim", residuals, self.maps.basis[:orders]).reshape(
+            self.n_time, residuals.shape[1], self.n_design
+        )
+        if mix is not None:
+            jz = np.einsum("kt,trn->krn", mix, jz)
+        flat = jz.reshape(-1, self.n_design)
+        return flat.T @ flat
 
     def hand_jacobian_z(self, samples: Samples) -> np.ndarray:
         """d x(t_j) / d z, shape (T, 3, N)."""

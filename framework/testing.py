@@ -168,7 +168,8 @@ def small_problem(
     reach 32.55 in 0.02 s: the ``sqp`` solver's fallback then solves it (a
     reproducer of that weakness).
 
-    The 3-link planar arm of :func:`small_model` moves from q = (0, 30, 30) deg
+    The context carries the default subject's body dynamics on the arm (where Pinocchio is installed),
+    for the terms of the joint torques. The 3-link planar arm of :func:`small_model` moves from q = (0, 30, 30) deg
     along a minimum-jerk straight path to the target (30, 30, 0) cm; the final
     posture comes from :func:`motionpred.framework.run.posture.predict_posture`. With 3 joints
     for 2 task coordinates the arm is redundant, so the objectives matter.
@@ -200,8 +201,20 @@ def small_problem(
     points = minimum_jerk_points(model.fk(q_init), np.array(ARM_TARGET), times)
     q_final = predict_posture(model, points[-1], eps).q
     maps = trajectory.maps(q_init, q_final, times, model.lower, model.upper)
-    context = MotionContext.of_model(model, times, points, q_init, q_final)
+    context = MotionContext.of_model(model, times, points, q_init, q_final, _default_dynamics(model))
     return MotionProblem(model=model, maps=maps, context=context, objectives=terms, eps=eps)
+
+
+def _default_dynamics(model: KinematicModel) -> Any:
+    """The default subject's segments on the small problem's arm where Pinocchio is installed (the torque
+    terms need them), else None."""
+    from importlib.util import find_spec
+
+    if find_spec("pinocchio") is None:
+        return None
+    from motionpred.framework.dynamics.build import body_dynamics
+
+    return body_dynamics(model)
 
 
 def random_design(problem: MotionProblem, seed: int = 0, scale: float = 0.2) -> np.ndarray:

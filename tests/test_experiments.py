@@ -33,12 +33,14 @@ def test_the_experiments_are_the_studies_of_the_issue() -> None:
     assert EXPERIMENTS == [
         "compare_natural",
         "compare_seed",
+        "load_effect",
         "natural",
         "reach_distance",
         "seed_15dof_dot",
         "seed_21dof_sqp",
         "seed_poly6",
         "sweep_coeffs",
+        "subject_effect",
         "sweep_targets",
         "tune_weights",
     ]

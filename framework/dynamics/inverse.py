@@ -65,11 +65,19 @@ class InverseDynamics:
     strength: np.ndarray
     segments: list[PlacedSegment] = field(default_factory=list)
     _data: Any = field(default=None, init=False, repr=False)
+    #: The last samples' torques and Jacobians (framework.dynamics.sampled.torque_jacobians).
+    _sampled: tuple | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
         self._data = self.pin_model.createData()
         self._si = np.where(self.model.revolute, 1.0, CM)  # model unit -> SI unit, per joint
         self._arm = np.where(self.model.revolute, CM, 1.0)  # hand Jacobian cm -> m (per rad), or m per m
+        self._upper = np.triu(np.ones((self.model.dof, self.model.dof), dtype=bool))
+
+    @property
+    def velocity_scale(self) -> np.ndarray:
+        """d qdot / d q' (n,): SI units per model unit, over the duration (1/s)."""
+        return self._si / self.duration
 
     def physical(self, q: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) -> tuple[np.ndarray, ...]:
         """The samples (T, n) in SI units and seconds: positions, velocities (/s), accelerations (/s^2)."""
@@ -95,11 +103,11 @@ class InverseDynamics:
         tau = np.empty((count, n))
         d_q, d_v, d_a = np.empty((3, count, n, n))
         for index in range(count):
-            args = (self.pin_model, self._data, position[index], speed[index], accel[index])
-            tau[index] = pin.rnea(*args)
-            dq, dv, da = pin.computeRNEADerivatives(*args)
-            d_q[index], d_v[index] = dq, dv
-            d_a[index] = np.triu(da) + np.triu(da, 1).T  # Pinocchio fills the upper triangle of M
+            dq, dv, da = pin.computeRNEADerivatives(
+                self.pin_model, self._data, position[index], speed[index], accel[index]
+            )
+            tau[index], d_q[index], d_v[index], d_a[index] = self._data.tau, dq, dv, da
+        d_a = np.where(self._upper, d_a, d_a.swapaxes(1, 2))  # Pinocchio fills the upper triangle of M
         d_q *= self._si
         d_v *= self._si / self.duration
         d_a *= self._si / self.duration**2

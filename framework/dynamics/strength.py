@@ -6,7 +6,7 @@ after Stobbe 1982 and Schanne 1972), rounded, averaged over the two directions
 of each joint (flexion and extension, abduction and adduction, ...): trunk 150,
 shoulder 60, elbow 60, forearm (pronation, supination) 8, wrist 10 N m for men.
 The shoulder girdle's prismatic joints of santos15 take the force of a shrug,
-about 400 N. Women's values are 0.6 of men's for the arm and 0.65 for the trunk
+about 400 N (70 N m at the 17 cm clavicle of santos21's revolute girdle). Women's values are 0.6 of men's for the arm and 0.65 for the trunk
 (the ratios of the same tables). A part the table lacks takes the shoulder's.
 """
 
@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 #: Men's strength by body part: N m for revolute joints.
-MALE_STRENGTH_NM = {"torso": 150.0, "clavicle": 60.0, "shoulder": 60.0, "elbow": 60.0, "forearm": 8.0, "wrist": 10.0}
+MALE_STRENGTH_NM = {"torso": 150.0, "clavicle": 70.0, "shoulder": 60.0, "elbow": 60.0, "forearm": 8.0, "wrist": 10.0}
 #: Men's strength of a prismatic joint (the shoulder girdle's elevation and protraction), N.
 MALE_STRENGTH_N = 400.0
 #: Women's strength as a share of men's: the trunk and the rest.

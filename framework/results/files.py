@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from motionpred.framework.results.atomic import write_atomic
+from motionpred.framework.results.dynamics_outputs import motion_columns, peaks_by_joint
 from motionpred.framework.run.pipeline import Run
 from motionpred.framework.run.resume import config_digest
 
@@ -29,8 +30,10 @@ def write_csv(path: Path, table: pd.DataFrame) -> None:
     write_atomic(path, lambda stream: table.to_csv(stream, index=False, lineterminator="\n"))
 
 
-def trajectory_table(run: Run) -> pd.DataFrame:
-    """One row per instant: t, every joint (deg for revolute, cm for prismatic), hand, path point, distance."""
+def trajectory_table(run: Run, duration: float = 1.0) -> pd.DataFrame:
+    """One row per instant: t, every joint (deg for revolute, cm for prismatic), hand, path point, distance,
+    then the joints' velocities, accelerations (for a movement of ``duration`` s) and torques where known
+    (:func:`~motionpred.framework.results.dynamics_outputs.motion_columns`)."""
     import pandas as pd
 
     problem = run.problem
@@ -48,7 +51,8 @@ def trajectory_table(run: Run) -> pd.DataFrame:
     for axis, key in enumerate("xyz"):
         table[f"path_{key}_cm"] = problem.context.path[:, axis]
     table["distance_cm"] = np.linalg.norm(samples.hand - problem.context.path, axis=1)
-    return table
+    extra = motion_columns(problem, samples, duration)
+    return pd.concat([table, pd.DataFrame(extra)], axis=1)
 
 
 def problem_record(run: Run, config: dict[str, Any]) -> dict[str, Any]:
@@ -111,7 +115,14 @@ def result_record(run: Run, metrics: dict[str, Any], config: dict[str, Any]) -> 
         "starts": result.starts,
         "target": run.target,
         "config_digest": config_digest(config),
+        **_dynamics_record(run),
     }
+
+
+def _dynamics_record(run: Run) -> dict[str, Any]:
+    """``{"dynamics": per-joint peaks}`` where the run carries the body's dynamics, else nothing."""
+    peaks = peaks_by_joint(run.problem, run.problem.samples(run.result.z))
+    return {"dynamics": peaks} if peaks else {}
 
 
 def error_record(message: str, config: dict[str, Any] | None) -> dict[str, Any]:
@@ -154,7 +165,7 @@ def write_run(directory: Path, run: Run, metrics: dict[str, Any], config: dict[s
     """Write trajectory.csv, problem.json, then result.json (last, so its presence means a complete run)."""
     directory = Path(directory)
     written = [directory / TRAJECTORY_FILE, directory / PROBLEM_FILE, directory / RESULT_FILE]
-    write_csv(written[0], trajectory_table(run))
+    write_csv(written[0], trajectory_table(run, float(config.get("duration", 1.0))))
     write_json(written[1], problem_record(run, config))
     write_json(written[2], result_record(run, metrics, config))
     return written

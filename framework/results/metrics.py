@@ -12,6 +12,7 @@ from motionpred.framework.kinematics.body_frames import arm_length, shoulder_cen
 from motionpred.framework.measures import discomfort, displacement, inconsistency
 from motionpred.framework.model import BODY_PARTS
 from motionpred.framework.results import realism
+from motionpred.framework.results.dynamics_outputs import dynamics_metrics
 from motionpred.framework.run.pipeline import Run
 from motionpred.framework.trajectory import TrajectoryMaps
 
@@ -130,6 +131,7 @@ def compute_metrics(
         "solve_seconds": result.solve_seconds,
         "total_seconds": result.total_seconds,
         **realism_metrics(run, dense, settings or RealismSettings()),
+        **dynamics_metrics(problem, samples),
     }
 
 

@@ -11,6 +11,10 @@ from motionpred.framework.checks import one_of, positive, vector3
 from motionpred.framework.config.limits import MAX_DESIGN_VARIABLES, MAX_N_TIME, MAX_POSITION_CM
 from motionpred.framework.config.loading import plain
 from motionpred.framework.config.targets import check_targets
+from motionpred.framework.dynamics.anthropometry import subject_from_config
+from motionpred.framework.dynamics.build import body_dynamics, scaled_to_stature
+from motionpred.framework.dynamics.inverse import InverseDynamics
+from motionpred.framework.dynamics.load import load_from_config
 from motionpred.framework.errors import UserError
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.numerics.restarts import restart_settings, solve_with_restarts
@@ -66,8 +70,11 @@ def build_plugins(config: Mapping[str, Any]) -> Plugins:
             "objective: choose at least one objective term, e.g. objective=[displacement]; known: "
             + ", ".join(REGISTRY.names("objective"))
         )
+    model = REGISTRY.create("model", config.get("model"), allow_target=allow)
+    if config.get("subject") is not None:  # a DH model's link lengths follow the subject's stature
+        model = scaled_to_stature(model, subject_from_config(config["subject"]))
     return Plugins(
-        model=REGISTRY.create("model", config.get("model"), allow_target=allow),
+        model=model,
         path=REGISTRY.create("path", config.get("path"), allow_target=allow),
         trajectory=REGISTRY.create("trajectory", config.get("trajectory"), allow_target=allow),
         objectives=[REGISTRY.create("objective", term, allow_target=allow) for term in objectives.values()],
@@ -177,9 +184,22 @@ def build_problem(config: Mapping[str, Any], plugins: Plugins) -> tuple[MotionPr
             f"{MAX_DESIGN_VARIABLES} are accepted (motionpred.framework.config.limits.MAX_DESIGN_VARIABLES)"
         )
     check_end_velocities(config, plugins.path, maps, start, target, eps)
-    context = MotionContext.of_model(model, times, points, q_init, q_final)
+    context = MotionContext.of_model(model, times, points, q_init, q_final, problem_dynamics(config, plugins))
     problem = MotionProblem(model=model, maps=maps, context=context, objectives=plugins.objectives, eps=eps)
     return problem, points[-1], posture_seconds
+
+
+def problem_dynamics(config: Mapping[str, Any], plugins: Plugins) -> InverseDynamics | None:
+    """The body dynamics of the run: where ``subject`` or ``load`` is set or a term needs joint torques; else None.
+
+    Without a ``subject`` the default one (a 50th-percentile man) is used.
+    """
+    load = load_from_config(config.get("load"))
+    wanted = config.get("subject") is not None or not load.empty or any(t.needs_dynamics for t in plugins.objectives)
+    if not wanted:
+        return None
+    subject = subject_from_config(config.get("subject"))
+    return body_dynamics(plugins.model, subject, load, positive("duration", config.get("duration", 1.0)))
 
 
 def run(config: Mapping[str, Any]) -> Run:

@@ -1,0 +1,4 @@
+# @package objective.torque
+# Squared joint torque over joint strength, summed over instants and joints (docs/dynamics.md).
+name: torque
+weight: 1.0
