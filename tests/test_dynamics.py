@@ -263,3 +263,24 @@ def test_load_on_a_model_without_a_hand_frame() -> None:
     arm.parts = ["shoulder", "elbow", "elbow"]
     with pytest.raises(UserError, match=r"load\.mass_kg: model planar3 has no hand frame"):
         body_dynamics(arm, DEFAULT_SUBJECT, Load(2.0))
+
+
+@pytest.mark.parametrize("name", ["santos15", "santos21"])
+def test_exported_urdf_carries_the_same_inertials(name: str) -> None:
+    """The DH -> URDF export with inertials, read back by Pinocchio's URDF parser: the same torques."""
+    import pinocchio as pin
+    from motionpred.framework.dynamics.segments import body_inertials
+    from motionpred.framework.kinematics.dh_urdf import dh_urdf
+
+    model = load_model(name)
+    dynamics = body_dynamics(model)
+    text = dh_urdf(
+        model.table, name, model.lower, model.upper, model.joint_names, body_inertials(dynamics.segments, model.dof)
+    )
+    exported = pin.buildModelFromXML(text)
+    assert list(exported.names)[1:] == model.joint_names
+    q, velocity, acceleration = random_samples(model, 2, seed=5)
+    tau = dynamics.torques(q, velocity, acceleration)
+    data = exported.createData()
+    for index, row in enumerate(zip(*dynamics.physical(q, velocity, acceleration))):
+        np.testing.assert_allclose(pin.rnea(exported, data, *row), tau[index], rtol=1e-6, atol=1e-6)

@@ -97,6 +97,7 @@ def _run(args: argparse.Namespace) -> int:
     print(f"model {model.label}: {model.dof} joints")
     print(model.describe())
     print()
+    _print_masses(model)
 
     result = predict_posture(model, target)
     zero = np.zeros(model.dof)
@@ -148,6 +149,8 @@ def _run(args: argparse.Namespace) -> int:
 
 def _write_urdf(model: KinematicModel, path: Path) -> int:
     """Write a DH model's URDF to ``path``; a model without a DH table is a user error."""
+    from motionpred.framework.dynamics.anthropometry import DEFAULT_SUBJECT
+    from motionpred.framework.dynamics.segments import body_inertials, dh_segments
     from motionpred.framework.kinematics.dh_urdf import dh_urdf
 
     table = getattr(model, "table", None)
@@ -155,9 +158,33 @@ def _write_urdf(model: KinematicModel, path: Path) -> int:
         raise UserError(
             f"--urdf: model {model.label} is not a DH table (a {type(model).__name__}); accepted: DH models"
         )
-    path.write_text(dh_urdf(table, model.label, model.lower, model.upper, model.joint_names), encoding="utf-8")
-    print(f"wrote: {path} (URDF, metres; links base to hand)")
+    inertials = body_inertials(dh_segments(model, table, DEFAULT_SUBJECT), model.dof)
+    text = dh_urdf(table, model.label, model.lower, model.upper, model.joint_names, inertials)
+    path.write_text(text, encoding="utf-8")
+    print(f"wrote: {path} (URDF, metres; links base to hand; the default subject's segment inertials)")
     return 0
+
+
+def _print_masses(model: KinematicModel) -> None:
+    """The default subject's segments (de Leva 1996) on a DH model: mass and the joint whose body carries each."""
+    from motionpred.framework.dynamics.anthropometry import DEFAULT_SUBJECT
+    from motionpred.framework.dynamics.segments import dh_segments
+    from motionpred.framework.kinematics.dh import DHTable
+
+    table = getattr(model, "table", None)
+    if not isinstance(table, DHTable):
+        print("segment masses: a URDF model's own <inertial> elements (motionpred-model prints DH models' only)")
+        print()
+        return
+    subject = DEFAULT_SUBJECT
+    print(
+        f"segment masses (de Leva 1996) of the default subject ({subject.sex}, {subject.mass_kg:g} kg,"
+        f" {subject.stature_cm:g} cm):"
+    )
+    for segment in dh_segments(model, table, subject):
+        carrier = model.joint_names[segment.body - 1] if segment.body else "base (no joint torque)"
+        print(f"  {segment.name:<13} {segment.mass_kg:7.3f} kg  on {carrier}")
+    print()
 
 
 def _xyz(point: np.ndarray) -> str:

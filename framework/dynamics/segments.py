@@ -81,6 +81,16 @@ def dh_segments(model: KinematicModel, table: DHTable, subject: Subject) -> list
     return [_in_body_frame(name, mass, com, inertia, body, poses[body]) for name, mass, com, inertia, body in placed]
 
 
+def body_inertials(segments: list[PlacedSegment], dof: int) -> list[tuple[float, np.ndarray, np.ndarray] | None]:
+    """The segments lumped per DH frame 0..n: (mass kg, centre of mass m, inertia about it kg m^2) in that
+    frame's axes, or None for a frame that carries none."""
+    bodies: list[tuple[float, np.ndarray, np.ndarray] | None] = []
+    for body in range(dof + 1):
+        parts = [(s.mass_kg, s.com, s.inertia) for s in segments if s.body == body]
+        bodies.append(lumped(parts) if parts else None)
+    return bodies
+
+
 def hand_grip(model: KinematicModel, table: DHTable, subject: Subject) -> np.ndarray | None:
     """Where a DH model holds a load: the hand's centre of mass in the last frame, m; None without a wrist joint."""
     hand = [segment for segment in dh_segments(model, table, subject) if segment.name == "hand"]
@@ -169,10 +179,10 @@ def _other_arm(
         mass = subject.segment_mass(name)
         com = top + down * (start + row.com * lengths[name])
         parts.append((mass, com, _principal_inertia(mass, lengths[name], row, down)))
-    return _lumped(parts)
+    return lumped(parts)
 
 
-def _lumped(parts: list[tuple[float, np.ndarray, np.ndarray]]) -> tuple[float, np.ndarray, np.ndarray]:
+def lumped(parts: list[tuple[float, np.ndarray, np.ndarray]]) -> tuple[float, np.ndarray, np.ndarray]:
     """One rigid body of several: total mass, centre of mass and inertia about it (parallel axes)."""
     mass = sum(part[0] for part in parts)
     com = sum(part[0] * part[1] for part in parts) / mass

@@ -41,6 +41,7 @@ def dh_urdf(
     lower: np.ndarray,
     upper: np.ndarray,
     joint_names: Sequence[str] | None = None,
+    inertials: Sequence[tuple[float, np.ndarray, np.ndarray] | None] | None = None,
 ) -> str:
     """The URDF text of a DH chain, from link ``base`` to link ``hand``.
 
@@ -54,6 +55,10 @@ def dh_urdf(
         Joint limits (rad for revolute, cm for prismatic joints).
     joint_names : sequence of n str, optional
         Names of the movable joints (default ``q1 .. qn``).
+    inertials : sequence of n + 1 (mass kg, centre of mass (3,) m, inertia (3, 3) kg m^2) or None, optional
+        The body of each DH frame 0..n in that frame's axes
+        (:func:`motionpred.framework.dynamics.segments.body_inertials`), written as the
+        ``<inertial>`` of link ``frame_k``; None: links without inertials.
 
     Returns
     -------
@@ -76,7 +81,8 @@ def dh_urdf(
         raise ValueError(f"dh_urdf: joint names must be distinct and none of {', '.join(sorted(fixed))}")
     links = [BASE_LINK] + [f"frame_{i}" for i in range(n + 1)] + [f"moved_{i + 1}" for i in range(n)] + [HAND_LINK]
     lines = ['<?xml version="1.0"?>', f"<robot name={quoteattr(str(name))}>"]
-    lines += [f"  <link name={quoteattr(link)}/>" for link in links]
+    bodies = {f"frame_{k}": body for k, body in enumerate(inertials or []) if body is not None}
+    lines += [line for link in links for line in _link(link, bodies.get(link))]
     lines += _fixed("base_pose", BASE_LINK, "frame_0", table.base[:3, 3], _rpy(table.base[:3, :3]))
     for i in range(n):
         scale = CM_PER_METRE if table.prismatic[i] else 1.0
@@ -95,6 +101,30 @@ def dh_urdf(
     lines += _fixed("tool", f"frame_{n}", HAND_LINK, table.tool, (0.0, 0.0, 0.0))
     lines.append("</robot>")
     return "\n".join(lines) + "\n"
+
+
+def _link(name: str, body: tuple[float, np.ndarray, np.ndarray] | None) -> list[str]:
+    """A ``<link>``, with its ``<inertial>`` where ``body`` (mass kg, centre of mass m, inertia kg m^2) is given."""
+    if body is None:
+        return [f"  <link name={quoteattr(name)}/>"]
+    mass, com, inertia = body
+    xyz = " ".join(_number(value) for value in com)
+    moments = " ".join(
+        f'{key}="{_number(inertia[i, j])}"' for key, (i, j) in zip(("ixx", "ixy", "ixz", "iyy", "iyz", "izz"), _UPPER)
+    )
+    return [
+        f"  <link name={quoteattr(name)}>",
+        "    <inertial>",
+        f'      <origin xyz="{xyz}" rpy="0 0 0"/>',
+        f'      <mass value="{_number(mass)}"/>',
+        f"      <inertia {moments}/>",
+        "    </inertial>",
+        "  </link>",
+    ]
+
+
+#: The index pairs of ixx, ixy, ixz, iyy, iyz, izz.
+_UPPER = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 
 def _fixed(name: str, parent: str, child: str, xyz_cm: Sequence[float], rpy: Sequence[float]) -> list[str]:
