@@ -61,6 +61,9 @@ def predict(config: dict[str, Any], directory: Path) -> dict[str, Any]:
         from motionpred.framework.report.motion_plots import write_motion_plots
 
         write_motion_plots(directory, solved, dense, settings.duration)
+        from motionpred.framework.report.torque_plots import write_torque_plot
+
+        write_torque_plot(directory, solved)
     write_run(directory, solved, metrics, config)
     return {"success": solved.result.success, "message": solved.result.message, "metrics": metrics}
 
