@@ -39,8 +39,8 @@ def test_the_experiments_are_the_studies_of_the_issue() -> None:
         "seed_15dof_dot",
         "seed_21dof_sqp",
         "seed_poly6",
-        "sweep_coeffs",
         "subject_effect",
+        "sweep_coeffs",
         "sweep_targets",
         "tune_weights",
     ]
