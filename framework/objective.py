@@ -130,12 +130,16 @@ class SampleHessian:
     gauss_newton_mix : ndarray, shape (R, T), or None
         Residuals that mix the instants: residual set k is ``sum_j mix[k, j] g_j`` for the
         per-instant residuals g_j whose Jacobians are ``gauss_newton`` (e.g. differences in time).
+    blocks : ndarray, shape (T, K, n, K, n), or None
+        Second derivatives within each instant that couple the joints and the first K orders:
+        ``blocks[j, k, i, l, p] = d^2 f / d q^(k)_i(t_j) d q^(l)_p(t_j)`` (symmetric), added to the rest.
     """
 
     q: np.ndarray
     hand: np.ndarray | None = field(default=None)
     gauss_newton: np.ndarray | None = field(default=None)
     gauss_newton_mix: np.ndarray | None = field(default=None)
+    blocks: np.ndarray | None = field(default=None)
 
 
 class Objective(ABC):

@@ -111,6 +111,10 @@ class MotionProblem:
                 hand += term.weight * curvature.hand
             if curvature.gauss_newton is not None:
                 total += term.weight * self._gauss_newton(curvature.gauss_newton, curvature.gauss_newton_mix)
+            if curvature.blocks is not None:
+                basis = self.maps.basis[: curvature.blocks.shape[1]]
+                pulled = np.einsum("ktm,tkilp,ltr->impr", basis, curvature.blocks, basis, optimize=True)
+                total += term.weight * pulled.reshape(self.n_design, self.n_design)
         for joint in range(n):
             total[joint * m : (joint + 1) * m, joint * m : (joint + 1) * m] += blocks[joint]
         if np.any(hand):

@@ -22,13 +22,26 @@ def _jacobian(fun, z: np.ndarray, step: float = 1e-6) -> np.ndarray:
 
 
 def test_torque_value_and_gauss_newton_hessian() -> None:
-    term = REGISTRY.create("objective", {"name": "torque", "weight": 2.0})
+    term = REGISTRY.create("objective", {"name": "torque", "weight": 2.0, "exact_hessian": False})
     problem = small_problem(objectives=[term])
     z = random_design(problem, seed=5, scale=0.6)
     ratio = _torque_ratios(problem, z)
     assert problem.objective(z)[0] == pytest.approx(2.0 * np.sum(ratio**2), rel=1e-12)
     jac = _jacobian(lambda x: _torque_ratios(problem, x).ravel(), z)
     np.testing.assert_allclose(problem.objective_hessian(z), 2.0 * 2.0 * jac.T @ jac, rtol=1e-6, atol=1e-8)
+
+
+@pytest.mark.parametrize("trajectory", [None, "poly6"])
+def test_torque_hessian_is_exact(trajectory) -> None:
+    """Gauss-Newton plus the torques' second derivatives: the Hessian, against differences of the gradient in z."""
+    term = REGISTRY.create("objective", {"name": "torque", "weight": 1.5})
+    problem = small_problem(trajectory=trajectory, objectives=[term])
+    z = random_design(problem, seed=4, scale=0.6 if trajectory is None else 1.5)
+    reference = _jacobian(lambda x: problem.objective(x)[1], z)
+    hessian = problem.objective_hessian(z)
+    np.testing.assert_allclose(hessian, 0.5 * (reference + reference.T), rtol=1e-4, atol=1e-5 * np.abs(reference).max())
+    gauss_newton = REGISTRY.create("objective", {"name": "torque", "weight": 1.5, "exact_hessian": False})
+    assert np.abs(problem.objective_hessian(z, [gauss_newton]) - hessian).max() > 1e-3 * np.abs(hessian).max()
 
 
 def test_torque_change_value_and_gauss_newton_hessian() -> None:

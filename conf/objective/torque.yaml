@@ -2,3 +2,4 @@
 # Squared joint torque over joint strength, summed over instants and joints (docs/dynamics.md).
 name: torque
 weight: 1.0
+exact_hessian: true   # false: Gauss-Newton only (cheaper per Hessian, many more iterations)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 from motionpred.framework.dynamics.sampled import torque_jacobians
+from motionpred.framework.errors import UserError
 from motionpred.framework.objective import Objective, SampleGradient, SampleHessian, Samples
 from motionpred.framework.registry import register
 
@@ -23,12 +24,32 @@ class Torque(Objective):
     inertia, velocity terms, the load in the hand) for a movement lasting
     ``duration`` s; S_i the joint's strength (:mod:`motionpred.framework.dynamics.strength`,
     after Chaffin, Andersson & Martin 2006). Lo, Huang & Sherman (2002)
-    predicted arm motion by minimizing such a function of joint torque. The
-    Hessian is Gauss-Newton: ``2 sum_j (d tau_j / S)^T (d tau_j / S)``, exact
-    up to the torques' second derivatives.
+    predicted arm motion by minimizing such a function of joint torque.
+
+    The Hessian in each instant's samples (q, q', q'') is
+    ``2 J^T J + 2 sum_i (tau_i / S_i^2) d^2 tau_i``, J = d (tau / S): the first
+    part exact (Gauss-Newton), the second by forward differences of Pinocchio's
+    analytical first derivatives in q and q' (step :attr:`STEP`; the torques
+    are linear in q''). The torques stay large at the optimum (the body's
+    weight), where Gauss-Newton alone converges slowly; ``exact_hessian: false``
+    keeps Gauss-Newton only (about 40 times cheaper per Hessian).
+
+    Parameters
+    ----------
+    weight : float
+    exact_hessian : bool
+        True (default): the second part too.
     """
 
     needs_dynamics = True
+    #: Forward-difference step of the torques' second derivatives, rad and rad per unit normalized time.
+    STEP = 1e-6
+
+    def __init__(self, weight: float = 1.0, exact_hessian: bool = True) -> None:
+        super().__init__(weight)
+        if not isinstance(exact_hessian, bool):
+            raise UserError(f"objective.torque.exact_hessian must be true or false; got {exact_hessian!r}")
+        self.exact_hessian = exact_hessian
 
     def evaluate(self, samples: Samples) -> tuple[float, SampleGradient]:
         dynamics, tau, jac = torque_jacobians(samples, self.plugin_name)
@@ -36,9 +57,26 @@ class Torque(Objective):
         return float(np.sum(ratio**2)), _sample_gradient(samples, jac, 2.0 * ratio / dynamics.strength)
 
     def hessian(self, samples: Samples) -> SampleHessian:
-        dynamics, _, jac = torque_jacobians(samples, self.plugin_name)
+        dynamics, tau, jac = torque_jacobians(samples, self.plugin_name)
         residuals = np.sqrt(2.0) * jac / dynamics.strength[None, :, None, None]
-        return SampleHessian(q=np.zeros_like(samples.q), gauss_newton=residuals)
+        if not self.exact_hessian:
+            return SampleHessian(q=np.zeros_like(samples.q), gauss_newton=residuals)
+        weights = 2.0 * tau / dynamics.strength**2  # d f / d tau
+        base = np.einsum("ti,tikl->tkl", weights, jac)  # (T, 3, n)
+        count, n = tau.shape
+        blocks = np.zeros((count, 3, n, 3, n))
+        q = samples.q[:3]
+        for order in (0, 1):
+            for joint in range(n):
+                shifted = q.copy()
+                shifted[order, :, joint] += self.STEP
+                moved = dynamics.derivatives(shifted[0], shifted[1], shifted[2])
+                jac_moved = np.stack([moved.d_q, moved.d_velocity, moved.d_acceleration], axis=2)
+                blocks[:, :, :, order, joint] = (np.einsum("ti,tikl->tkl", weights, jac_moved) - base) / self.STEP
+        blocks[:, 2, :, 2, :] = 0.0  # linear in the accelerations
+        blocks[:, :2, :, 2, :] = blocks[:, 2, :, :2, :].transpose(0, 2, 3, 1)  # from the q, q' columns
+        blocks = 0.5 * (blocks + blocks.transpose(0, 3, 4, 1, 2))
+        return SampleHessian(q=np.zeros_like(samples.q), gauss_newton=residuals, blocks=blocks)
 
 
 @register("objective", "torque_change")
