@@ -5,7 +5,7 @@ path, 43 instants, 8 B-spline coefficients with zero end velocities, SQP) in one
 before the timed repeats (imports, compiled kernels, caches); the figures are the medians of
 ``--repeat`` solves, with the iteration counts, and their ratio. It also times one evaluation of the
 torques with their derivatives at the 43 instants (Pinocchio's RNEA and computeRNEADerivatives, one
-call per instant) and one Gauss-Newton Hessian of the torque term in the design variables.
+call per instant) and one Hessian of the torque term in the design variables.
 
 Run (one BLAS thread)::
 
@@ -63,7 +63,7 @@ def main() -> None:
     print(f"  torque objective        {1000 * torque:9.1f} ms  {torque_iterations:5d} iterations")
     print(f"  ratio torque / displacement: {torque / displacement:.1f}")
     print(f"  torques and derivatives at {args.n_time} instants: {derivatives_ms:.2f} ms")
-    print(f"  Gauss-Newton Hessian of the torque term (cached torques): {hessian_ms:.2f} ms")
+    print(f"  Hessian of the torque term (exact_hessian: true; torques cached): {hessian_ms:.2f} ms")
 
 
 if __name__ == "__main__":

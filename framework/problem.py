@@ -113,7 +113,8 @@ class MotionProblem:
                 total += term.weight * self._gauss_newton(curvature.gauss_newton, curvature.gauss_newton_mix)
             if curvature.blocks is not None:
                 basis = self.maps.basis[: curvature.blocks.shape[1]]
-                pulled = np.einsum("ktm,tkilp,ltr->impr", basis, curvature.blocks, basis, optimize=True)
+                half = np.einsum("ktm,tkilp->tmilp", basis, curvature.blocks)
+                pulled = np.einsum("tmilp,ltr->impr", half, basis)
                 total += term.weight * pulled.reshape(self.n_design, self.n_design)
         for joint in range(n):
             total[joint * m : (joint + 1) * m, joint * m : (joint + 1) * m] += blocks[joint]

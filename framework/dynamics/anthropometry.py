@@ -146,8 +146,5 @@ def _number_in(field: str, value: Any, bounds: tuple[float, float], unit: str) -
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
         raise UserError(f"{field} must be a number in [{bounds[0]:g}, {bounds[1]:g}] {unit}; got {value!r}")
     if not bounds[0] <= value <= bounds[1]:
-        raise UserError(
-            f"{field} must lie in [{bounds[0]:g}, {bounds[1]:g}] {unit} (the range de Leva's table is used for);"
-            f" got {value!r}"
-        )
+        raise UserError(f"{field} must lie in [{bounds[0]:g}, {bounds[1]:g}] {unit}; got {value!r}")
     return float(value)

@@ -76,7 +76,8 @@ class Torque(Objective):
         blocks[:, 2, :, 2, :] = 0.0  # linear in the accelerations
         blocks[:, :2, :, 2, :] = blocks[:, 2, :, :2, :].transpose(0, 2, 3, 1)  # from the q, q' columns
         blocks = 0.5 * (blocks + blocks.transpose(0, 3, 4, 1, 2))
-        return SampleHessian(q=np.zeros_like(samples.q), gauss_newton=residuals, blocks=blocks)
+        blocks += np.einsum("trki,trlp->tkilp", residuals, residuals)  # the Gauss-Newton part, per instant
+        return SampleHessian(q=np.zeros_like(samples.q), blocks=blocks)
 
 
 @register("objective", "torque_change")
