@@ -20,7 +20,7 @@ class Effort(Objective):
     j, ``w_j`` the trapezoid weights of the instants in seconds, ``delta`` the
     smoothing (0.1 W by default) that makes |P| twice differentiable. Positive
     and negative work both cost, as in the absolute-work criteria of Berret et
-    al. (2008, J Neurosci 28:11665); it is a mechanical, not a metabolic, measure.
+    al. (2008, PLoS Comput Biol 4:e1000194); it is a mechanical, not a metabolic, measure.
     The Hessian is of Gauss-Newton type, ``sum w_j phi''(P) grad P grad P^T`` with
     ``phi(P) = sqrt(P^2 + delta^2)``, which drops ``phi'(P) d^2 P`` and stays positive semi-definite.
 

@@ -23,7 +23,7 @@ class Torque(Objective):
     The torques are the inverse dynamics of the subject's body (gravity along -z,
     inertia, velocity terms, the load in the hand) for a movement lasting
     ``duration`` s; S_i the joint's strength (:mod:`motionpred.framework.dynamics.strength`,
-    after Chaffin, Andersson & Martin 2006). Lo, Huang & Sherman (2002)
+    after Chaffin, Andersson & Martin 2006). Lo, Huang & Metaxas (2002, Multibody Syst Dyn 8:433)
     predicted arm motion by minimizing such a function of joint torque.
 
     The Hessian in each instant's samples (q, q', q'') is
