@@ -155,12 +155,12 @@ def test_bad_obstacles_name_the_field(obstacles, field) -> None:
         scene.checked_obstacles(obstacles)
 
 
-def test_load_needs_mass_or_force() -> None:
-    with pytest.raises(UserError, match="load: give mass_kg"):
-        scene.checked_load({"label": "box"})
+def test_an_empty_load_is_not_drawn_and_a_force_is_labelled() -> None:
+    assert scene.checked_load({"mass_kg": 0.0, "force_n": None}) is None
+    assert scene.checked_load({"mass_kg": 2})["label"] == "2 kg"
     with pytest.raises(UserError, match="load must be a mapping"):
         scene.checked_load(2.0)
-    assert scene.checked_load({"force_N": [3, 0, -4]})["label"] == "5 N"
+    assert scene.checked_load({"force_n": [3, 0, -4]})["label"] == "5 N"
 
 
 def write_sweep(arm, root):

@@ -67,6 +67,9 @@ def predict(config: dict[str, Any], directory: Path) -> dict[str, Any]:
         from motionpred.framework.report.motion_plots import write_motion_plots
 
         write_motion_plots(directory, solved, dense, settings.duration, obstacles=obstacles, load=load)
+        from motionpred.framework.report.torque_plots import write_torque_plot
+
+        write_torque_plot(directory, solved)
     if formats:
         from motionpred.framework.export.run_motion import run_motion
         from motionpred.framework.export.writers import write_exports

@@ -7,7 +7,7 @@ Config fields (cm, N)::
       boxes:       [{center: [x, y, z], size: [sx, sy, sz], rotation: 3x3 (optional, columns the box axes)}]
       capsules:    [{a: [x, y, z], b: [x, y, z], radius: r}]
       half_spaces: [{normal: [nx, ny, nz], offset: c}]    # the points x with normal . x <= c
-    load: {mass_kg: m, force_N: [fx, fy, fz], label: text}  # mass_kg and/or force_N; label optional
+    load: {mass_kg: m, force_n: [fx, fy, fz], label: text}  # mass_kg and/or force_n; label optional
 
 A malformed entry raises a :class:`~motionpred.framework.errors.UserError` naming the field.
 """
@@ -59,23 +59,23 @@ def checked_obstacles(obstacles: Mapping[str, Any] | None) -> dict[str, list[dic
 
 
 def checked_load(load: Mapping[str, Any] | None) -> dict[str, Any] | None:
-    """A load at the hand with its label (e.g. ``"2 kg"``), or None; a bad field raises a UserError."""
+    """A load at the hand with its label (e.g. ``"2 kg"``), or None where it carries nothing; a bad field raises a UserError."""
     if load is None:
         return None
     if not isinstance(load, Mapping):
-        raise UserError(f"load must be a mapping with mass_kg and/or force_N; got {load!r}")
+        raise UserError(f"load must be a mapping with mass_kg and/or force_n; got {load!r}")
     mass = load.get("mass_kg")
-    force = load.get("force_N")
-    if mass is None and force is None:
-        raise UserError("load: give mass_kg (kg) and/or force_N (3 numbers, N)")
+    force = load.get("force_n")
+    if not mass and force is None:
+        return None
     checked: dict[str, Any] = {}
     words = []
     if mass is not None:
         checked["mass_kg"] = _numbers("load.mass_kg", mass, 1)
         words.append(f"{checked['mass_kg']:g} kg")
     if force is not None:
-        checked["force_N"] = _numbers("load.force_N", force, 3)
-        words.append(f"{np.linalg.norm(checked['force_N']):.3g} N")
+        checked["force_n"] = _numbers("load.force_n", force, 3)
+        words.append(f"{np.linalg.norm(checked['force_n']):.3g} N")
     checked["label"] = str(load.get("label") or ", ".join(words))
     return checked
 

@@ -72,7 +72,7 @@ def viewer_job(
         Lists under the keys of :data:`~motionpred.framework.report.scene.OBSTACLE_FIELDS` (cm; a box's ``rotation``, a 3x3 matrix whose
         columns are its axes, is optional; a half-space holds the points x with ``normal . x <= offset``).
     load : mapping, optional
-        A load at the hand: ``mass_kg`` and/or ``force_N`` (3 numbers), and an optional ``label``.
+        A load at the hand: ``mass_kg`` and/or ``force_n`` (3 numbers), and an optional ``label``.
 
     Returns
     -------
