@@ -62,6 +62,14 @@ def test_seed_run_metrics(santos21) -> None:
     assert metrics["peak_time_spread_s"] == pytest.approx(2 * one_second["peak_time_spread_s"])
     assert metrics["trunk_leans"] in ("toward", "away", "none")
     assert 0 <= metrics["trunk_net_deg"] <= metrics["trunk_range_deg"]
+    # the hand follows the minimum-jerk straight path within 0.1 mm: straight, peak/mean 15/8 at mid-movement
+    assert metrics["hand_path_straightness"] < 1e-3
+    assert metrics["hand_speed_peak_ratio"] == pytest.approx(1.875, rel=5e-3)
+    assert metrics["hand_speed_peak_fraction"] == pytest.approx(0.5, abs=0.02)
+    passed = [metrics[key] for key in metrics if key.startswith("criterion_")]
+    assert metrics["criteria_met"] == passed.count(True) and metrics["criteria_checked"] == 8
+    assert metrics["criterion_straightness"] and metrics["criterion_speed_peak_time"]
+    assert metrics["joints_multi_peaked"] <= metrics["joints_moving_10deg"]
 
 
 def test_forward_trunk_flexion_leans_toward_a_target_ahead(santos21) -> None:

@@ -197,3 +197,48 @@ def test_turning_points_on_the_turn_samples_are_those_on_every_sample(kind):
 def test_turn_samples_are_the_ends_extrema_and_ties():
     x = np.array([0.0, 1.0, 2.0, 2.0, 3.0, 1.0, 0.5, 0.7, 0.9])
     np.testing.assert_array_equal(np.flatnonzero(realism.turn_samples(x[:, None])[:, 0]), [0, 2, 3, 4, 6, 8])
+
+
+def test_a_straight_path_has_straightness_0_and_a_half_circle_0_5():
+    line = np.outer(TIMES, [30.0, -40.0, 0.0])
+    assert realism.path_straightness(line, line[0], line[-1]) == pytest.approx(0.0, abs=1e-12)
+    # a half circle of radius 10 cm from (0, 0, 0) to (20, 0, 0) in the x-z plane: 10 cm off a 20 cm line
+    angle = np.pi * TIMES
+    arc = np.column_stack([10.0 - 10.0 * np.cos(angle), np.zeros_like(angle), 10.0 * np.sin(angle)])
+    assert realism.path_straightness(arc, arc[0], arc[-1]) == pytest.approx(0.5)
+
+
+def test_straightness_is_measured_from_the_line_not_the_segment():
+    # an overshoot along the line does not count; 3 cm sideways on a 30 cm line does: 0.1
+    points = np.array([[0.0, 0.0, 0.0], [36.0, 0.0, 0.0], [15.0, 3.0, 0.0], [30.0, 0.0, 0.0]])
+    assert realism.path_straightness(points, points[0], np.array([30.0, 0.0, 0.0])) == pytest.approx(0.1)
+    assert realism.path_straightness(points, points[0], points[0]) == 0.0
+
+
+def test_minimum_jerk_speed_has_peak_over_mean_15_8_at_the_middle():
+    speed = 25.0 * 30.0 * TIMES**2 * (1.0 - TIMES) ** 2  # a 25 cm minimum-jerk reach, cm per unit time
+    ratio, fraction = realism.speed_profile_shape(speed, TIMES)
+    assert ratio == pytest.approx(1.875, rel=1e-5)
+    assert fraction == pytest.approx(0.5)
+
+
+def test_a_skewed_speed_profile_peaks_early_and_a_constant_one_has_ratio_1():
+    # speed s (1 - s)^3 on [0, 2] s: peak at s = 1/4 of the movement; mean 1/20, peak 27/256: ratio 135/64
+    times = 2.0 * TIMES
+    ratio, fraction = realism.speed_profile_shape(TIMES * (1.0 - TIMES) ** 3, times)
+    assert fraction == pytest.approx(0.25)
+    assert ratio == pytest.approx(135.0 / 64.0, rel=1e-4)
+    assert realism.speed_profile_shape(np.full_like(TIMES, 3.0), TIMES) == pytest.approx((1.0, 0.0))
+
+
+def test_speed_peaks_one_for_a_bell_two_for_a_reversal_and_dips_below_the_share_ignored():
+    bell = 30.0 * TIMES**2 * (1.0 - TIMES) ** 2
+    # 0 -> 3 -> 0 deg as a smooth out-and-back: the speed passes through 0 at the turn
+    reversal = np.abs(np.gradient(np.sin(np.pi * TIMES) ** 2, TIMES))
+    # peaks of 1 and 0.9 with a dip to 0.7 between them: down by 0.3 of the peak, up again by 0.2
+    double = np.interp(TIMES, [0.0, 0.3, 0.5, 0.7, 1.0], [0.0, 1.0, 0.7, 0.9, 0.0])
+    ripple = bell * (1.0 + 0.04 * np.sin(2 * np.pi * 6 * TIMES))  # dips of under 10 % of the peak
+    speeds = np.column_stack([bell, reversal, double, ripple, np.zeros_like(TIMES)])
+    assert realism.speed_peaks(speeds, dip_share=0.1).tolist() == [1, 2, 2, 1, 0]
+    # with 25 % required, the rise of 0.2 after the dip does not make a second peak
+    assert realism.speed_peaks(double[:, None], dip_share=0.25).tolist() == [1]

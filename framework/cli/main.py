@@ -76,6 +76,9 @@ def summary_lines(outcome: dict[str, Any], directory: Path) -> list[str]:
         f"  displacement {m['displacement']:.4f}  reversals >= {m['reversal_threshold_deg']:g} deg "
         f"{m['reversals']} (arm {m['reversals_arm']})  wasted motion {100 * m['wasted_motion_fraction']:.0f} %  "
         f"trunk range {m['trunk_range_deg']:.1f} deg",
+        f"  literature criteria met {m['criteria_met']} of {m['criteria_checked']} (docs/realism.md): "
+        f"straightness {m['hand_path_straightness']:.3f}, hand speed peak/mean {m['hand_speed_peak_ratio']:.2f} "
+        f"at {m['hand_speed_peak_fraction']:.2f} of the movement",
         f"  {m['n_design_vars']} design variables, {m['iterations']} iterations, {m['evaluations']} evaluations; "
         f"solve {1000 * m['solve_seconds']:.1f} ms, posture prediction {1000 * m['posture_seconds']:.1f} ms",
         f"  output: {directory}",

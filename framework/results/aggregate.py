@@ -47,6 +47,8 @@ LEADING_COLUMNS = (
     "target_y",
     "target_z",
     "score",
+    "criteria_met",
+    "criteria_checked",
     "solver_status",
     "message",
 )

@@ -12,6 +12,7 @@ from motionpred.framework.kinematics.body_frames import arm_length, shoulder_cen
 from motionpred.framework.measures import discomfort, displacement, inconsistency
 from motionpred.framework.model import BODY_PARTS
 from motionpred.framework.results import realism
+from motionpred.framework.results.criteria import criteria_metrics
 from motionpred.framework.run.pipeline import Run
 from motionpred.framework.trajectory import TrajectoryMaps
 
@@ -22,6 +23,10 @@ ARM_PARTS = ("shoulder", "elbow", "forearm", "wrist")
 #: Reversal threshold of prismatic joints, cm per degree of the revolute threshold
 #: (a 17 cm clavicle's tip moves 0.30 cm per degree).
 PRISMATIC_CM_PER_DEG = 0.3
+#: Arm joints that travel at least this much (deg) are checked for a single speed peak.
+PEAK_CHECK_DEG = 10.0
+#: A second speed peak counts where the speed dips between them by this share of its peak.
+PEAK_DIP_SHARE = 0.1
 #: Trunk-top moves below this (cm) toward or away from the target count as no lean.
 LEAN_TOLERANCE_CM = 0.5
 
@@ -104,6 +109,7 @@ def compute_metrics(
     gap = np.linalg.norm(samples.hand - ctx.path, axis=1)
     dense_gap = np.linalg.norm(dense.hand - dense.path, axis=1)
     end_speed = np.abs(samples.q[1][[0, -1]])
+    human_likeness = realism_metrics(run, dense, settings or RealismSettings())
     return {
         "max_distance_cm": float(gap.max()),
         "mean_distance_cm": float(gap.mean()),
@@ -129,7 +135,8 @@ def compute_metrics(
         "posture_seconds": result.posture_seconds,
         "solve_seconds": result.solve_seconds,
         "total_seconds": result.total_seconds,
-        **realism_metrics(run, dense, settings or RealismSettings()),
+        **human_likeness,
+        **criteria_metrics(human_likeness),
     }
 
 
@@ -145,7 +152,9 @@ def realism_metrics(run: Run, dense: DenseTrajectory, settings: RealismSettings)
     ``trunk_displacement_cm``; ``minjerk_rms_deg``, ``minjerk_rms_max_deg``,
     ``minjerk_worst_joint``; ``peak_speed_deg_s``, ``peak_speed_joint``,
     ``peak_time_spread_s``, ``peak_time_spread_shoulder_elbow_s``;
-    ``near_limit_seconds``, ``joints_near_limit``; ``duration_s``,
+    ``near_limit_seconds``, ``joints_near_limit``; ``hand_path_straightness``,
+    ``hand_speed_peak_ratio``, ``hand_speed_peak_fraction``; ``joints_moving_10deg``,
+    ``joints_multi_peaked``, ``speed_peaks_max``; ``duration_s``,
     ``reversal_threshold_deg``. Angles over revolute joints only.
     """
     model = run.problem.model
@@ -172,6 +181,11 @@ def realism_metrics(run: Run, dense: DenseTrajectory, settings: RealismSettings)
     azimuth, elevation = realism.direction_from(shoulder, run.target)
     revolute_names = [name for name, kind in zip(model.joint_names, revolute) if kind]
     worst = int(np.argmax(deviation[revolute])) if revolute.any() else 0
+    _, jacobians = model.fk_jacobian(q)
+    hand_speed = np.linalg.norm(np.einsum("tan,tn->ta", jacobians, dense.q[1]), axis=1)
+    speed_ratio, speed_peak_fraction = realism.speed_profile_shape(hand_speed, times)
+    checked = revolute & in_arm & (realism.travel(q) >= np.radians(PEAK_CHECK_DEG))
+    peaks = realism.speed_peaks(np.abs(dense.q[1][:, checked]), PEAK_DIP_SHARE)
     fastest = int(np.argmax(speeds[revolute])) if revolute.any() else 0
     return {
         "reach_ratio": realism.reach_ratio(run.target, shoulder, length),
@@ -199,6 +213,12 @@ def realism_metrics(run: Run, dense: DenseTrajectory, settings: RealismSettings)
         "peak_time_spread_shoulder_elbow_s": realism.peak_time_spread(peak_times, shoulder_elbow),
         "near_limit_seconds": settings.duration * realism.time_share(np.any(near, axis=1), times),
         "joints_near_limit": int(np.count_nonzero(np.any(near, axis=0))),
+        "hand_path_straightness": realism.path_straightness(dense.hand, dense.hand[0], run.target),
+        "hand_speed_peak_ratio": speed_ratio,
+        "hand_speed_peak_fraction": speed_peak_fraction,
+        "joints_moving_10deg": int(np.count_nonzero(checked)),
+        "joints_multi_peaked": int(np.count_nonzero(peaks > 1)),
+        "speed_peaks_max": int(peaks.max()) if peaks.size else 0,
         "duration_s": settings.duration,
         "reversal_threshold_deg": settings.reversal_threshold,
     }

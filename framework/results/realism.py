@@ -16,7 +16,10 @@ cm inside; the functions named ``*_deg`` or taking ``*_deg`` say so. The page
 * peak joint speeds at a real duration and the spread of their peak times
   (Soechting & Lacquaniti 1981; Kaminski et al. 1995);
 * time near a joint limit;
-* reach ratio, target distance from the shoulder over arm length.
+* reach ratio, target distance from the shoulder over arm length;
+* hand-path straightness (Atkeson & Hollerbach 1985), the hand speed profile's
+  peak over mean and the time of its peak (Flash & Hogan 1985; Nagasaki 1989),
+  and the speed peaks of each joint (Soechting & Lacquaniti 1981).
 """
 
 from __future__ import annotations
@@ -305,6 +308,100 @@ def direction_from(origin: np.ndarray, point: np.ndarray) -> tuple[float, float]
     """
     offset = np.asarray(point, dtype=float) - np.asarray(origin, dtype=float)
     return float(np.arctan2(offset[1], offset[0])), float(np.arctan2(offset[2], np.hypot(offset[0], offset[1])))
+
+
+def path_straightness(points: np.ndarray, start: np.ndarray, end: np.ndarray) -> float:
+    """Largest distance of a path from the straight line through its start and end, over the line's length.
+
+    The linearity index of Atkeson & Hollerbach (1985): the perpendicular distance of
+    each point from the infinite line through ``start`` and ``end``, its largest value
+    divided by ``|end - start|``. 0 for a straight path, 0.5 for a half circle.
+
+    Parameters
+    ----------
+    points : ndarray, shape (D, 3)
+        The hand's positions over time, cm.
+    start, end : ndarray, shape (3,)
+        The line's ends (the hand's start and the target), cm.
+
+    Returns
+    -------
+    float
+        Dimensionless; 0 where ``start`` and ``end`` coincide (no line to deviate from).
+    """
+    start = np.asarray(start, dtype=float)
+    line = np.asarray(end, dtype=float) - start
+    length = float(np.linalg.norm(line))
+    if length == 0.0:
+        return 0.0
+    across = np.linalg.norm(np.cross(np.asarray(points, dtype=float) - start, line / length), axis=1)
+    return float(np.max(across) / length)
+
+
+def speed_profile_shape(speed: np.ndarray, times: np.ndarray) -> tuple[float, float]:
+    """Peak over mean of a speed profile, and the time of its peak as a share of the movement.
+
+    A minimum-jerk movement (Flash & Hogan 1985), speed ``30 s^2 (1 - s)^2`` times
+    the distance, has the ratio 15/8 = 1.875 and its peak at 0.5; human reaches peak
+    near the middle (Nagasaki 1989).
+
+    Parameters
+    ----------
+    speed : ndarray, shape (D,)
+        Speed over time, any unit (e.g. cm per unit normalized time).
+    times : ndarray, shape (D,)
+        Increasing times over the whole movement.
+
+    Returns
+    -------
+    ratio : float
+        ``max(speed) / mean(speed)``, the mean the time integral (trapezoidal) over the
+        duration; 0 where the speed is 0 throughout.
+    peak_fraction : float
+        ``(t_peak - t_0) / (t_end - t_0)`` in [0, 1].
+    """
+    speed = np.asarray(speed, dtype=float)
+    times = np.asarray(times, dtype=float)
+    span = float(times[-1] - times[0])
+    mean = float(np.trapezoid(speed, times)) / span
+    index = int(np.argmax(speed))
+    ratio = float(speed[index]) / mean if mean > 0 else 0.0
+    return ratio, float(times[index] - times[0]) / span
+
+
+def speed_peaks(speed: np.ndarray, dip_share: float = 0.1) -> np.ndarray:
+    """Speed peaks of each joint: maxima of ``|qdot|`` set apart by dips of at least ``dip_share`` of its peak.
+
+    The zig-zag filter of :func:`turning_points` on each joint's speed with the
+    threshold ``dip_share * max(speed)``: a peak is a pivot higher than the pivots
+    beside it, so a second peak counts where the speed falls by at least the
+    threshold after the first and rises again by as much. A joint that reverses
+    (its speed passes through 0) has two peaks; a bell-shaped profile has one.
+
+    Parameters
+    ----------
+    speed : ndarray, shape (D, n)
+        Joint speeds, ``|qdot|``, any unit.
+    dip_share : float
+        Smallest dip between peaks, share of the joint's peak speed, in (0, 1).
+
+    Returns
+    -------
+    ndarray of int, shape (n,)
+        0 for a joint whose speed never spans the threshold (it does not move).
+    """
+    speed = np.asarray(speed, dtype=float)
+    counts = np.zeros(speed.shape[1], dtype=int)
+    for joint in range(speed.shape[1]):
+        x = speed[:, joint]
+        threshold = dip_share * float(np.max(x))
+        if threshold <= 0.0:
+            continue
+        values = x[turning_points(x, threshold)]
+        higher_than_before = np.concatenate([[True], values[1:] > values[:-1]])
+        higher_than_after = np.concatenate([values[:-1] > values[1:], [True]])
+        counts[joint] = int(np.count_nonzero(higher_than_before & higher_than_after))
+    return counts
 
 
 def part_groups(parts: Sequence[str]) -> dict[str, np.ndarray]:
