@@ -12,7 +12,7 @@ defaults:
 
 target: [41.0, -55.0, 32.0]   # cm, base frame (x forward, y left, z up)
 start: null                   # cm; only with initial_posture=predict (the hand's start point)
-initial_posture: zeros        # zeros | neutral | predict | list of joint values (deg; cm for prismatic)
+initial_posture: zeros        # zeros | neutral | predict | a posture the model names (rest, hanging) | list of joint values (deg; cm)
 final_posture_reference: neutral  # the final posture moves least (weighted) from: neutral (the seed) | initial
 posture_weights: null         # weights by body part of the predicted postures, e.g. {torso: 200, clavicle: 5}; null: the model's
 n_time: 43                    # instants on the path

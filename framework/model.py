@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import TYPE_CHECKING
+from types import MappingProxyType
+from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
@@ -37,6 +38,9 @@ class KinematicModel(ABC):
         discomfort weights.
     tool : ndarray, shape (3,)
         The end-effector point in the last frame, cm.
+    postures : mapping of str to ndarray, shape (n,)
+        Named postures (rad/cm) that ``initial_posture`` may name, e.g. ``rest`` and
+        ``hanging``; none unless the model declares them.
     """
 
     label: str
@@ -48,6 +52,7 @@ class KinematicModel(ABC):
     neutral: np.ndarray
     weights: np.ndarray
     tool: np.ndarray
+    postures: Mapping[str, np.ndarray] = MappingProxyType({})
 
     @property
     def dof(self) -> int:

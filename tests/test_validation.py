@@ -124,7 +124,8 @@ CASES = [
     ),
     (
         ["initial_posture=sitting"],
-        r"initial_posture 'sitting' is not known; accepted: zeros, neutral, predict or a list of 21 joint values \(deg, cm\)",
+        r"initial_posture 'sitting' is not known for santos21; accepted: zeros, neutral, predict, rest, hanging "
+        r"or a list of 21 joint values \(deg, cm\)",
     ),
     (["plots=maybe"], r"plots must be true or false; got 'maybe'"),
     (["resume=1"], r"resume must be true or false; got 1"),

@@ -67,6 +67,18 @@
 #   of turning a 17 cm clavicle with weight 5 (santos21's clavicle weight). The seed chose
 #   its weights by trial and error; these were chosen the same way.
 
+# NAMED POSTURES (initial_posture=<name>; deg, cm for prismatic joints):
+#   rest: the hand resting on a table in front of the body, the forearm on the table top
+#     (z = 0, the torso centre's height), the elbow flexed 90 deg beside the trunk: elbow centre (-4.6, -25.6, 0), wrist (21, -26.6, 0),
+#     the thumb point (30, -22, 0) cm. Derived once by benchmarks/derive_rest_posture.py (the least-
+#     discomfort posture, this model's weights, with the spine upright, every joint 5 % of its
+#     range off its limits, the elbow and wrist centres on the table top, the upper arm square
+#     to the forearm and the elbow no nearer the midline than the shoulder) and written here.
+#   hanging: the arm hanging beside the trunk: the neutral posture above (the seed's).
+postures:
+  rest: [0, 0, 0, 0, 0, 0, 1.7, -4.3, -0.54, 76.51, 2.31, -90, -98.98, 27.42, 9.43]
+  hanging: [0, 0, 0, 0, 0, 0, 0, 0, 0, 90, 0, 0, -90, 0, 0]
+
 name: dh
 label: santos15
 description: "15-DOF torso and right arm (6 trunk rotations, 2 shoulder translations, 3 shoulder, elbow, forearm, 2 wrist), 50th-percentile man; seed: Farrell 2004 sec. 4.3.1"

@@ -77,6 +77,18 @@
 # elbow toward its neutral). The seed chose its weights by trial and error; these were
 # chosen the same way.
 
+# NAMED POSTURES (initial_posture=<name>; deg, cm for prismatic joints):
+#   rest: the hand resting on a table in front of the body, the forearm on the table top
+#     (z = 0, the torso centre's height), the elbow flexed 90 deg beside the trunk: elbow centre (-2, -26.5, 0), wrist (23.6, -26.7, 0),
+#     the middle fingertip (42, -22, 0) cm. Derived once by benchmarks/derive_rest_posture.py (the least-
+#     discomfort posture, this model's weights, with the spine upright, every joint 5 % of its
+#     range off its limits, the elbow and wrist centres on the table top, the upper arm square
+#     to the forearm and the elbow no nearer the midline than the shoulder) and written here.
+#   hanging: the arm hanging beside the trunk: the neutral posture above (the seed's).
+postures:
+  rest: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -22.7, 25.25, 99.88, 6.18, -76.37, -90, 3.75, 14.41, -3.23]
+  hanging: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -15, 20, 100, -10, -80, -35, 0, 0, 15]
+
 name: dh
 label: santos21
 description: "21-DOF torso and right arm (4 spine joints x 3, 2 clavicle, 3 shoulder, elbow, forearm, 2 wrist), 50th-percentile man; seed: Farrell 2004 sec. 4.4.1"

@@ -89,13 +89,17 @@ def instants(n_time: Any) -> np.ndarray:
 def initial_posture(model: KinematicModel, choice: Any) -> np.ndarray | None:
     """The configured initial posture (rad/cm), or None when it is to be predicted.
 
-    ``choice`` is ``zeros``, ``neutral``, ``predict`` or a list of n joint values
-    (deg for revolute joints, cm for prismatic ones).
+    ``choice`` is ``zeros``, ``neutral``, ``predict``, a posture the model names
+    (:attr:`KinematicModel.postures`, e.g. ``rest`` and ``hanging`` for santos15 and
+    santos21) or a list of n joint values (deg for revolute joints, cm for prismatic ones).
     """
     if isinstance(choice, str):
+        if choice in model.postures:
+            return np.array(model.postures[choice], dtype=float)
         if choice not in INITIAL_POSTURES:
+            accepted = ", ".join((*INITIAL_POSTURES, *model.postures))
             raise UserError(
-                f"initial_posture {choice!r} is not known; accepted: {', '.join(INITIAL_POSTURES)} "
+                f"initial_posture {choice!r} is not known for {model.label}; accepted: {accepted} "
                 f"or a list of {model.dof} joint values (deg, cm)"
             )
         if choice == "predict":

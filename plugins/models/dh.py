@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 from motionpred.framework.checks import vector3
@@ -44,6 +44,9 @@ class DHModel(DHChainModel):
         Torch device for the pytorch-kinematics backend.
     description, sources : str, optional
         Free text kept with the model.
+    postures : mapping of str to sequence of floats, optional
+        Named postures (e.g. ``rest``, ``hanging``), n joint values each (deg for revolute,
+        cm for prismatic joints) within the limits; ``initial_posture`` may name them.
     """
 
     def __init__(
@@ -57,6 +60,7 @@ class DHModel(DHChainModel):
         device: str = "cpu",
         description: str = "",
         sources: str = "",
+        postures: Mapping[str, Sequence[float]] | None = None,
     ) -> None:
         self.label = label
         self.description = description
@@ -93,6 +97,25 @@ class DHModel(DHChainModel):
         )
         self.backend = backend
         self.kinematics = _make_backend(label, self.table, backend, device)
+        self.postures = {
+            str(name): _parse_posture(label, str(name), values, self) for name, values in (postures or {}).items()
+        }
+
+
+def _parse_posture(label: str, name: str, values: Any, model: DHModel) -> np.ndarray:
+    """A named posture of the YAML (deg, cm) in rad/cm, checked against the joints' count and limits."""
+    where = f"model {label}: postures.{name}"
+    try:
+        raw = np.array([float(value) for value in values])
+    except (TypeError, ValueError):
+        raise UserError(f"{where} must be a list of {model.dof} numbers (deg; cm for prismatic joints)") from None
+    if raw.shape != (model.dof,) or not np.all(np.isfinite(raw)):
+        raise UserError(f"{where} must list {model.dof} finite joint values (deg; cm for prismatic joints)")
+    posture = np.where(model.revolute, np.radians(raw), raw)
+    outside = np.flatnonzero((posture < model.lower - 1e-12) | (posture > model.upper + 1e-12))
+    if outside.size:
+        raise UserError(f"{where}: joint {model.joint_names[outside[0]]} = {raw[outside[0]]:g} lies outside its limits")
+    return posture
 
 
 def base_pose(xyz: np.ndarray, rpy: np.ndarray) -> np.ndarray:
