@@ -4,6 +4,7 @@ from motionpred.plugins.objectives import (  # noqa: F401
     derivative_energy,
     discomfort,
     displacement,
+    hand_jerk,
     inconsistency,
     noncontinuity,
     path_penalty,
