@@ -122,14 +122,19 @@ def inconsistency_curvature(samples: Samples, joint_weights: np.ndarray | None =
 
 
 def path_distance(samples: Samples) -> tuple[float, SampleGradient]:
-    """f = sum_j ||x(q(t_j)) - p_j||^2, the summed squared hand-to-path distance (cm^2)."""
+    """f = sum_j ||x(q(t_j)) - p_j||^2, the summed squared hand-to-path distance (cm^2), over the constrained
+    instants (``context.constrained``)."""
     gap = samples.hand - samples.context.path
+    if samples.context.constrained is not None:
+        gap = np.where(samples.context.constrained[:, None], gap, 0.0)
     return float(np.sum(gap * gap)), SampleGradient(q=np.zeros_like(samples.q), hand=2.0 * gap)
 
 
 def path_distance_curvature(samples: Samples) -> SampleHessian:
-    """The Gauss-Newton second derivatives of :func:`path_distance` (2 per instant on the hand)."""
-    return SampleHessian(q=np.zeros_like(samples.q), hand=np.full(samples.hand.shape[0], 2.0))
+    """The Gauss-Newton second derivatives of :func:`path_distance` (2 per constrained instant on the hand)."""
+    constrained = samples.context.constrained
+    hand = np.full(samples.hand.shape[0], 2.0) if constrained is None else 2.0 * constrained
+    return SampleHessian(q=np.zeros_like(samples.q), hand=hand)
 
 
 class SquaredPathDistance(Objective):

@@ -33,6 +33,9 @@ class MotionContext:
         End postures, neutral posture, joint limits and the model's discomfort weights.
     parts : tuple of str, length n
         Body part of each joint.
+    constrained : ndarray of bool, shape (T,), or None
+        The instants at which the hand must stay within eps of its path point; None: every
+        instant (a ``free`` path constrains its ends only).
     """
 
     times: np.ndarray
@@ -44,12 +47,25 @@ class MotionContext:
     upper: np.ndarray
     weights: np.ndarray
     parts: tuple[str, ...]
+    constrained: np.ndarray | None = None
+
+    @property
+    def path_rows(self) -> np.ndarray | slice:
+        """Index of the constrained instants into the (T, ...) arrays: every instant where ``constrained`` is None."""
+        return slice(None) if self.constrained is None else np.flatnonzero(self.constrained)
 
     @classmethod
     def of_model(
-        cls, model: KinematicModel, times: np.ndarray, path: np.ndarray, q_init: np.ndarray, q_final: np.ndarray
+        cls,
+        model: KinematicModel,
+        times: np.ndarray,
+        path: np.ndarray,
+        q_init: np.ndarray,
+        q_final: np.ndarray,
+        constrained: np.ndarray | None = None,
     ) -> MotionContext:
-        """The context of a motion of ``model`` from ``q_init`` to ``q_final`` along ``path`` (T, 3) at ``times`` (T,)."""
+        """The context of a motion of ``model`` from ``q_init`` to ``q_final`` along ``path`` (T, 3) at ``times`` (T,),
+        the hand held to it at the ``constrained`` instants (T,) bool (None: at every instant)."""
         return cls(
             times=times,
             path=path,
@@ -60,6 +76,7 @@ class MotionContext:
             upper=model.upper,
             weights=model.weights,
             parts=tuple(model.parts),
+            constrained=None if constrained is None or np.all(constrained) else np.asarray(constrained, dtype=bool),
         )
 
 

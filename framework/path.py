@@ -33,6 +33,15 @@ class Path(ABC):
             Points in cm.
         """
 
+    def constrained(self, times: np.ndarray) -> np.ndarray:
+        """Which instants hold the hand within eps of its path point, shape (T,) bool, for ``times`` (T,).
+
+        Every instant by default (the path is a constraint); a path that leaves the way
+        to the objectives (``free``) constrains its ends only, and its points between
+        them are a reference, not a constraint.
+        """
+        return np.ones(len(times), dtype=bool)
+
     def end_points(self, start: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The first and last point of the path (where the end postures are predicted), each (3,) cm."""
         ends = self.points(start, target, np.array([0.0, 1.0]))

@@ -14,7 +14,8 @@ from motionpred.framework.trajectory import TrajectoryMaps
 class MotionProblem:
     """Find z minimizing ``sum_k w_k f_k(samples(z))`` subject to the path and the joint limits.
 
-    Constraints: ``||x(q(t_j)) - p_j||^2 - eps <= 0`` at every instant (cm^2), the
+    Constraints: ``||x(q(t_j)) - p_j||^2 - eps <= 0`` at every constrained instant
+    (``context.constrained``; every instant unless the path is ``free``) (cm^2), the
     bounds ``maps.lower <= z <= maps.upper`` and, when ``maps.sampled_limits``,
     ``lower <= q(t_j) <= upper`` as linear inequalities.
 
@@ -141,15 +142,17 @@ class MotionProblem:
         return {term.plugin_name: term.evaluate(samples)[0] for term in self.objectives}
 
     def distance_constraints(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Path constraints ``c_j = ||x_j - p_j||^2 - eps`` (T,) and their Jacobian (T, N)."""
+        """Path constraints ``c_j = ||x_j - p_j||^2 - eps`` (C,) and their Jacobian (C, N), at the C constrained
+        instants (C = T unless the path is ``free``)."""
         return self.distance_constraints_at(self.samples(z))
 
     def distance_constraints_at(self, samples: Samples) -> tuple[np.ndarray, np.ndarray]:
         """As :meth:`distance_constraints`, for samples already computed."""
-        gap = samples.hand - self.context.path
+        rows = self.context.path_rows
+        gap = samples.hand[rows] - self.context.path[rows]
         values = np.einsum("tk,tk->t", gap, gap) - self.eps
-        per_joint = 2.0 * np.einsum("tk,tkn->tn", gap, samples.jacobian)
-        jac = (per_joint[:, :, None] * self.maps.basis[0][:, None, :]).reshape(self.n_time, -1)
+        per_joint = 2.0 * np.einsum("tk,tkn->tn", gap, samples.jacobian[rows])
+        jac = (per_joint[:, :, None] * self.maps.basis[0][rows][:, None, :]).reshape(len(values), -1)
         return values, jac
 
     def limit_constraints(self) -> tuple[np.ndarray, np.ndarray]:
@@ -167,8 +170,9 @@ class MotionProblem:
         return np.vstack([rows, -rows]), np.concatenate([upper, lower])
 
     def max_distance(self, z: np.ndarray) -> float:
-        """Largest hand-to-path distance at the instants, cm."""
-        gap = self.samples(z).hand - self.context.path
+        """Largest hand-to-path distance at the constrained instants, cm."""
+        rows = self.context.path_rows
+        gap = self.samples(z).hand[rows] - self.context.path[rows]
         return float(np.sqrt(np.max(np.einsum("tk,tk->t", gap, gap))))
 
     def max_violation(self, z: np.ndarray) -> float:

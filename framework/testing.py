@@ -269,7 +269,8 @@ def check_constraint_jacobian(
     """Check the path constraints' Jacobian against finite differences and the sampled limit rows against q.
 
     Checks ``problem.distance_constraints(z)``: values ``||x_j - p_j||^2 - eps``
-    (recomputed from the model's forward kinematics), shapes (T,) and (T, N),
+    (recomputed from the model's forward kinematics), shapes (C,) and (C, N) for the C
+    constrained instants (``context.constrained``; C = T unless the path is free),
     and the Jacobian against central differences. Then, when
     ``problem.limit_constraints()`` is not empty, that ``A z - b`` equals
     ``q(t_j) - upper`` followed by ``lower - q(t_j)`` (instant-major).
@@ -288,11 +289,12 @@ def check_constraint_jacobian(
     """
     z = random_design(problem) if z is None else np.asarray(z, dtype=float)
     values, jac = problem.distance_constraints(z)
-    t, n_design = problem.n_time, problem.n_design
+    rows = problem.context.path_rows
+    t, n_design = len(problem.context.times[rows]), problem.n_design
     assert values.shape == (t,), f"distance constraints: values shape {values.shape}, expected ({t},)"
     assert jac.shape == (t, n_design), f"distance constraints: Jacobian shape {jac.shape}, expected ({t}, {n_design})"
-    hand = problem.model.fk(problem.maps.sample(z, 0))
-    direct = np.sum((hand - problem.context.path) ** 2, axis=1) - problem.eps
+    hand = problem.model.fk(problem.maps.sample(z, 0))[rows]
+    direct = np.sum((hand - problem.context.path[rows]) ** 2, axis=1) - problem.eps
     _assert_close("distance constraints: values vs ||fk(q) - path||^2 - eps", values, direct, 1e-10, 1e-10)
     numeric = finite_difference(lambda x: problem.distance_constraints(x)[0], z)
     _assert_close("distance constraints: Jacobian", jac, numeric, rtol, atol)

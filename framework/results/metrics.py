@@ -99,15 +99,17 @@ def compute_metrics(
 ) -> dict[str, float | int | str]:
     """The metrics of ``result.json``: distances, measures of realism, counts and timings.
 
-    Distances in cm; angles in rad (``_deg`` keys in degrees); derivatives per unit
+    Distances (to the path, at its constrained instants: a free path's ends) in cm; angles in rad (``_deg`` keys in degrees); derivatives per unit
     normalized time unless the key names seconds; the realism metrics are those of
     :func:`realism_metrics`.
     """
     problem, result = run.problem, run.result
     ctx = problem.context
     samples = problem.samples(result.z)
-    gap = np.linalg.norm(samples.hand - ctx.path, axis=1)
-    dense_gap = np.linalg.norm(dense.hand - dense.path, axis=1)
+    rows = ctx.path_rows
+    gap = np.linalg.norm(samples.hand[rows] - ctx.path[rows], axis=1)
+    dense_rows = slice(None) if ctx.constrained is None else run.plugins.path.constrained(dense.times)
+    dense_gap = np.linalg.norm(dense.hand[dense_rows] - dense.path[dense_rows], axis=1)
     end_speed = np.abs(samples.q[1][[0, -1]])
     human_likeness = realism_metrics(run, dense, settings or RealismSettings())
     return {

@@ -181,7 +181,13 @@ def build_problem(config: Mapping[str, Any], plugins: Plugins) -> tuple[MotionPr
             f"{MAX_DESIGN_VARIABLES} are accepted (motionpred.framework.config.limits.MAX_DESIGN_VARIABLES)"
         )
     check_end_velocities(config, plugins.path, maps, start, target, eps)
-    context = MotionContext.of_model(model, times, points, q_init, q_final)
+    constrained = plugins.path.constrained(times)
+    if not np.all(constrained) and (np.any(maps.basis[1][[0, -1]]) or np.any(maps.offset[1][[0, -1]])):
+        raise UserError(
+            "trajectory: a free path needs a trajectory that holds the joints still at both ends, so that the hand "
+            "ends at rest on the target; set trajectory.zero_end_velocity=true (bspline) or trajectory=poly6"
+        )
+    context = MotionContext.of_model(model, times, points, q_init, q_final, constrained)
     problem = MotionProblem(model=model, maps=maps, context=context, objectives=plugins.objectives, eps=eps)
     return problem, points[-1], posture_seconds
 

@@ -1,3 +1,3 @@
 """Hand path plugins."""
 
-from motionpred.plugins.paths import linear, minimum_jerk, waypoints  # noqa: F401
+from motionpred.plugins.paths import free, linear, minimum_jerk, waypoints  # noqa: F401

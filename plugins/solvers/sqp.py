@@ -26,6 +26,9 @@ LIFTED_LIBRARIES = ("interior_point", "ipopt")
 FAST_LIBRARIES = ("interior_point", "gauss_newton")
 #: What may solve again where the fast library does not converge.
 FALLBACKS = ("scipy", "nlopt", "ipopt", "none")
+#: The libraries that hold the hand to the path at every instant (their lifted or norm forms), not only where
+#: ``context.constrained`` says: a free path needs another.
+EVERY_INSTANT_LIBRARIES = ("interior_point", "gauss_newton", "ipopt")
 #: Seed of the retries' perturbations: not the seed of ``restarts`` (0) or of the benchmarks (1), so that a
 #: retry never repeats the start of another restart.
 RETRY_SEED = 2004
@@ -116,6 +119,11 @@ class SQPSolver(Solver):
         self.path_fit = path_fit
 
     def solve(self, problem: MotionProblem, z0: np.ndarray | None = None) -> SolveResult:
+        if problem.context.constrained is not None and self.library in EVERY_INSTANT_LIBRARIES:
+            raise UserError(
+                f"solver.library {self.library!r} holds the hand to the path at every instant; a free path "
+                f"(path=free) needs solver.library=scipy or nlopt"
+            )
         start = problem.maps.z0 if z0 is None else z0
         start = np.clip(start, problem.maps.lower, problem.maps.upper)
         attempts = [self._solve_with(self.library, problem, start)]

@@ -1,0 +1,95 @@
+"""The free path: constraints at the constrained instants only (the ends), the objectives choose the way."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from motionpred.framework.errors import UserError
+from motionpred.framework.measures import path_distance
+from motionpred.framework.registry import REGISTRY
+from motionpred.framework.run.pipeline import run
+from motionpred.framework.testing import (
+    check_constraint_jacobian,
+    composed_config,
+    random_design,
+    small_problem,
+)
+
+FREE_REST = [
+    "path=free",
+    "initial_posture=rest",
+    "solver=penalty",
+    "objective=[jerk]",
+    "objective.jerk.part_weights={torso:200,clavicle:5}",
+    "posture_weights={torso:200,clavicle:5}",
+    "trajectory.n_coeffs=12",
+    "n_time=21",
+    "plots=false",
+]
+
+
+def masked_problem(mask: np.ndarray):
+    problem = small_problem()
+    problem.context = dataclasses.replace(problem.context, constrained=mask)
+    return problem
+
+
+def test_the_free_path_constrains_its_ends_and_its_points_are_the_minimum_jerk_line() -> None:
+    path = REGISTRY.create("path", {"name": "free"})
+    times = np.linspace(0.0, 1.0, 5)
+    np.testing.assert_array_equal(path.constrained(times), [True, False, False, False, True])
+    start, target = np.array([30.0, -22.0, 0.0]), np.array([41.0, -55.0, 32.0])
+    s = 10 * times**3 - 15 * times**4 + 6 * times**5
+    np.testing.assert_allclose(path.points(start, target, times), start + s[:, None] * (target - start))
+    assert REGISTRY.create("path", {"name": "linear"}).constrained(times).all()
+
+
+def test_constraints_and_their_jacobian_at_the_constrained_instants_only() -> None:
+    mask = np.zeros(11, dtype=bool)
+    mask[[0, 5, 10]] = True  # the ends and a via instant: the middle row has a non-zero Jacobian
+    problem = masked_problem(mask)
+    z = random_design(problem, seed=3, scale=0.5)
+    check_constraint_jacobian(problem, z)
+    values, jac = problem.distance_constraints(z)
+    full = small_problem()
+    full_values, full_jac = full.distance_constraints(z)
+    np.testing.assert_allclose(values, full_values[[0, 5, 10]], rtol=1e-12)
+    np.testing.assert_allclose(jac, full_jac[[0, 5, 10]], rtol=1e-12, atol=1e-12)
+    assert np.abs(jac[1]).max() > 0
+    assert problem.max_distance(z) == pytest.approx(np.sqrt(max(full_values[[0, 5, 10]]) + problem.eps))
+
+
+def test_the_path_distance_term_counts_the_constrained_instants_only() -> None:
+    mask = np.zeros(11, dtype=bool)
+    mask[[0, 10]] = True
+    problem = masked_problem(mask)
+    samples = problem.samples(random_design(problem, seed=4, scale=0.5))
+    value, grad = path_distance(samples)
+    gap = samples.hand - samples.context.path
+    assert value == pytest.approx(float(np.sum(gap[[0, 10]] ** 2)), rel=1e-12)
+    np.testing.assert_array_equal(grad.hand[1:10], 0.0)
+
+
+def test_a_free_reach_from_rest_ends_at_rest_on_the_target_off_the_line() -> None:
+    solved = run(composed_config(FREE_REST))
+    problem, z = solved.problem, solved.result.z
+    samples = problem.samples(z)
+    assert solved.result.success
+    assert np.sum((samples.hand[-1] - solved.target) ** 2) <= problem.eps
+    np.testing.assert_allclose(samples.q[1][[0, -1]], 0.0, atol=1e-12)  # the joints, so the hand, at rest
+    off_line = np.linalg.norm(samples.hand - problem.context.path, axis=1)
+    assert off_line.max() > 1.0  # the hand leaves the straight line: no constraint holds it there
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        (["solver=sqp"], r"solver\.library 'interior_point' holds the hand to the path at every instant"),
+        (["trajectory.zero_end_velocity=false"], r"a free path needs a trajectory that holds the joints still"),
+    ],
+)
+def test_what_a_free_path_cannot_use_is_a_user_error(overrides: list[str], message: str) -> None:
+    with pytest.raises(UserError, match=message):
+        run(composed_config([*FREE_REST, *overrides]))
