@@ -34,6 +34,7 @@ def test_the_experiments_are_the_studies_of_the_issue() -> None:
         "compare_natural",
         "compare_seed",
         "natural",
+        "predictive",
         "reach_distance",
         "seed_15dof_dot",
         "seed_21dof_sqp",
@@ -149,6 +150,16 @@ def test_natural_formulation_settings() -> None:
     assert config["trajectory"]["n_coeffs"] == 12
     problem, _, _ = build_problem(config, build_plugins(config))
     assert problem.n_design == 21 * 8
+
+
+def test_predictive_reaches_on_a_free_path_from_rest_by_joint_jerk() -> None:
+    config, _ = composed(["+experiment=predictive"])
+    assert config["path"]["name"] == "free" and config["initial_posture"] == "rest"
+    assert config["trajectory"]["name"] == "poly6" and config["solver"]["name"] == "penalty"
+    assert list(config["objective"]) == ["jerk"]
+    problem, _, _ = build_problem(config, build_plugins(config))
+    assert problem.n_design == 21
+    assert problem.context.constrained.tolist() == [True] + [False] * 41 + [True]
 
 
 def test_compare_natural_adds_natural_to_the_seed_cases() -> None:

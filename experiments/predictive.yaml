@@ -1,0 +1,30 @@
+# @package _global_
+# Predictive reaching: the hand's path is not given. From the rest posture (the hand on a table
+# ahead, docs/initial_postures.md) the hand reaches the target within eps at the end, at rest;
+# between the ends no instant is held to a point (path=free) and joint-space minimum jerk
+# (Rosenbaum et al.; the jerk objective, spine 200 / clavicle 5 times an arm joint) chooses the
+# way. benchmarks/study_free_path.py scored the models on the seed target and six others
+# (docs/predictive.md):
+# * the sixth-order polynomial trajectory (poly6) starts and ends at rest in velocity AND
+#   acceleration, as a minimum-jerk movement does: the hand's speed peaks at 1.88-1.89 times
+#   its mean, mid-movement; cubic B-splines with zero end velocities leave the end accelerations
+#   free and the hand's speed flattens to 1.57 times its mean (below the 1.6 of the criterion);
+# * adding hand jerk (hand_jerk) straightens the hand (straightness 0.14 -> 0.10 at weight 1e-2
+#   on the seed target) but spreads the shoulder and elbow speed peaks apart (0 -> 0.16 s) and
+#   meets fewer criteria in all; joint jerk alone meets all but straightness on most targets;
+# * the penalty solver: with the path free only the ends are constraints, and the end postures
+#   hold them; Levenberg-Marquardt solves the quadratic objective in 0.02-0.5 s.
+#   motionpred +experiment=predictive
+defaults:
+  - override /path: free
+  - override /trajectory: poly6
+  - override /solver: penalty
+  - override /objective: [jerk]
+
+initial_posture: rest
+objective:
+  jerk:
+    weight: 1.0
+    part_weights: {torso: 200, clavicle: 5}
+posture_weights: {torso: 200, clavicle: 5}
+final_posture_reference: neutral
