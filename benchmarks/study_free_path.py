@@ -10,6 +10,7 @@ Targets: the seed's (41, -55, 32) and the six the natural experiment was never t
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py            # every model
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --quick    # joint jerk on poly6 only
+    OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --start hanging
 """
 
 from __future__ import annotations
@@ -66,6 +67,7 @@ COLUMNS = (
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="joint jerk on poly6 only")
+    parser.add_argument("--start", default="rest", help="initial_posture: rest (default) or hanging")
     args = parser.parse_args()
     models = {"jerk poly6": MODELS["jerk poly6"]} if args.quick else MODELS
     header = f"{'model':26s} {'target':16s} {'ok':3s} {'met':5s} " + " ".join(f"{h:>9s}" for _, h, _ in COLUMNS)
@@ -73,7 +75,8 @@ def main() -> None:
     for name, overrides in models.items():
         met = checked = 0
         for target in TARGETS:
-            config = composed_config([*BASE, *overrides, f"target=[{target[0]},{target[1]},{target[2]}]"])
+            target_field = f"target=[{target[0]},{target[1]},{target[2]}]"
+            config = composed_config([*BASE, *overrides, target_field, f"initial_posture={args.start}"])
             began = time.perf_counter()
             solved = run(config)
             seconds = time.perf_counter() - began

@@ -93,3 +93,47 @@ def test_a_free_reach_from_rest_ends_at_rest_on_the_target_off_the_line() -> Non
 def test_what_a_free_path_cannot_use_is_a_user_error(overrides: list[str], message: str) -> None:
     with pytest.raises(UserError, match=message):
         run(composed_config([*FREE_REST, *overrides]))
+
+
+def test_a_via_point_is_constrained_at_its_instant_and_the_reference_passes_through_it() -> None:
+    path = REGISTRY.create("path", {"name": "free", "via": [{"t": 0.5, "point": [30.0, -45.0, 30.0]}]})
+    times = np.linspace(0.0, 1.0, 5)
+    np.testing.assert_array_equal(path.constrained(times), [True, False, True, False, True])
+    start, target = np.array([30.0, -22.0, 0.0]), np.array([41.0, -55.0, 32.0])
+    points = path.points(start, target, times)
+    np.testing.assert_allclose(points[[0, 2, 4]], [start, [30.0, -45.0, 30.0], target])
+    # at t = 1/4, s = 10/64 - 15/256 + 6/1024 = 0.103515625 of the way; the via point sits at s = 1/2
+    np.testing.assert_allclose(points[1], start + 0.103515625 / 0.5 * (np.array([30.0, -45.0, 30.0]) - start))
+
+
+def test_a_reach_through_a_via_point_passes_it_within_eps() -> None:
+    via = "path.via=[{t: 0.5, point: [30, -45, 30]}]"
+    solved = run(composed_config(["+experiment=predictive", "plots=false", via, "solver=sqp", "solver.library=scipy"]))
+    samples = solved.problem.samples(solved.result.z)
+    assert solved.result.success
+    assert np.sum((samples.hand[21] - [30.0, -45.0, 30.0]) ** 2) <= solved.problem.eps * 1.01
+    assert np.sum((samples.hand[-1] - solved.target) ** 2) <= solved.problem.eps * 1.01
+
+
+@pytest.mark.parametrize(
+    ("via", "message"),
+    [
+        ({"t": 0.5, "point": [1, 2, 3]}, r"path\.via must be a list"),
+        ([{"t": 0.5}], r"path\.via\[0\] must be a mapping with fields t and point"),
+        ([{"t": 1.0, "point": [1, 2, 3]}], r"path\.via\[0\]\.t must lie in \(0, 1\)"),
+        (
+            [{"t": 0.6, "point": [1, 2, 3]}, {"t": 0.4, "point": [1, 2, 3]}],
+            r"path\.via\[1\]\.t must lie in \(0, 1\), after",
+        ),
+        ([{"t": 0.5, "point": [1, 2]}], r"path\.via\[0\]\.point must be 3 finite numbers"),
+    ],
+)
+def test_bad_via_points_are_user_errors(via, message: str) -> None:
+    with pytest.raises(UserError, match=message):
+        REGISTRY.create("path", {"name": "free", "via": via})
+
+
+def test_a_via_time_off_the_instants_is_a_user_error() -> None:
+    path = REGISTRY.create("path", {"name": "free", "via": [{"t": 0.3, "point": [1, 2, 3]}]})
+    with pytest.raises(UserError, match=r"path\.via\[0\]\.t = 0\.3 is not one of the 5 instants \(k / 4\)"):
+        path.constrained(np.linspace(0.0, 1.0, 5))

@@ -1,4 +1,6 @@
-# The hand's path is the objectives' choice: only its start and its end on the target (within eps, at rest) are
-# constraints; the minimum-jerk straight line between them is drawn as a reference. Needs a trajectory that ends at
-# rest (trajectory.zero_end_velocity=true) and solver.library=scipy or nlopt.
+# The hand's path is the objectives' choice: only its start and its end on the target (within eps, at rest), and any
+# via points, are constraints; the minimum-jerk straight line between them is drawn as a reference. Needs a trajectory
+# that ends at rest (trajectory=poly6, or bspline with zero_end_velocity=true) and solver=penalty, or
+# solver=sqp with solver.library=scipy or nlopt.
 name: free
+via: []                  # e.g. [{t: 0.5, point: [35, -40, 30]}]: the hand within eps of the point (cm) at that instant
