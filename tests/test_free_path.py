@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 
 import numpy as np
 import pytest
 from motionpred.framework.errors import UserError
 from motionpred.framework.measures import path_distance
 from motionpred.framework.registry import REGISTRY
+from motionpred.framework.results.files import write_run
+from motionpred.framework.results.metrics import compute_metrics, dense_trajectory
 from motionpred.framework.run.pipeline import run
 from motionpred.framework.testing import (
     check_constraint_jacobian,
@@ -72,8 +75,9 @@ def test_the_path_distance_term_counts_the_constrained_instants_only() -> None:
     np.testing.assert_array_equal(grad.hand[1:10], 0.0)
 
 
-def test_a_free_reach_from_rest_ends_at_rest_on_the_target_off_the_line() -> None:
-    solved = run(composed_config(FREE_REST))
+def test_a_free_reach_from_rest_ends_at_rest_on_the_target_off_the_line(tmp_path) -> None:
+    config = composed_config(FREE_REST)
+    solved = run(config)
     problem, z = solved.problem, solved.result.z
     samples = problem.samples(z)
     assert solved.result.success
@@ -81,6 +85,10 @@ def test_a_free_reach_from_rest_ends_at_rest_on_the_target_off_the_line() -> Non
     np.testing.assert_allclose(samples.q[1][[0, -1]], 0.0, atol=1e-12)  # the joints, so the hand, at rest
     off_line = np.linalg.norm(samples.hand - problem.context.path, axis=1)
     assert off_line.max() > 1.0  # the hand leaves the straight line: no constraint holds it there
+    metrics = compute_metrics(solved, dense_trajectory(solved))
+    assert metrics["max_distance_cm"] <= np.sqrt(problem.eps) * 1.01 and metrics["eps_met_dense_10x"]
+    write_run(tmp_path, solved, metrics, config)
+    assert json.loads((tmp_path / "problem.json").read_text())["constrained_instants"] == [0, 20]
 
 
 @pytest.mark.parametrize(

@@ -90,7 +90,11 @@ def problem_record(run: Run, config: dict[str, Any]) -> dict[str, Any]:
             term.plugin_name: config["objective"][key] for key, term in zip(config["objective"], problem.objectives)
         },
         "trajectory": config["trajectory"],
-        "constraint": "||x_hand(q(t_j)) - path_j||^2 <= eps for every instant j; lower <= q(t) <= upper",
+        "constrained_instants": np.flatnonzero(
+            np.ones(len(ctx.times), dtype=bool) if ctx.constrained is None else ctx.constrained
+        ),
+        "constraint": "||x_hand(q(t_j)) - path_j||^2 <= eps for every constrained instant j (constrained_instants: "
+        "every instant unless the path is free); lower <= q(t) <= upper",
     }
 
 
