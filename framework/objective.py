@@ -37,6 +37,9 @@ class MotionContext:
     dynamics : InverseDynamics or None
         The subject's body, the load and the movement's duration, where a term or the outputs need
         joint torques (:attr:`Objective.needs_dynamics`); None otherwise.
+    constrained : ndarray of bool, shape (T,), or None
+        The instants at which the hand must stay within eps of its path point; None: every
+        instant (a ``free`` path constrains its ends only).
     """
 
     times: np.ndarray
@@ -49,6 +52,12 @@ class MotionContext:
     weights: np.ndarray
     parts: tuple[str, ...]
     dynamics: InverseDynamics | None = None
+    constrained: np.ndarray | None = None
+
+    @property
+    def path_rows(self) -> np.ndarray | slice:
+        """Index of the constrained instants into the (T, ...) arrays: every instant where ``constrained`` is None."""
+        return slice(None) if self.constrained is None else np.flatnonzero(self.constrained)
 
     @classmethod
     def of_model(
@@ -59,8 +68,10 @@ class MotionContext:
         q_init: np.ndarray,
         q_final: np.ndarray,
         dynamics: InverseDynamics | None = None,
+        constrained: np.ndarray | None = None,
     ) -> MotionContext:
-        """The context of a motion of ``model`` from ``q_init`` to ``q_final`` along ``path`` (T, 3) at ``times`` (T,)."""
+        """The context of a motion of ``model`` from ``q_init`` to ``q_final`` along ``path`` (T, 3) at ``times`` (T,),
+        the hand held to it at the ``constrained`` instants (T,) bool (None: at every instant)."""
         return cls(
             times=times,
             path=path,
@@ -72,6 +83,7 @@ class MotionContext:
             weights=model.weights,
             parts=tuple(model.parts),
             dynamics=dynamics,
+            constrained=None if constrained is None or np.all(constrained) else np.asarray(constrained, dtype=bool),
         )
 
 

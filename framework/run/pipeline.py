@@ -97,13 +97,17 @@ def instants(n_time: Any) -> np.ndarray:
 def initial_posture(model: KinematicModel, choice: Any) -> np.ndarray | None:
     """The configured initial posture (rad/cm), or None when it is to be predicted.
 
-    ``choice`` is ``zeros``, ``neutral``, ``predict`` or a list of n joint values
-    (deg for revolute joints, cm for prismatic ones).
+    ``choice`` is ``zeros``, ``neutral``, ``predict``, a posture the model names
+    (:attr:`KinematicModel.postures`, e.g. ``rest`` and ``hanging`` for santos15 and
+    santos21) or a list of n joint values (deg for revolute joints, cm for prismatic ones).
     """
     if isinstance(choice, str):
+        if choice in model.postures:
+            return np.array(model.postures[choice], dtype=float)
         if choice not in INITIAL_POSTURES:
+            accepted = ", ".join((*INITIAL_POSTURES, *model.postures))
             raise UserError(
-                f"initial_posture {choice!r} is not known; accepted: {', '.join(INITIAL_POSTURES)} "
+                f"initial_posture {choice!r} is not known for {model.label}; accepted: {accepted} "
                 f"or a list of {model.dof} joint values (deg, cm)"
             )
         if choice == "predict":
@@ -185,7 +189,15 @@ def build_problem(config: Mapping[str, Any], plugins: Plugins) -> tuple[MotionPr
             f"{MAX_DESIGN_VARIABLES} are accepted (motionpred.framework.config.limits.MAX_DESIGN_VARIABLES)"
         )
     check_end_velocities(config, plugins.path, maps, start, target, eps)
-    context = MotionContext.of_model(model, times, points, q_init, q_final, problem_dynamics(config, plugins))
+    constrained = plugins.path.constrained(times)
+    if not np.all(constrained) and (np.any(maps.basis[1][[0, -1]]) or np.any(maps.offset[1][[0, -1]])):
+        raise UserError(
+            "trajectory: a free path needs a trajectory that holds the joints still at both ends, so that the hand "
+            "ends at rest on the target; set trajectory.zero_end_velocity=true (bspline) or trajectory=poly6"
+        )
+    context = MotionContext.of_model(
+        model, times, points, q_init, q_final, dynamics=problem_dynamics(config, plugins), constrained=constrained
+    )
     problem = MotionProblem(model=model, maps=maps, context=context, objectives=plugins.objectives, eps=eps)
     return problem, points[-1], posture_seconds
 

@@ -5,6 +5,7 @@ from motionpred.plugins.objectives import (  # noqa: F401
     discomfort,
     displacement,
     effort,
+    hand_jerk,
     inconsistency,
     noncontinuity,
     path_penalty,
