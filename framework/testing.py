@@ -201,7 +201,7 @@ def small_problem(
     points = minimum_jerk_points(model.fk(q_init), np.array(ARM_TARGET), times)
     q_final = predict_posture(model, points[-1], eps).q
     maps = trajectory.maps(q_init, q_final, times, model.lower, model.upper)
-    context = MotionContext.of_model(model, times, points, q_init, q_final, _default_dynamics(model))
+    context = MotionContext.of_model(model, times, points, q_init, q_final, dynamics=_default_dynamics(model))
     return MotionProblem(model=model, maps=maps, context=context, objectives=terms, eps=eps)
 
 

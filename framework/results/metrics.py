@@ -12,8 +12,8 @@ from motionpred.framework.kinematics.body_frames import arm_length, shoulder_cen
 from motionpred.framework.measures import discomfort, displacement, inconsistency
 from motionpred.framework.model import BODY_PARTS
 from motionpred.framework.results import realism
-from motionpred.framework.results.dynamics_outputs import dynamics_metrics
 from motionpred.framework.results.criteria import criteria_metrics
+from motionpred.framework.results.dynamics_outputs import dynamics_metrics
 from motionpred.framework.run.pipeline import Run
 from motionpred.framework.trajectory import TrajectoryMaps
 
