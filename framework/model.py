@@ -120,14 +120,32 @@ class KinematicModel(ABC):
         return origins[0] if single else origins
 
     def describe(self) -> str:
-        """A printable table of the joints: DH row, limits and neutral in degrees where angular."""
-        table = self.dh.copy()
+        """A printable table of the joints, every column with its unit in its header.
+
+        The DH angles ``theta`` and ``alpha`` in degrees, the lengths ``d`` and ``a`` in cm; the limits
+        and the neutral posture in the joint's own unit (column ``unit``: deg for a revolute joint,
+        cm for a prismatic one); the discomfort weight and the body part without unit.
+        """
+        import pandas as pd
+
+        dh = self.dh
         scale = np.where(self.revolute, 180.0 / np.pi, 1.0)
-        table["lower"] = self.lower * scale
-        table["upper"] = self.upper * scale
-        table["neutral"] = self.neutral * scale
-        table["weight"] = self.weights
-        table["part"] = self.parts
+        table = pd.DataFrame(
+            {
+                "joint": dh["joint"],
+                "type": dh["type"],
+                "theta (deg)": np.degrees(dh["theta"].to_numpy(dtype=float)),
+                "d (cm)": dh["d"],
+                "a (cm)": dh["a"],
+                "alpha (deg)": np.degrees(dh["alpha"].to_numpy(dtype=float)),
+                "unit": np.where(self.revolute, "deg", "cm"),
+                "lower": self.lower * scale,
+                "upper": self.upper * scale,
+                "neutral": self.neutral * scale,
+                "weight": self.weights,
+                "part": self.parts,
+            }
+        )
         return table.to_string(float_format=lambda v: f"{v:.4g}")
 
     def _as_batch(self, q: np.ndarray) -> tuple[np.ndarray, bool]:

@@ -1,8 +1,6 @@
-"""The ``motionpred-batch`` command: one configuration toward many targets.
+"""usage: motionpred-batch [OVERRIDES ...] [batch.KEY=VALUE ...]
 
-::
-
-    motionpred-batch [OVERRIDES ...] [batch.KEY=VALUE ...]
+The ``motionpred-batch`` command: one configuration toward many targets.
 
 The overrides are ``motionpred``'s (the same config groups, experiments and
 fields, composed the same way); the ``batch.*`` settings choose the targets and
@@ -324,7 +322,9 @@ def main(arguments: Sequence[str] | None = None) -> None:
     """Console script ``motionpred-batch``: a mistake ends it with one line on stderr and exit status 2."""
     arguments = list(sys.argv[1:] if arguments is None else arguments)
     if any(argument in ("-h", "--help") for argument in arguments):
-        print(__doc__)
+        from motionpred.framework.cli.help_text import plain_text
+
+        print(plain_text(__doc__), end="")
         return
     try:
         status = batch(arguments)

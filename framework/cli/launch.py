@@ -18,7 +18,7 @@ USAGE = """\
 usage: motionpred [GROUP=OPTION ...] [FIELD=VALUE ...] [+experiment=NAME] [-m] [--cfg job] [--config-dir DIR]
 
 Predicts a human upper-body motion by optimization: the hand on a path, the joints within their limits,
-minimizing the chosen objectives. With no arguments: the seed's 21-DOF example. -m runs a sweep over
+minimizing the chosen objectives. With no arguments: the 21-DOF example of Farrell's 2004 report. -m runs a sweep over
 comma-separated values (motionpred -m +experiment=compare_seed); --cfg job prints the composed config
 without running it; --config-dir DIR adds a folder of your own config files; --hydra-help: Hydra's options.
 """

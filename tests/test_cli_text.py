@@ -1,0 +1,89 @@
+"""What the commands print: plain-text help, units beside every value, a line while kernels compile."""
+
+import io
+import os
+
+import numpy as np
+import pytest
+from motionpred.framework.cli import batch, launch, model, plugins, report
+from motionpred.framework.cli.help_text import plain_text
+from motionpred.framework.config.loading import load_model
+from motionpred.framework.numerics.numba_cache import COMPILE_LINE, CompileNotice
+from numba import njit
+from numba.core import event
+
+_MARKUP = ("``", ":mod:", ":func:", ":class:", "::")
+
+
+def test_plain_text_drops_the_markup() -> None:
+    text = plain_text('"""\nUsage::\n\n    cmd ``x``\n\nSee :mod:`a.b` and :func:`~c.d`.\n\n::\n\n    y\n"""')
+    assert text == '"""\nUsage:\n\n    cmd x\n\nSee a.b and c.d.\n\n\n    y\n"""\n'
+
+
+def test_batch_help_is_plain_text(capsys: pytest.CaptureFixture[str]) -> None:
+    batch.main(["--help"])
+    out = capsys.readouterr().out
+    assert out.startswith("usage: motionpred-batch [OVERRIDES ...] [batch.KEY=VALUE ...]\n")
+    assert "batch.targets\n    grid (default) or a CSV file" in out
+    assert not [mark for mark in _MARKUP if mark in out]
+
+
+@pytest.mark.parametrize("module", [model, plugins, report])
+def test_argparse_help_is_plain_text(module, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as stop:
+        module.build_parser().parse_args(["--help"])
+    out = capsys.readouterr().out
+    assert stop.value.code == 0 and out.startswith(f"usage: {module.PROG}")
+    assert not [mark for mark in _MARKUP if mark in out]
+
+
+def test_motionpred_help_is_plain_text() -> None:
+    text = launch.help_text()
+    assert text.startswith("usage: motionpred ") and "solver      penalty, sqp" in text
+    assert not [mark for mark in _MARKUP if mark in text]
+
+
+def _row(table: str, joint: str) -> list[str]:
+    return next(line.split() for line in table.splitlines() if f" {joint} " in line)
+
+
+def test_model_table_states_its_units() -> None:
+    header = load_model("santos21").describe().splitlines()[0]
+    for column in ("theta (deg)", "d (cm)", "a (cm)", "alpha (deg)", "unit"):
+        assert column in header
+    # conf/model/santos21.yaml: theta 53.130102, a 5, alpha 0, limits -20..20 (degrees in the file).
+    row = _row(load_model("santos21").describe(), "upperthoracic_axial_rotation")
+    assert row[2:] == ["revolute", "53.13", "0", "5", "0", "deg", "-20", "20", "0", "40", "torso"]
+    # santos15's clavicle is prismatic: its limits are in cm, its DH angles still in degrees.
+    row = _row(load_model("santos15").describe(), "shoulder_elevation")
+    assert row[2:] == ["prismatic", "0", "0", "18", "-90", "cm", "-4", "11", "0", "0.017", "clavicle"]
+
+
+def test_compile_notice_prints_once_when_numba_compiles() -> None:
+    stream = io.StringIO()
+    notice = CompileNotice(stream)
+    scale = float(np.random.default_rng(0).uniform(2.0, 3.0))
+
+    @njit
+    def scaled(x: float) -> float:  # a fresh function: numba compiles it at its first call
+        return scale * x
+
+    with event.install_listener("numba:compile", notice):
+        assert scaled(2.0) == pytest.approx(2.0 * scale)
+        assert scaled(3.0) == pytest.approx(3.0 * scale)  # compiled already: no event
+        scaled(np.int64(1))  # a new signature compiles again, but the line is printed once
+    lines = stream.getvalue().splitlines()
+    assert lines == [COMPILE_LINE.format(folder=os.environ["NUMBA_CACHE_DIR"])]
+
+
+def test_compile_notice_is_silent_without_compiling() -> None:
+    stream = io.StringIO()
+
+    @njit
+    def double(x: float) -> float:
+        return 2.0 * x
+
+    double(1.0)
+    with event.install_listener("numba:compile", CompileNotice(stream)):
+        assert double(4.0) == 8.0
+    assert stream.getvalue() == ""
