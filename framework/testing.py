@@ -34,7 +34,7 @@ model (:class:`PlanarArm`), trajectory (:class:`SmallSpline`) and objective
 
 from __future__ import annotations
 
-from typing import Any, Iterable, Mapping
+from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 from motionpred.framework.config.loading import CONF_DIR, plain
@@ -57,6 +57,8 @@ ARM_LINKS = (30.0, 25.0, 10.0)
 ARM_LIMIT_DEG = 170.0
 #: Initial posture of the small problem, deg.
 ARM_Q_INIT_DEG = (0.0, 30.0, 30.0)
+#: Body parts of the small arm's joints, base to hand (see ``parts`` of :func:`small_problem`).
+ARM_PARTS = ("shoulder", "elbow", "wrist")
 #: Target of the small problem, cm (the hand starts at about (56.7, 21.2, 0)).
 ARM_TARGET = (30.0, 30.0, 0.0)
 #: Interior instants for finite differences in t, away from the knots of evenly spaced splines (k/d, d <= 20).
@@ -78,14 +80,20 @@ class PlanarArm(DHChainModel):
     ----------
     neutral, weights : ndarray, shape (3,)
         The neutral posture (rad) and the discomfort weights.
+    parts : sequence of 3 str, optional
+        The body part of each joint, base to hand, each one of
+        :data:`motionpred.framework.model.BODY_PARTS`; default :data:`ARM_PARTS`.
     """
 
-    def __init__(self, neutral: np.ndarray, weights: np.ndarray) -> None:
+    def __init__(self, neutral: np.ndarray, weights: np.ndarray, parts: Sequence[str] = ARM_PARTS) -> None:
         n = len(ARM_LINKS)
+        parts = list(parts)
+        if len(parts) != n or any(part not in BODY_PARTS for part in parts):
+            raise ValueError(f"parts must be {n} of {', '.join(BODY_PARTS)}; got {parts!r}")
         self.label = "planar3"
         self.joint_names = [f"q{i + 1}" for i in range(n)]
         self.joint_types = ["revolute"] * n
-        self.parts = ["shoulder", "elbow", "wrist"]
+        self.parts = parts
         self.lower = np.full(n, -np.radians(ARM_LIMIT_DEG))
         self.upper = np.full(n, np.radians(ARM_LIMIT_DEG))
         self.neutral = np.asarray(neutral, dtype=float)
@@ -125,7 +133,7 @@ class NeutralDistance(Objective):
         return displacement_curvature(samples)
 
 
-def small_model(seed: int | None = 0) -> KinematicModel:
+def small_model(seed: int | None = 0, parts: Sequence[str] = ARM_PARTS) -> KinematicModel:
     """A redundant 3-link planar arm (:class:`PlanarArm`): links 30, 25, 10 cm, revolute about z, limits +-170 deg.
 
     Parameters
@@ -134,17 +142,19 @@ def small_model(seed: int | None = 0) -> KinematicModel:
         Draws the neutral posture (uniform in +-20 deg) and the discomfort
         weights (uniform in [0.5, 2]) so that objective terms are exercised
         away from trivial values; ``None`` keeps neutral 0 and weights 1.
+    parts : sequence of 3 str
+        The body part of each joint, base to hand (default shoulder, elbow, wrist).
 
     Returns
     -------
     KinematicModel
-        Three joints (parts shoulder, elbow, wrist), hand at the end of the last link.
+        Three joints, hand at the end of the last link.
     """
     if seed is None:
-        return PlanarArm(np.zeros(3), np.ones(3))
+        return PlanarArm(np.zeros(3), np.ones(3), parts)
     rng = np.random.default_rng(seed)
     neutral, weights = rng.uniform(-20.0, 20.0, 3), rng.uniform(0.5, 2.0, 3)
-    return PlanarArm(np.radians(neutral), weights)
+    return PlanarArm(np.radians(neutral), weights, parts)
 
 
 def minimum_jerk_points(start: np.ndarray, target: np.ndarray, times: np.ndarray) -> np.ndarray:
@@ -159,6 +169,7 @@ def small_problem(
     n_time: int = 11,
     eps: float = 1e-2,
     seed: int | None = 0,
+    parts: Sequence[str] = ARM_PARTS,
 ) -> MotionProblem:
     """A small motion problem that SQP solves in well under a second (with ``seed=None``, ``n_time=21``).
 
@@ -172,6 +183,10 @@ def small_problem(
     along a minimum-jerk straight path to the target (30, 30, 0) cm; the final
     posture comes from :func:`motionpred.framework.run.posture.predict_posture`. With 3 joints
     for 2 task coordinates the arm is redundant, so the objectives matter.
+
+    The joints belong to the parts shoulder, elbow and wrist. A term that acts on other parts
+    only (a torso term, a clavicle term) sees nothing there and passes a gradient check without
+    being tested: give ``parts`` the parts it uses, e.g. ``parts=("torso", "torso", "shoulder")``.
 
     Parameters
     ----------
@@ -187,12 +202,15 @@ def small_problem(
         Tolerance on the squared hand-to-path distance, cm^2.
     seed : int or None
         Passed to :func:`small_model`.
+    parts : sequence of 3 str
+        The body part of each joint, base to hand, each one of
+        :data:`motionpred.framework.model.BODY_PARTS`; default shoulder, elbow, wrist.
 
     Returns
     -------
     MotionProblem
     """
-    model = small_model(seed)
+    model = small_model(seed, parts)
     trajectory = SmallSpline() if trajectory is None else _plugin("trajectory", trajectory)
     terms = [NeutralDistance()] if objectives is None else [_plugin("objective", term) for term in objectives]
     times = np.linspace(0.0, 1.0, n_time)
