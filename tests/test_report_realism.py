@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from motionpred.framework.report.report import joints_figure, key_table, reach_figure
+from motionpred.framework.report.report import distinct_colors, joints_figure, key_table, reach_figure
 
 TIMES = np.linspace(0.0, 1.0, 11)
 
@@ -31,15 +31,52 @@ def test_joint_rows_share_their_scale_across_configurations(tmp_path: Path) -> N
         {"lumbar_flexion_deg": 20 * TIMES, "shoulder_elevation_cm": 3 * TIMES, "shoulder_flexion_deg": 90 * TIMES},
         ["torso", "clavicle", "shoulder"],
     )
-    summary = pd.DataFrame({"job": [0, 1], "label": ["a", "b"], "status": "success", "folder": [small, large]})
+    summary = pd.DataFrame(
+        {"job": [0, 1], "label": ["a", "b"], "status": "success", "folder": [small, large], "duration_s": [2.0, 2.0]}
+    )
     fig, caption = joints_figure(tmp_path, summary)
-    axes = np.array(fig.axes).reshape(3, 2, order="F")  # added column by column: rows torso, clavicle (cm), shoulder
-    assert [ax.get_ylabel() for ax in axes[:, 0]] == ["torso\n(deg)", "clavicle\n(cm)", "shoulder\n(deg)"]
-    for row in axes:
-        assert row[0].get_ylim() == row[1].get_ylim()
-    assert axes[0, 0].get_ylim()[1] >= 20.0 and axes[2, 0].get_ylim()[1] >= 90.0
-    assert not axes[1, 0].lines and len(axes[1, 1].lines) == 1
+    # One axes per body part, the two jobs side by side along it: torso, clavicle (job 1 only), shoulder.
+    torso, clavicle, shoulder = fig.axes
+    assert [ax.get_ylabel() for ax in fig.axes] == ["torso (deg)", "clavicle (cm)", "shoulder (deg)"]
+    # Job 0 over 0-2 s, job 1 from 2 s plus the gap; each line in seconds from its job's start.
+    (small_line, large_line) = shoulder.lines
+    np.testing.assert_allclose(small_line.get_xdata(), 2.0 * TIMES)
+    start = large_line.get_xdata()[0]
+    assert start > 2.0
+    np.testing.assert_allclose(large_line.get_xdata() - start, 2.0 * TIMES)
+    np.testing.assert_allclose(large_line.get_ydata(), 90 * TIMES)
+    assert shoulder.get_ylim()[1] >= 90.0 and torso.get_ylim()[1] >= 20.0
+    assert small_line.get_color() == large_line.get_color()  # a joint keeps its colour across the jobs
+    assert any(text.get_text() == "no clavicle joints" for text in clavicle.texts)
+    assert len(clavicle.lines) == 1
+    legends = {
+        ax.get_legend().get_title().get_text(): [t.get_text() for t in ax.get_legend().get_texts()] for ax in fig.axes
+    }
+    assert legends == {
+        "torso": ["lumbar flexion"],
+        "clavicle": ["shoulder elevation"],
+        "shoulder": ["shoulder flexion"],
+    }
+    assert shoulder.get_xlabel().startswith("time (s)") and torso.get_xlabel() == ""
     assert "common scale" in caption
+
+
+def test_a_part_in_deg_and_cm_gets_a_right_axis(tmp_path: Path) -> None:
+    revolute = job_folder(tmp_path, "0", {"clavicle_elevation_deg": 20 * TIMES}, ["clavicle"])
+    prismatic = job_folder(tmp_path, "1", {"shoulder_elevation_cm": 3 * TIMES}, ["clavicle"])
+    summary = pd.DataFrame({"job": [0, 1], "label": ["a", "b"], "status": "success", "folder": [revolute, prismatic]})
+    fig, _ = joints_figure(tmp_path, summary)
+    left, right = fig.axes
+    assert left.get_ylabel() == "clavicle (deg)" and right.get_ylabel() == "clavicle (cm)"
+    np.testing.assert_allclose(left.lines[0].get_ydata(), 20 * TIMES)
+    np.testing.assert_allclose(right.lines[0].get_ydata(), 3 * TIMES)
+    assert right.lines[0].get_linestyle() == "--"
+
+
+def test_distinct_colors_never_repeat() -> None:
+    for count in (3, 12, 21, 30):
+        colors = distinct_colors(count)
+        assert len({tuple(np.round(color, 6)) for color in colors}) == count
 
 
 def test_reach_figure_needs_several_reach_ratios(tmp_path: Path) -> None:

@@ -79,7 +79,7 @@ from motionpred.framework.config.targets import SETTING, allowed_by_user  # noqa
 from motionpred.framework.errors import UserError  # noqa: E402
 from motionpred.framework.results.aggregate import CRASHED, MISSING, SUMMARY_FILE  # noqa: E402
 from motionpred.framework.results.files import write_json  # noqa: E402
-from motionpred.framework.results.provenance import git_commit, package_versions  # noqa: E402
+from motionpred.framework.results.provenance import git_commit, machine, package_versions  # noqa: E402
 from motionpred.framework.run.batch import BATCH_INFO_FILE, batch_targets, default_workers, run_batch, write_batch  # noqa: E402
 from motionpred.framework.run.batch_executors import EXECUTORS  # noqa: E402
 from motionpred.framework.run.batch_resume import ROWS_FILE, finished_rows  # noqa: E402
@@ -200,6 +200,7 @@ def batch(arguments: Sequence[str]) -> int:
             "started_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
             "git_commit": git_commit(),
             "versions": package_versions(),
+            "machine": machine(),
         }
         write_json(directory / BATCH_INFO_FILE, {**info, "state": "running"})
         print(

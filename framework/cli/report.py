@@ -2,14 +2,15 @@
 
 Usage::
 
-    motionpred-report SWEEP_DIR
+    motionpred-report SWEEP_DIR [--pdf]
 
 For a sweep whose report was not written at its end: one run on a cluster (the
 jobs finished on other machines), one interrupted, or one still running. It uses
 the jobs that finished and lists the others (no complete result.json, or planned
 in sweep_info.json but never started) as ``missing``. A folder that does not exist
 or holds no job, and a finished job whose trajectory.csv cannot be read (empty,
-truncated), print one line on stderr and exit with 2.
+truncated), print one line on stderr and exit with 2. ``--pdf`` also writes report.pdf (the setup
+and the compact table, then every figure, one a page).
 """
 
 from __future__ import annotations
@@ -38,6 +39,9 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="SWEEP_DIR",
         help="a motionpred multirun folder (hydra.sweep.dir), e.g. multirun/2026-01-31/12-00-00",
     )
+    parser.add_argument(
+        "--pdf", action="store_true", help="also write report.pdf: the setup and key tables, then one figure a page"
+    )
     return parser
 
 
@@ -48,15 +52,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as stop:  # argparse has printed its usage line and message
         return int(stop.code or 0)
     try:
-        return _run(args.sweep_dir)
+        return _run(args.sweep_dir, args.pdf)
     except (UserError, OSError) as error:
         print(f"{PROG}: error: {os_error_line(error) if isinstance(error, OSError) else error}", file=sys.stderr)
         return 2
 
 
-def _run(sweep_dir: Path) -> int:
+def _run(sweep_dir: Path, pdf: bool = False) -> int:
     # Imported here so that `--help` and argument errors stay fast.
-    from motionpred.framework.report.report import write_report
+    from motionpred.framework.report.report import PDF_FILE, write_report
     from motionpred.framework.results.aggregate import (
         MISSING,
         collect_summary,
@@ -75,13 +79,13 @@ def _run(sweep_dir: Path) -> int:
     summary = collect_summary(sweep_dir)
     check_trajectories(sweep_dir, summary)
     summary_path = write_summary(sweep_dir, summary)
-    report = write_report(sweep_dir, summary)
+    report = write_report(sweep_dir, summary, pdf=pdf)
     counts = ", ".join(f"{count} {status}" for status, count in status_counts(summary).items())
     print(f"{PROG}: {len(summary)} jobs ({counts}); summary: {summary_path}")
     missing = summary.loc[summary["status"] == MISSING, "job"].tolist()
     if missing:
         print(f"{PROG}: unfinished jobs (no result.json): {', '.join(str(job) for job in missing)}")
-    print(f"{PROG}: report: {report}")
+    print(f"{PROG}: report: {report}" + (f"; PDF: {report.with_name(PDF_FILE)}" if pdf else ""))
     return 0
 
 

@@ -33,19 +33,37 @@ from typing import Any, Callable
 import numpy as np
 import pandas as pd
 import yaml
+from matplotlib import colormaps
 from matplotlib.cm import ScalarMappable
 from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
-from matplotlib.ticker import FuncFormatter, NullFormatter
+from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter
 from motionpred.framework.errors import UserError
 from motionpred.framework.model import BODY_PARTS, KinematicModel
 from motionpred.framework.registry import REGISTRY
-from motionpred.framework.report.drawing import add_3d_axes, draw_postures, new_figure, part_legend_handles, save_figure
+from motionpred.framework.report.drawing import (
+    PATH_COLOR,
+    TARGET_MARKER,
+    add_3d_axes,
+    draw_postures,
+    new_figure,
+    part_legend_handles,
+    posture_points,
+    save_figure,
+)
 from motionpred.framework.report.motion_plots import SNAPSHOT_TIMES
-from motionpred.framework.results.aggregate import CRASHED, MISSING, SUMMARY_FILE, job_config, status_counts
+from motionpred.framework.results.aggregate import (
+    CRASHED,
+    MISSING,
+    SUMMARY_FILE,
+    job_config,
+    read_sweep_info,
+    status_counts,
+)
 from motionpred.framework.results.atomic import write_atomic
 from motionpred.framework.results.files import PROBLEM_FILE, TRAJECTORY_FILE
+from motionpred.framework.results.provenance import machine, machine_text, versions_text
 
 REPORT_FILE = "report.html"
 #: Configurations drawn side by side in the joint and snapshot figures.
@@ -61,7 +79,8 @@ BAR_METRICS: tuple[tuple[str, str, float], ...] = (
     ("trunk_range_deg", "trunk range (deg)", 1.0),
     ("solve_seconds", "solve time (s)", 1.0),
 )
-#: The key-metric table: column, heading, factor.
+#: The compact key-metric table: column, heading with unit, factor from the column's unit. The plugin
+#: columns appear only where the jobs differ in them (else in the setup table); summary.csv has every metric.
 TABLE_COLUMNS: tuple[tuple[str, str, float], ...] = (
     ("job", "job", 1.0),
     ("label", "configuration", 1.0),
@@ -70,29 +89,25 @@ TABLE_COLUMNS: tuple[tuple[str, str, float], ...] = (
     ("trajectory", "trajectory", 1.0),
     ("objectives", "objective", 1.0),
     ("solver", "solver", 1.0),
-    ("n_design_vars", "design vars", 1.0),
+    ("n_design_vars", "design variables", 1.0),
     ("max_distance_cm", "max distance (mm)", 10.0),
-    ("eps_met_at_instants", "eps met", 1.0),
-    ("max_violation", "max violation (cm^2)", 1.0),
-    ("displacement", "displacement", 1.0),
-    ("reach_ratio", "reach ratio", 1.0),
-    ("reversals", "reversals", 1.0),
+    ("displacement", "displacement (rad^2)", 1.0),
     ("reversals_arm", "arm reversals", 1.0),
-    ("reversals_torso", "trunk reversals", 1.0),
-    ("wasted_motion_deg", "wasted motion (deg)", 1.0),
     ("wasted_motion_fraction", "wasted motion (%)", 100.0),
     ("trunk_range_deg", "trunk range (deg)", 1.0),
-    ("trunk_net_deg", "trunk net (deg)", 1.0),
     ("trunk_leans", "trunk leans", 1.0),
-    ("minjerk_rms_deg", "min-jerk RMS (deg)", 1.0),
-    ("peak_speed_deg_s", "peak speed (deg/s)", 1.0),
-    ("peak_time_spread_s", "peak-time spread (s)", 1.0),
-    ("near_limit_seconds", "near limit (s)", 1.0),
-    ("max_end_velocity", "max end velocity (rad/t)", 1.0),
+    ("peak_speed_deg_s", "peak joint speed (deg/s)", 1.0),
     ("iterations", "iterations", 1.0),
     ("solve_seconds", "solve (s)", 1.0),
     ("score", "score", 1.0),
 )
+#: Columns of :data:`TABLE_COLUMNS` left out of the compact table where every job has the same value.
+SETUP_COLUMNS = ("model", "trajectory", "objectives", "solver")
+#: Words of experiment names and overrides as a reader writes them.
+READABLE_WORDS = {"dof": "DOF", "dot": "DOT", "sqp": "SQP", "ipopt": "IPOPT"}
+#: The info file a batch writes (``motionpred.framework.run.batch.BATCH_INFO_FILE``; report/ does not import run/).
+BATCH_INFO_FILE = "batch_info.json"
+PDF_FILE = "report.pdf"
 #: Distinct reach ratios from which the report plots trunk motion against the reach ratio.
 MIN_REACH_RATIOS = 3
 #: Target directions up to which the reach figure joins each direction's points by a line.
@@ -111,7 +126,7 @@ STATUS_COLORS = {
 OPTUNA_RESULTS = "optimization_results.yaml"
 
 
-def write_report(sweep_dir: Path, summary: pd.DataFrame) -> Path:
+def write_report(sweep_dir: Path, summary: pd.DataFrame, pdf: bool = False) -> Path:
     """Write ``<sweep_dir>/report.html`` and its figures (``report_*.png``) from a summary table.
 
     Parameters
@@ -123,6 +138,9 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame) -> Path:
         (``max_distance_cm``, ``displacement``, ``reversals_arm``, ``wasted_motion_fraction``,
         ``trunk_range_deg``, ``solve_seconds``, ``n_design_vars``, ...) for the figures that use them; ``label``
         (else the job number names a row), ``folder``, ``target_x/y/z`` optionally.
+    pdf : bool
+        Also write ``report.pdf`` (matplotlib's PDF backend): a page with the setup and the compact
+        table, then one page per figure.
 
     Returns
     -------
@@ -135,6 +153,7 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame) -> Path:
         summary["label"] = [f"job {job}" for job in summary.get("job", pd.Series(range(len(summary))))]
     finished = summary[summary["status"].isin(FINISHED)] if "status" in summary.columns else summary
     figures: list[tuple[str, str]] = []
+    drawn: list[Figure] = []
     makers: list[tuple[str, Callable[[], tuple[Figure, str] | None]]] = [
         ("report_metrics.png", lambda: metric_bars(finished)),
         ("report_solve_time.png", lambda: solve_time_figure(finished)),
@@ -150,10 +169,57 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame) -> Path:
             continue
         save_figure(made[0], sweep_dir / name)
         figures.append((name, made[1]))
-    page = report_html(sweep_dir, summary, figures)
+        drawn.append(made[0])
+    setup = setup_table(sweep_dir, summary)
+    page = report_html(sweep_dir, summary, figures, setup)
     path = sweep_dir / REPORT_FILE
     write_atomic(path, lambda stream: stream.write(page))
+    if pdf:
+        write_atomic(sweep_dir / PDF_FILE, lambda stream: write_pdf(stream, summary, setup, drawn), mode="wb")
     return path
+
+
+def write_pdf(stream: Any, summary: pd.DataFrame, setup: list[tuple[str, str]], figures: list[Figure]) -> None:
+    """The report as a PDF on ``stream``: :func:`setup_page`, then one figure a page."""
+    from matplotlib.backends.backend_pdf import PdfPages
+
+    with PdfPages(stream) as document:
+        for fig in [setup_page(summary, setup), *figures]:
+            document.savefig(fig)
+
+
+def setup_page(summary: pd.DataFrame, setup: list[tuple[str, str]]) -> Figure:
+    """The PDF's first page (A4 landscape or taller): the setup rows, then the compact table (first 40 jobs)."""
+    table = key_table(summary).head(40)
+    width, line = 11.7, 0.22
+    height = max(8.3, 1.4 + line * len(setup) + 0.25 * (len(table) + 1) + 0.6)
+    page = new_figure(width, height)
+    page.text(0.4 / width, 1.0 - 0.4 / height, "motionpred report", fontsize=14, weight="bold", va="top")
+    y = 1.0 - 0.9 / height
+    for name, value in setup:
+        page.text(0.4 / width, y, name, fontsize=8, weight="bold", va="top")
+        page.text(2.4 / width, y, textwrap.shorten(value, 130), fontsize=8, va="top")
+        y -= line / height
+    if len(table.columns) and len(table):
+        cells = [[_cell(value) for value in row] for row in table.itertuples(index=False)]
+        ax = page.add_axes((0.4 / width, 0.4 / height, 1.0 - 0.8 / width, y - 0.3 / height - 0.4 / height))
+        ax.axis("off")
+        headings = ["\n".join(textwrap.wrap(heading, 14)) for heading in table.columns]
+        drawn = ax.table(cellText=cells, colLabels=headings, loc="upper center", cellLoc="right")
+        drawn.auto_set_font_size(False)
+        drawn.set_fontsize(6)
+        drawn.auto_set_column_width(list(range(len(table.columns))))
+        for (row, _), cell in drawn.get_celld().items():
+            if row == 0:
+                cell.set_height(cell.get_height() * 2.2)
+    return page
+
+
+def _cell(value: Any) -> str:
+    if isinstance(value, float):
+        return "" if not np.isfinite(value) else _number(value)
+    text = str(value)
+    return text if len(text) <= 40 else text[:39] + "..."
 
 
 def metric_bars(finished: pd.DataFrame) -> tuple[Figure, str] | None:
@@ -182,7 +248,10 @@ def metric_bars(finished: pd.DataFrame) -> tuple[Figure, str] | None:
                 ax.legend(fontsize=7, loc="upper left")
             ax.set_ylabel(label, fontsize=8)
             ax.set_xticks(positions)
-            ax.set_xticklabels(_tick_labels(finished), fontsize=7)
+            if index == len(metrics) - 1:  # the panels share the jobs: their names under the last one only
+                ax.set_xticklabels(_tick_labels(finished), fontsize=7)
+            else:
+                ax.tick_params(labelbottom=False)
         ax.grid(alpha=0.3, axis="y")
     if not histogram:
         fig.axes[-1].set_xlabel("job (configurations in the table)")
@@ -193,7 +262,9 @@ def metric_bars(finished: pd.DataFrame) -> tuple[Figure, str] | None:
             frameon=False,
         )
     fig.suptitle("Metrics per configuration" if not histogram else f"Metrics over {count} jobs")
-    fig.tight_layout()
+    _fixed_margins(
+        fig, left=1.3, right=0.3, top=0.6, bottom=1.0 if not histogram else 0.6, hspace=0.3 if not histogram else 0.6
+    )
     caption = (
         "Metrics per configuration (bars: orange = stopped without meeting the solver's tolerance)"
         if not histogram
@@ -223,60 +294,149 @@ def solve_time_figure(finished: pd.DataFrame) -> tuple[Figure, str] | None:
                 )
     times = pd.to_numeric(finished["solve_seconds"], errors="coerce")
     if times.min() > 0 and times.max() > 10 * times.min():
-        ax.set_yscale("log")
-        ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
-        ax.yaxis.set_minor_formatter(NullFormatter())
+        set_log_ticks(ax.yaxis)
     ax.set_xlabel("design variables")
     ax.set_ylabel("solve time (s)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title("Solve time against problem size")
-    fig.tight_layout()
+    _fixed_margins(fig, left=0.8, right=0.2, top=0.5, bottom=0.6)
     return fig, "Solve time against the number of design variables (o: success, x: not converged)"
 
 
-def joints_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, str] | None:
-    """Joint trajectories of the first :data:`MAX_PANELS` finished jobs on a common scale.
+def set_log_ticks(axis: Any) -> None:
+    """A log scale on ``axis`` labelled at 1, 2 and 5 times each power of ten (``0.05``, ``0.1``, ``0.2``, ...).
 
-    One column per job, one row per body part (prismatic joints in a row of their own,
-    in cm); every panel of a row has the same y-limits, so a joint's excursion reads
-    the same in every configuration.
+    matplotlib's default labels only the powers of ten, so a range within one decade shows one
+    label or none.
+    """
+    axis.axes.set_yscale("log") if axis is axis.axes.yaxis else axis.axes.set_xscale("log")
+    axis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+    axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    axis.set_minor_locator(LogLocator(base=10.0, subs=tuple(np.arange(2.0, 10.0))))
+    axis.set_minor_formatter(NullFormatter())
+
+
+def joints_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, str] | None:
+    """Joint trajectories of the first :data:`MAX_PANELS` finished jobs, time in seconds, on shared axes.
+
+    One row per body part, the jobs side by side along it, each over its own time span in
+    seconds: one axes per row, so a joint's excursion reads on the same scale in every
+    configuration, and the rows share the time axis. Revolute joints are in deg; where the
+    models give a part prismatic joints (cm) too, those are dashed, on a right-hand axis.
+    A joint keeps one colour in every job (distinct within its row); each row has one legend,
+    beside the row. A job without joints of a row's part leaves its span empty, with a note.
+    (One axes per row rather than per job and row: a figure of 8 jobs draws about 6 axes, not 48,
+    most of the report's drawing time.)
     """
     jobs = _jobs_with_files(sweep_dir, finished)
     if not jobs:
         return None
     tables = [pd.read_csv(folder / TRAJECTORY_FILE) for _, folder in jobs]
     groups = [_joint_groups(table, _parts(folder)) for table, (_, folder) in zip(tables, jobs)]
-    rows = _row_order(groups)
-    fig = new_figure(3.0 * len(jobs) + 1.0, 1.9 * len(rows) + 1.2)
-    first_in_row: dict[tuple[str, str], Any] = {}
-    for column, ((row, _), table, grouped) in enumerate(zip(jobs, tables, groups)):
-        for line, key in enumerate(rows):
-            ax = fig.add_subplot(len(rows), len(jobs), line * len(jobs) + column + 1, sharey=first_in_row.get(key))
-            first_in_row.setdefault(key, ax)
-            for index, name in enumerate(grouped.get(key, [])):
-                ax.plot(
-                    table["t"],
-                    table[name],
-                    color=f"C{index % 10}",
-                    lw=1,
-                    label=name.rsplit("_", 1)[0].replace("_", " "),
+    keys = _part_order(groups)
+    rows = list(dict.fromkeys(part for part, _ in keys))  # one row per part; a second unit on a right axis
+    units = {part: [unit for key_part, unit in keys if key_part == part] for part in rows}
+    names = {part: [name for unit in units[part] for name in _joint_names(groups, (part, unit))] for part in rows}
+    colors = {part: dict(zip(names[part], distinct_colors(len(names[part])))) for part in rows}
+    durations = [_duration(row) for row, _ in jobs]
+    span = max(durations)
+    gap = 0.12 * span
+    starts = [index * (span + gap) for index in range(len(jobs))]
+    legend_columns = {part: 2 if len(names[part]) > 6 else 1 for part in rows}
+    panel_w, row_h, left, top, bottom = 2.6, 1.55, 0.9, 0.95, 0.55
+    right = 0.6 + 1.9 * max(legend_columns.values())  # room for the legends beside the rows
+    width, height = left + panel_w * len(jobs) + right, top + row_h * len(rows) + bottom
+    fig = new_figure(width, height)
+    grid = fig.add_gridspec(
+        len(rows), 1, left=left / width, right=1.0 - right / width, top=1.0 - top / height, bottom=bottom / height
+    )
+    grid.update(hspace=0.18)
+    first = None
+    for line, part in enumerate(rows):
+        ax = fig.add_subplot(grid[line, 0], sharex=first)
+        first = first or ax
+        axes = {units[part][0]: ax}
+        if len(units[part]) > 1:  # prismatic and revolute joints of one part (models differ): cm on the right
+            axes[units[part][1]] = ax.twinx()
+            axes[units[part][1]].set_ylabel(f"{part} ({units[part][1]})", fontsize=8)
+            axes[units[part][1]].tick_params(labelsize=6)
+        handles = []
+        for (row, _), table, grouped, start, duration in zip(jobs, tables, groups, starts, durations):
+            if not any((part, unit) in grouped for unit in units[part]):
+                ax.text(
+                    start + duration / 2,
+                    0.5,
+                    f"no {part} joints",
+                    transform=ax.get_xaxis_transform(),
+                    ha="center",
+                    va="center",
+                    fontsize=7,
+                    color="0.4",
                 )
-            if key in grouped:
-                ax.legend(fontsize=5, loc="best", frameon=False)
-            if line == 0:
-                ax.set_title(_wrap(f"{row['job']}: {row['label']}", 36), fontsize=7)
-            if column == 0:
-                ax.set_ylabel(f"{key[0]}\n({key[1]})", fontsize=8)
-            if line == len(rows) - 1:
-                ax.set_xlabel("t", fontsize=8)
-            ax.tick_params(labelsize=6)
-            ax.grid(alpha=0.3)
-    fig.suptitle("Joint trajectories (each row on one scale across the configurations)")
-    fig.tight_layout(rect=(0, 0, 1, 0.97))
+                continue
+            seconds = start + table["t"].to_numpy(dtype=float) * duration
+            for unit in units[part]:
+                for name in grouped.get((part, unit), []):
+                    style = "-" if unit == units[part][0] else "--"
+                    axes[unit].plot(seconds, table[name], color=colors[part][_joint_name(name)], lw=1.1, ls=style)
+        for unit in units[part]:
+            style = "-" if unit == units[part][0] else "--"
+            suffix = f" ({unit}, right)" if unit != units[part][0] else ""
+            handles += [
+                Line2D([], [], color=colors[part][joint], lw=1.5, ls=style, label=joint + suffix)
+                for joint in _joint_names(groups, (part, unit))
+            ]
+        for start in starts[1:]:
+            ax.axvspan(start - gap, start, color="0.92", lw=0)
+        ax.set_ylabel(f"{part} ({units[part][0]})", fontsize=8)
+        ax.tick_params(labelsize=6, labelbottom=line == len(rows) - 1)
+        ax.yaxis.set_major_locator(MaxNLocator(nbins=4))
+        ax.grid(alpha=0.3)
+        ax.legend(
+            handles=handles,
+            loc="center left",
+            bbox_to_anchor=(1.06 if len(units[part]) > 1 else 1.01, 0.5),
+            fontsize=6,
+            frameon=False,
+            ncol=legend_columns[part],
+            title=part,
+            title_fontsize=7,
+        )
+    ticks = [start + fraction * duration for start, duration in zip(starts, durations) for fraction in (0.0, 0.5, 1.0)]
+    first.set_xticks(ticks)
+    first.xaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{_local_time(value, starts):g}"))
+    first.set_xlim(-0.02 * span, starts[-1] + durations[-1] + 0.02 * span)
+    fig.axes[-1].set_xlabel("time (s), each configuration from its start", fontsize=8)
+    for (row, _), start, duration in zip(jobs, starts, durations):
+        first.text(
+            start + duration / 2,
+            1.04,
+            _wrap(f"{row['job']}: {_job_title(row)}", 34),
+            transform=first.get_xaxis_transform(),
+            ha="center",
+            va="bottom",
+            fontsize=7,
+        )
+    fig.suptitle("Joint trajectories (each row on one scale across the configurations)", fontsize=10)
     return fig, "Joint trajectories per configuration, one row per body part on a common scale" + _first_of(
         len(jobs), finished
     )
+
+
+def _local_time(value: float, starts: list[float]) -> float:
+    """A tick's time within its configuration's span (the spans start at ``starts``), rounded to ms."""
+    start = max((begin for begin in starts if begin <= value + 1e-9), default=0.0)
+    return round(value - start, 3)
+
+
+def distinct_colors(count: int) -> list[Any]:
+    """``count`` colours that differ from each other: tab10 up to 10, tab20 up to 20, else spread over turbo."""
+    if count <= 10:
+        return [colormaps["tab10"](index) for index in range(count)]
+    if count <= 20:
+        return [colormaps["tab20"](index) for index in range(count)]
+    return [colormaps["turbo"](value) for value in np.linspace(0.05, 0.95, count)]
 
 
 def reach_figure(finished: pd.DataFrame) -> tuple[Figure, str] | None:
@@ -326,7 +486,7 @@ def reach_figure(finished: pd.DataFrame) -> tuple[Figure, str] | None:
         "growing beyond; Kaminski et al. 1995)",
         fontsize=9,
     )
-    fig.tight_layout()
+    _fixed_margins(fig, left=0.7, right=0.2, top=0.55, bottom=0.6, wspace=0.25)
     return fig, "Trunk range and net change against the reach ratio, per target direction from the shoulder"
 
 
@@ -343,16 +503,30 @@ def snapshots_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, s
         return None
     fig, axes = _panel_grid(len(drawn), 3.8, 4.0, three_d=True)
     alphas = np.linspace(0.2, 1.0, len(SNAPSHOT_TIMES))
-    for ax, (row, folder, model) in zip(axes, drawn):
+    panels = []
+    for row, folder, model in drawn:
         table = pd.read_csv(folder / TRAJECTORY_FILE)
         columns = _joint_columns(table)
+        seconds = table["t"].to_numpy(dtype=float) * _duration(row)
         values = np.stack([np.interp(SNAPSHOT_TIMES, table["t"], table[c]) for c in columns], axis=1)
         postures = np.where([c.endswith("_deg") for c in columns], np.radians(values), values)
         path = table[["path_x_cm", "path_y_cm", "path_z_cm"]].to_numpy()
-        draw_postures(ax, model, postures, target=path[-1], path=path, alphas=alphas, linewidth=2.0)
-        ax.set_title(_wrap(f"{row['job']}: {row['label']}"), fontsize=8)
-    fig.legend(handles=part_legend_handles(drawn[0][2]), loc="lower center", ncol=6, fontsize=8, frameon=False)
-    fig.suptitle(f"Postures at t = {', '.join(f'{t:g}' for t in SNAPSHOT_TIMES)} (later ones darker)")
+        panels.append((row, model, postures, path, seconds[-1]))
+    # One extent for every panel: the same axis limits, so that the postures compare at one scale.
+    extent = np.concatenate(
+        [posture_points(model, postures).reshape(-1, 3) for _, model, postures, _, _ in panels]
+        + [path for _, _, _, path, _ in panels]
+    )
+    for ax, (row, model, postures, path, _) in zip(axes, panels):
+        draw_postures(ax, model, postures, target=path[-1], path=path, alphas=alphas, linewidth=2.0, extent=extent)
+        ax.set_title(_wrap(f"{row['job']}: {_job_title(row)}"), fontsize=8)
+    handles = part_legend_handles(drawn[0][2]) + [
+        Line2D([], [], markersize=8, label="target (the path's end)", **TARGET_MARKER),
+        Line2D([], [], linestyle="--", color=PATH_COLOR, label="hand path"),
+    ]
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8, frameon=False)
+    times = ", ".join(f"{t * panels[0][4]:g}" for t in SNAPSHOT_TIMES)
+    fig.suptitle(f"Postures at t = {times} s (later ones darker; every panel on the same axes)")
     fig.subplots_adjust(left=0.02, right=0.98, bottom=0.1, top=0.88, wspace=0.1, hspace=0.25)
     return fig, "Posture snapshots per configuration" + _first_of(len(drawn), finished)
 
@@ -439,8 +613,10 @@ def _scatter_targets(
             )
 
 
-def report_html(sweep_dir: Path, summary: pd.DataFrame, figures: list[tuple[str, str]]) -> str:
-    """The report page: provenance, job counts, unfinished and failed jobs, the key-metric table, the figures."""
+def report_html(
+    sweep_dir: Path, summary: pd.DataFrame, figures: list[tuple[str, str]], setup: list[tuple[str, str]] | None = None
+) -> str:
+    """The report page: the setup, job counts, unfinished and failed jobs, the key-metric table, the figures."""
     counts = status_counts(summary)
     parts = [
         "<!DOCTYPE html>",
@@ -448,15 +624,22 @@ def report_html(sweep_dir: Path, summary: pd.DataFrame, figures: list[tuple[str,
         f"<title>motionpred sweep report: {html.escape(sweep_dir.name)}</title>",
         "<style>body{font-family:sans-serif;margin:1.5em}table{border-collapse:collapse;font-size:0.85em}"
         "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}th{background:#eee}"
+        ".setup td,.setup th{text-align:left}"
         "img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}figcaption{color:#555}</style></head><body>",
         f"<h1>Sweep report: {html.escape(str(sweep_dir))}</h1>",
         f"<p>Written {html.escape(time.strftime('%Y-%m-%d %H:%M:%S'))}; {len(summary)} jobs: "
         + html.escape(", ".join(f"{count} {status}" for status, count in counts.items()))
         + f'. Every job\'s row, all metrics: <a href="{SUMMARY_FILE}">{SUMMARY_FILE}</a>.</p>',
     ]
-    for column, heading in (("git_commit", "git commit"), ("versions", "versions")):
-        if column in summary.columns and len(summary) and str(summary[column].iloc[0]) not in ("", "nan"):
-            parts.append(f"<p>{heading}: <code>{html.escape(str(summary[column].iloc[0]))}</code></p>")
+    parts += [
+        "<h2>Setup</h2>",
+        '<table class="setup">'
+        + "".join(
+            f"<tr><th>{html.escape(name)}</th><td>{html.escape(value)}</td></tr>"
+            for name, value in (setup if setup is not None else setup_table(sweep_dir, summary))
+        )
+        + "</table>",
+    ]
     parts += _optuna_html(sweep_dir)
     if "status" in summary.columns:
         missing = summary[summary["status"] == MISSING]
@@ -490,15 +673,114 @@ def report_html(sweep_dir: Path, summary: pd.DataFrame, figures: list[tuple[str,
 
 
 def key_table(summary: pd.DataFrame) -> pd.DataFrame:
-    """The columns of :data:`TABLE_COLUMNS` that ``summary`` has, in display units and headings."""
+    """The compact table: the columns of :data:`TABLE_COLUMNS` that ``summary`` has, in display units.
+
+    The configurations are named in words (:func:`readable_label`); a column of
+    :data:`SETUP_COLUMNS` in which every job agrees is left out (the setup table gives it).
+    """
     table = pd.DataFrame(index=summary.index)
     for column, heading, factor in TABLE_COLUMNS:
-        if column in summary.columns:
-            values = summary[column]
-            if factor != 1.0:
-                values = pd.to_numeric(values, errors="coerce") * factor
-            table[heading] = values
+        if column not in summary.columns:
+            continue
+        values = summary[column]
+        if column in SETUP_COLUMNS and len(summary) > 1 and values.nunique(dropna=False) == 1:
+            continue
+        if column == "label":
+            values = values.map(lambda label: readable_label(str(label)))
+        elif factor != 1.0:
+            values = pd.to_numeric(values, errors="coerce") * factor
+        table[heading] = values
     return table
+
+
+def readable_label(label: str) -> str:
+    """A job's overrides in words: ``experiment=seed_15dof_dot solver=penalty`` -> ``seed 15 DOF DOT, solver penalty``.
+
+    Each ``key=value`` becomes ``key value`` with the key's last dotted part (``trajectory.n_coeffs=5``
+    -> ``n coeffs 5``), an experiment its name alone; ``+`` and ``~`` prefixes go, underscores become
+    spaces and the words of :data:`READABLE_WORDS` are spelled as written. Text without overrides
+    (a batch's ``(30, -50, 10) cm``) is kept.
+    """
+    words = []
+    for item in label.split():
+        key, equals, value = item.lstrip("+~").partition("=")
+        if not equals:
+            words.append(item)
+            continue
+        value = _words(value.replace("dof", " dof"))
+        words.append(value if key == "experiment" else f"{_words(key.rsplit('.', 1)[-1])} {value}")
+    return ", ".join(words) if any("=" in item for item in label.split()) else label
+
+
+def _words(text: str) -> str:
+    return " ".join(READABLE_WORDS.get(word, word) for word in text.replace("_", " ").split())
+
+
+def setup_table(sweep_dir: Path, summary: pd.DataFrame) -> list[tuple[str, str]]:
+    """What the jobs share and where they ran, as (name, value) rows with units.
+
+    Target, eps, instants, duration and the plugins (the value where every job has the same one,
+    else the range or the count of values), the command line, the git commit, the package
+    versions and the machine with its load (from sweep_info.json or batch_info.json where the
+    sweep or batch wrote one, else from the summary), and the machine and load when the report
+    was written.
+    """
+    info = read_sweep_info(sweep_dir) or _read_json(sweep_dir / BATCH_INFO_FILE)
+    rows: list[tuple[str, str]] = [("jobs", f"{len(summary)}")]
+    target = [column for column in ("target_x", "target_y", "target_z") if column in summary.columns]
+    if len(target) == 3 and len(summary):
+        points = summary[target].dropna().drop_duplicates()
+        if len(points) == 1:
+            rows.append(
+                ("target", "(" + ", ".join(f"{v:g}" for v in points.iloc[0]) + ") cm (x forward, y left, z up)")
+            )
+        elif len(points):
+            ranges = ", ".join(f"{axis} {points[c].min():g} to {points[c].max():g}" for axis, c in zip("xyz", target))
+            rows.append(("targets", f"{len(points)} targets: {ranges} cm"))
+    for column, name, show in (
+        ("eps_cm2", "eps", lambda v: f"{v:g} cm^2 (the hand within {10 * np.sqrt(v):.3g} mm of the path)"),
+        ("n_time", "instants (n_time)", lambda v: f"{v:g}"),
+        ("duration_s", "movement duration", lambda v: f"{v:g} s"),
+    ):
+        rows += _shared(summary, column, name, show)
+    for column in ("model", "path", "trajectory", "objectives", "solver"):
+        rows += _shared(summary, column, column, str)
+    if info.get("command"):
+        rows.append(("command line", " ".join(str(word) for word in info["command"])))
+    commit = info.get("git_commit") or (str(summary["git_commit"].iloc[0]) if "git_commit" in summary else "")
+    if commit and commit != "nan":
+        rows.append(("git commit", commit))
+    versions = versions_text(info["versions"]) if info.get("versions") else ""
+    if not versions and "versions" in summary.columns and len(summary):
+        versions = str(summary["versions"].iloc[0])
+    if versions and versions != "nan":
+        rows.append(("package versions", versions))
+    if isinstance(info.get("machine"), dict):
+        rows.append(("machine at the start", machine_text(info["machine"])))
+    rows.append(("machine at the report", machine_text(machine())))
+    return rows
+
+
+def _shared(summary: pd.DataFrame, column: str, name: str, show: Callable[[Any], str]) -> list[tuple[str, str]]:
+    """A setup row for ``column``: its value where every job has the same one, else its values or range."""
+    if column not in summary.columns:
+        return []
+    values = summary[column].dropna().unique()
+    if len(values) == 0:
+        return []
+    if len(values) == 1:
+        return [(name, show(values[0]))]
+    if all(isinstance(value, (int, float, np.number)) for value in values):
+        return [(name, f"{show(min(values))} to {show(max(values))} ({len(values)} values)")]
+    return [(name, ", ".join(sorted(str(value) for value in values)[:8]) + (" ..." if len(values) > 8 else ""))]
+
+
+def _read_json(path: Path) -> dict[str, Any]:
+    try:
+        value = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    return value if isinstance(value, dict) else {}
 
 
 def _optuna_html(sweep_dir: Path) -> list[str]:
@@ -543,11 +825,43 @@ def _joint_groups(table: pd.DataFrame, parts: list[str]) -> dict[tuple[str, str]
     return groups
 
 
-def _row_order(groups: list[dict[tuple[str, str], list[str]]]) -> list[tuple[str, str]]:
+def _part_order(groups: list[dict[tuple[str, str], list[str]]]) -> list[tuple[str, str]]:
     """The (part, unit) rows of the joint figure: body parts in chain order, degrees before centimetres."""
     keys = {key for grouped in groups for key in grouped}
     order = list(BODY_PARTS) + ["other"]
     return sorted(keys, key=lambda key: (order.index(key[0]) if key[0] in order else len(order), key[1] == "cm"))
+
+
+def _joint_names(groups: list[dict[tuple[str, str], list[str]]], key: tuple[str, str]) -> list[str]:
+    """The joints of a row over every job, in first-seen order (their legend and colours)."""
+    seen: list[str] = []
+    for grouped in groups:
+        for column in grouped.get(key, []):
+            if _joint_name(column) not in seen:
+                seen.append(_joint_name(column))
+    return seen
+
+
+def _joint_name(column: str) -> str:
+    """``lumbar_flexion_deg`` -> ``lumbar flexion``."""
+    return column.rsplit("_", 1)[0].replace("_", " ")
+
+
+def _duration(row: pd.Series) -> float:
+    """The job's movement duration (s): ``duration_s`` where the summary has it, else 1."""
+    value = pd.to_numeric(pd.Series([row.get("duration_s", 1.0)]), errors="coerce").iloc[0]
+    return float(value) if np.isfinite(value) and value > 0 else 1.0
+
+
+def _job_title(row: pd.Series) -> str:
+    """A panel's title: the configuration in words and, where the row has one, its target (cm)."""
+    label = readable_label(str(row.get("label", "")))
+    target = [row.get(column) for column in ("target_x", "target_y", "target_z")]
+    if all(isinstance(value, (int, float, np.number)) and np.isfinite(value) for value in target):
+        where = "(" + ", ".join(f"{value:g}" for value in target) + ") cm"
+        if where not in label:
+            label = f"{label}, target {where}" if label else f"target {where}"
+    return label
 
 
 def _joint_columns(table: pd.DataFrame) -> list[str]:
@@ -576,6 +890,21 @@ def _model(folder: Path, cache: dict[str, KinematicModel]) -> KinematicModel | N
     return cache[key]
 
 
+def _fixed_margins(
+    fig: Figure, left: float, right: float, top: float, bottom: float, hspace: float = 0.2, wspace: float = 0.2
+) -> None:
+    """Margins in inches (``tight_layout`` measures every label first, most of a small figure's cost)."""
+    width, height = fig.get_figwidth(), fig.get_figheight()
+    fig.subplots_adjust(
+        left=left / width,
+        right=1.0 - right / width,
+        top=1.0 - top / height,
+        bottom=bottom / height,
+        hspace=hspace,
+        wspace=wspace,
+    )
+
+
 def _panel_grid(count: int, width: float, height: float, three_d: bool) -> tuple[Figure, list[Any]]:
     columns = min(4, count)
     rows = int(np.ceil(count / columns))
@@ -592,7 +921,10 @@ def _tick_labels(finished: pd.DataFrame) -> list[str]:
     jobs = finished["job"].astype(str).tolist() if "job" in finished.columns else [str(i) for i in range(len(finished))]
     if len(finished) > 8:
         return jobs
-    return [f"{job}\n" + "\n".join(textwrap.wrap(str(label), 32)[:2]) for job, label in zip(jobs, finished["label"])]
+    return [
+        f"{job}\n" + "\n".join(textwrap.wrap(readable_label(str(label)), 32)[:2])
+        for job, label in zip(jobs, finished["label"])
+    ]
 
 
 def _first_of(drawn: int, finished: pd.DataFrame) -> str:

@@ -16,7 +16,7 @@ from typing import Any, Iterable, Mapping
 import pandas as pd
 import yaml
 from motionpred.framework.results.files import RESULT_FILE, plugin_choices, write_csv, write_json
-from motionpred.framework.results.provenance import git_commit, package_versions, versions_text
+from motionpred.framework.results.provenance import git_commit, machine, package_versions, versions_text
 from omegaconf import OmegaConf
 
 SUMMARY_FILE = "summary.csv"
@@ -97,6 +97,7 @@ def write_sweep_info(sweep_dir: Path, planned_jobs: int | None, command: list[st
         "command": command,
         "git_commit": git_commit(),
         "versions": package_versions(),
+        "machine": machine(),
     }
     write_json(Path(sweep_dir) / SWEEP_INFO_FILE, info)
     return info

@@ -1,7 +1,8 @@
-"""Where numbers came from: the versions of the packages that made them and the git commit of the code."""
+"""Where numbers came from: the versions of the packages that made them, the git commit of the code and the machine."""
 
 from __future__ import annotations
 
+import os
 import platform
 import subprocess
 from importlib.metadata import PackageNotFoundError, version
@@ -69,3 +70,42 @@ def git_commit(directory: Path = REPO_DIR) -> str:
     except (OSError, subprocess.TimeoutExpired):
         return ""
     return head.stdout.strip() + ("+dirty" if changed.stdout.strip() else "")
+
+
+def machine() -> dict[str, object]:
+    """The machine and its load now: CPU model, CPU count, operating system and 1-minute load average.
+
+    Returns
+    -------
+    dict
+        ``cpu`` (str, the model name where the system says it), ``cpus`` (int, the CPUs this process
+        may use), ``system`` (str) and ``load_1min`` (float, runnable processes averaged over a minute;
+        None where the system has no load average).
+    """
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        cpus = os.cpu_count() or 1
+    try:
+        load: float | None = round(os.getloadavg()[0], 2)
+    except (AttributeError, OSError):  # pragma: no cover - Windows
+        load = None
+    return {"cpu": _cpu_name(), "cpus": cpus, "system": f"{platform.system()} {platform.release()}", "load_1min": load}
+
+
+def machine_text(info: dict[str, object]) -> str:
+    """A :func:`machine` record as one line: ``Intel Xeon ..., 2 CPUs, Linux 6.1; load 1.2``."""
+    text = f"{info.get('cpu') or '?'}, {info.get('cpus', '?')} CPUs, {info.get('system') or '?'}"
+    load = info.get("load_1min")
+    return text + (f"; load average {load:g} (1 min)" if isinstance(load, (int, float)) else "")
+
+
+def _cpu_name() -> str:
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as handle:
+            for line in handle:
+                if line.startswith("model name"):
+                    return " ".join(line.split(":", 1)[1].split())
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
