@@ -70,6 +70,7 @@ def test_poly6_completes(tmp_path: Path) -> None:
     assert (tmp_path / "result.json").exists()
 
 
+@pytest.mark.slow
 def test_command_line_writes_outputs_and_plots(tmp_path: Path) -> None:
     completed = subprocess.run(
         [sys.executable, "-m", "motionpred.framework", "n_time=15", f"hydra.run.dir={tmp_path}"],
@@ -93,6 +94,7 @@ def test_command_line_writes_outputs_and_plots(tmp_path: Path) -> None:
         assert (tmp_path / name).stat().st_size > 0, name
 
 
+@pytest.mark.slow
 def test_user_error_is_one_line_and_exit_2(tmp_path: Path) -> None:
     completed = subprocess.run(
         [sys.executable, "-m", "motionpred.framework", "n_time=1", f"hydra.run.dir={tmp_path}"],
@@ -107,6 +109,7 @@ def test_user_error_is_one_line_and_exit_2(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("target", [[300.0, 0.0, 0.0]])
+@pytest.mark.slow
 def test_unreachable_target_is_a_user_error(tmp_path: Path, target: list[float]) -> None:
     completed = subprocess.run(
         [sys.executable, "-m", "motionpred.framework", f"target={target}", f"hydra.run.dir={tmp_path}"],

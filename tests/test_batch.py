@@ -41,6 +41,7 @@ def grid_summary(config):
     return targets, batch.run_batch(config, targets, workers=2, chunk=2)
 
 
+@pytest.mark.slow
 def test_every_target_is_a_row_in_order(grid_summary):
     targets, summary = grid_summary
     assert len(summary) == len(targets) == 9
@@ -63,6 +64,7 @@ def test_every_target_is_a_row_in_order(grid_summary):
     assert (summary["model"] == "santos21").all()
 
 
+@pytest.mark.slow
 def test_unreachable_target_is_listed_as_an_error_with_its_message(grid_summary):
     _, summary = grid_summary
     row = summary.iloc[8]
@@ -71,6 +73,7 @@ def test_unreachable_target_is_listed_as_an_error_with_its_message(grid_summary)
     assert row["target_x"] == UNREACHABLE[0]
 
 
+@pytest.mark.slow
 def test_batch_results_equal_single_runs(config, grid_summary):
     targets, summary = grid_summary
     for index in (0, 5):
@@ -89,6 +92,7 @@ def test_batch_results_equal_single_runs(config, grid_summary):
             assert row[key] == pytest.approx(metrics[key], rel=1e-9, abs=1e-12), key
 
 
+@pytest.mark.slow
 def test_one_worker_solves_in_process_with_the_same_results(config, grid_summary):
     targets, summary = grid_summary
     serial = batch.run_batch(config, targets[[1, 8]], workers=1)
@@ -166,6 +170,7 @@ def test_batch_settings_are_split_from_the_overrides():
         split_arguments(["batch.workers=two"])
 
 
+@pytest.mark.slow
 def test_command_writes_summary_info_report_and_target_files(tmp_path, capsys):
     csv = tmp_path / "targets.csv"
     csv.write_text("x,y,z\n30,-40,20\n35,-50,25\n" + ",".join(map(str, UNREACHABLE)) + "\n")

@@ -34,6 +34,7 @@ def config():
     return composed_config(OVERRIDES)
 
 
+@pytest.mark.slow
 def test_a_killed_worker_costs_only_its_target_retried_once(config, tmp_path, monkeypatch):
     marker = tmp_path / "killed once"
     original = batch_solve.build_problem
@@ -96,6 +97,7 @@ def _orphans(marker: str) -> list[int]:
 
 
 @pytest.mark.skipif(not Path("/proc").is_dir(), reason="looks for orphans in /proc")
+@pytest.mark.slow
 def test_sigterm_writes_finished_rows_marks_the_rest_missing_and_stops_the_workers(tmp_path):
     out = tmp_path / "sigterm-batch"
     command = [

@@ -21,6 +21,7 @@ OVERRIDES = ["n_time=9", "plots=false"]
 VARYING = ("seconds", "git_commit", "versions")
 
 
+@pytest.mark.slow
 def test_a_batch_on_ray_gives_the_rows_of_a_local_batch(tmp_path):
     config = composed_config(OVERRIDES)
     targets = batch.grid_targets("30:40:5", "-50,-40", "15,25")
@@ -63,6 +64,7 @@ def _ray_task_processes() -> list[int]:
 
 
 @pytest.mark.skipif(not Path("/proc").is_dir(), reason="finds the Ray workers in /proc")
+@pytest.mark.slow
 def test_a_ray_worker_killed_mid_task_costs_only_its_target(tmp_path):
     config = composed_config(OVERRIDES)
     targets = batch.grid_targets("30:40:2", "-50,-40", "15,25")

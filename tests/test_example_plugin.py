@@ -113,6 +113,7 @@ def run(module: str, args: list[str], tmp_path: Path | None = None, **env: str) 
     )
 
 
+@pytest.mark.slow
 def test_every_example_plugin_runs_from_the_command_line(example_plugin: dict[str, str], tmp_path: Path) -> None:
     completed = run("motionpred.framework", ALL_FIVE, tmp_path, **example_plugin)
     assert completed.returncode == 0, completed.stderr
@@ -140,6 +141,7 @@ def test_every_example_plugin_runs_from_the_command_line(example_plugin: dict[st
     assert np.linalg.norm(offset) == pytest.approx(5.0, abs=1e-9) and abs(offset @ chord) < 1e-9
 
 
+@pytest.mark.slow
 def test_motionpred_plugins_lists_the_example_package(example_plugin: dict[str, str]) -> None:
     completed = run("motionpred.framework.cli.plugins", ["solver", "objective"], **example_plugin)
     assert completed.returncode == 0, completed.stderr
@@ -174,6 +176,7 @@ def clash_package(tmp_path_factory) -> Path:
     return target
 
 
+@pytest.mark.slow
 def test_a_duplicate_plugin_name_names_both_packages(clash_package: Path, tmp_path: Path) -> None:
     message = (
         "duplicate solver plugin name 'sqp': registered by motionpred (motionpred.plugins.solvers.sqp.SQPSolver) and "

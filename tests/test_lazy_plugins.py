@@ -58,6 +58,7 @@ def test_a_lazy_name_taken_by_another_module_is_a_duplicate() -> None:
         registry.add_lazy("model", "urdf", "another.module")
 
 
+@pytest.mark.slow
 def test_a_run_of_the_numpy_model_imports_neither_torch_nor_pytorch_kinematics(tmp_path: Path) -> None:
     code = (
         "import sys; from motionpred.framework.run.pipeline import run; "

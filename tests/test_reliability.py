@@ -265,6 +265,7 @@ def test_the_command_line_may_still_allow_what_a_file_may_not(data: Path, tmp_pa
     assert status == 0, stderr
 
 
+@pytest.mark.slow
 def test_a_process_prints_no_traceback(data: Path, tmp_path: Path) -> None:
     environment = {key: value for key, value in os.environ.items() if key != "HYDRA_FULL_ERROR"}
     for args in (["-m", "--cfg", "job"], [f"--config-dir={data}", "model=tagged"]):
@@ -330,6 +331,7 @@ def test_a_folder_holding_another_run_is_refused(tmp_path: Path, capsys) -> None
     assert status == 0, stderr
 
 
+@pytest.mark.slow
 def test_a_live_lock_is_refused_and_a_stale_one_taken_over(tmp_path: Path, capsys) -> None:
     host = socket.gethostname()
     with subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"]) as live:
@@ -354,6 +356,7 @@ def test_a_live_lock_is_refused_and_a_stale_one_taken_over(tmp_path: Path, capsy
     assert not (tmp_path / LOCK_FILE).exists()  # given back at the end
 
 
+@pytest.mark.slow
 def test_a_lock_is_exclusive(tmp_path: Path) -> None:
     lock = acquire(tmp_path, "hydra.run.dir")
     holder = json.loads(lock.read_text())

@@ -26,6 +26,7 @@ def stamps(folder: Path) -> dict[str, tuple[int, bytes]]:
     return {name: ((folder / name).stat().st_mtime_ns, (folder / name).read_bytes()) for name in FILES}
 
 
+@pytest.mark.slow
 def test_a_killed_sweep_resumes_where_it_stopped(tmp_path: Path) -> None:
     sweep = tmp_path / "sweep"
     command = [sys.executable, "-m", "motionpred.framework", "-m", *SWEEP, f"hydra.sweep.dir={sweep}"]

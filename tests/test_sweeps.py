@@ -113,6 +113,7 @@ def test_flatten_result_makes_one_row() -> None:
     }
 
 
+@pytest.mark.slow
 def test_basic_launcher_sweep_summary_report_and_failed_job(tmp_path: Path) -> None:
     directory = tmp_path / "basic"
     completed = sweep(directory, *SWEEP)
@@ -128,6 +129,7 @@ def test_basic_launcher_sweep_summary_report_and_failed_job(tmp_path: Path) -> N
     assert again.stdout.splitlines()[0].startswith("motionpred-report: 3 jobs (2 success, 1 error)")
 
 
+@pytest.mark.slow
 def test_joblib_launcher_sweep(tmp_path: Path) -> None:
     pytest.importorskip("hydra_plugins.hydra_joblib_launcher")
     directory = tmp_path / "joblib"
@@ -135,6 +137,7 @@ def test_joblib_launcher_sweep(tmp_path: Path) -> None:
     check_two_succeed_one_fails(directory, completed)
 
 
+@pytest.mark.slow
 def test_submitit_local_launcher_sweep(tmp_path: Path) -> None:
     pytest.importorskip("hydra_plugins.hydra_submitit_launcher")
     directory = tmp_path / "submitit"
@@ -145,6 +148,7 @@ def test_submitit_local_launcher_sweep(tmp_path: Path) -> None:
     check_report(directory)
 
 
+@pytest.mark.slow
 def test_ray_launcher_sweep(tmp_path: Path) -> None:
     """Runs where the `ray` extra is installed (not in `test`: see README, Sweeps)."""
     pytest.importorskip("hydra_plugins.hydra_ray_launcher")
@@ -153,6 +157,7 @@ def test_ray_launcher_sweep(tmp_path: Path) -> None:
     assert pd.read_csv(directory / SUMMARY_FILE)["status"].tolist() == ["success", "error"]
 
 
+@pytest.mark.slow
 def test_one_job_with_plots_and_an_interrupted_sweep(tmp_path: Path) -> None:
     directory = tmp_path / "plots"
     sweep(directory, "n_time=11", "plots=true")
@@ -174,6 +179,7 @@ def test_one_job_with_plots_and_an_interrupted_sweep(tmp_path: Path) -> None:
     assert "Unfinished jobs" in (directory / REPORT_FILE).read_text()
 
 
+@pytest.mark.slow
 def test_report_command_user_error_is_one_line(tmp_path: Path) -> None:
     completed = report_command(tmp_path / "nowhere")
     assert completed.returncode == 2
@@ -211,6 +217,7 @@ def test_target_map_from_any_summary_with_targets(tmp_path: Path) -> None:
     assert collect_summary(tmp_path).empty
 
 
+@pytest.mark.slow
 def test_tune_weights_optuna_minimizes_the_score_reproducibly(tmp_path: Path) -> None:
     pytest.importorskip("hydra_plugins.hydra_optuna_sweeper")
     summaries = []

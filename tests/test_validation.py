@@ -293,6 +293,7 @@ def run_process(args: list[str], tmp_path: Path, **env: str) -> subprocess.Compl
     )
 
 
+@pytest.mark.slow
 def test_a_real_process_exits_2_without_traceback(tmp_path: Path) -> None:
     for args, line in (
         (["solver=foo"], "solver: unknown option 'foo'"),
@@ -304,6 +305,7 @@ def test_a_real_process_exits_2_without_traceback(tmp_path: Path) -> None:
         assert "Traceback" not in completed.stderr
 
 
+@pytest.mark.slow
 def test_hydra_full_error_shows_the_traceback(tmp_path: Path) -> None:
     completed = run_process(["solver=foo"], tmp_path, HYDRA_FULL_ERROR="1")
     assert completed.returncode == 1

@@ -518,7 +518,13 @@ def snapshots_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, s
         + [path for _, _, _, path, _ in panels]
     )
     for ax, (row, model, postures, path, _) in zip(axes, panels):
-        draw_postures(ax, model, postures, target=path[-1], path=path, alphas=alphas, linewidth=2.0, extent=extent)
+        # No floor shadows and three ticks an axis: side by side the panels read without them, and the
+        # 3-D lines and ticks are most of this figure's drawing time.
+        draw_postures(
+            ax, model, postures, target=path[-1], path=path, alphas=alphas, linewidth=2.0, extent=extent, shadow=False
+        )
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+            axis.set_major_locator(MaxNLocator(nbins=3))
         ax.set_title(_wrap(f"{row['job']}: {_job_title(row)}"), fontsize=8)
     handles = part_legend_handles(drawn[0][2]) + [
         Line2D([], [], markersize=8, label="target (the path's end)", **TARGET_MARKER),
