@@ -87,3 +87,31 @@ def test_compile_notice_is_silent_without_compiling() -> None:
     with event.install_listener("numba:compile", CompileNotice(stream)):
         assert double(4.0) == 8.0
     assert stream.getvalue() == ""
+
+
+def test_a_run_prints_a_unit_beside_every_value(tmp_path) -> None:
+    from motionpred.framework.cli.main import summary_lines
+
+    metrics = {
+        "max_distance_cm": 0.01,
+        "max_distance_dense_cm": 0.0124,
+        "n_time": 43,
+        "displacement": 110.5614,
+        "reversal_threshold_deg": 2.0,
+        "reversals": 22,
+        "reversals_arm": 7,
+        "wasted_motion_fraction": 0.5,
+        "trunk_range_deg": 13.8,
+        "n_design_vars": 84,
+        "iterations": 46,
+        "evaluations": 115,
+        "solve_seconds": 0.0211,
+        "posture_seconds": 0.0022,
+    }
+    lines = summary_lines({"success": True, "message": "converged", "metrics": metrics}, tmp_path)
+    assert lines[1] == "  hand-to-path distance: max 0.1000 mm at the 43 instants, max 0.1240 mm on the 10x grid"
+    assert lines[2] == (
+        "  displacement 110.5614 rad^2 (weighted)  reversals >= 2 deg 22 (arm 7)  wasted motion 50 %  "
+        "trunk range 13.8 deg"
+    )
+    assert lines[3].endswith("solve 21.1 ms, posture prediction 2.2 ms")

@@ -73,7 +73,7 @@ def summary_lines(outcome: dict[str, Any], directory: Path) -> list[str]:
         f"motionpred: {status}: {outcome['message']}",
         f"  hand-to-path distance: max {10 * m['max_distance_cm']:.4f} mm at the {m['n_time']} instants, "
         f"max {10 * m['max_distance_dense_cm']:.4f} mm on the 10x grid",
-        f"  displacement {m['displacement']:.4f}  reversals >= {m['reversal_threshold_deg']:g} deg "
+        f"  displacement {m['displacement']:.4f} rad^2 (weighted)  reversals >= {m['reversal_threshold_deg']:g} deg "
         f"{m['reversals']} (arm {m['reversals_arm']})  wasted motion {100 * m['wasted_motion_fraction']:.0f} %  "
         f"trunk range {m['trunk_range_deg']:.1f} deg",
         f"  {m['n_design_vars']} design variables, {m['iterations']} iterations, {m['evaluations']} evaluations; "

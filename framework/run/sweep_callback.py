@@ -61,7 +61,7 @@ def progress_line(
     if row.get("status") in ("success", "not_converged") and row.get("max_distance_cm") is not None:
         detail = (
             f"max distance {10 * row['max_distance_cm']:.4g} mm, "
-            f"displacement {row.get('displacement', float('nan')):.4g}, "
+            f"displacement {row.get('displacement', float('nan')):.4g} rad^2, "
             f"solve {row.get('solve_seconds', float('nan')):.3g} s"
         )
         if score and isinstance(row.get(score), (int, float)):
