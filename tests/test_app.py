@@ -63,6 +63,7 @@ def test_santos15_penalty_reports_violation(tmp_path: Path) -> None:
     assert json.loads((tmp_path / "result.json").read_text())["metrics"]["max_violation"] == metrics["max_violation"]
 
 
+@pytest.mark.slow
 def test_poly6_completes(tmp_path: Path) -> None:
     config = composed_config(["trajectory=poly6", "plots=false"])
     outcome = predict(config, tmp_path)

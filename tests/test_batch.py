@@ -218,6 +218,7 @@ def test_a_folder_another_live_process_holds_is_refused_and_left_alone(tmp_path,
     assert sorted(path.name for path in out.iterdir()) == [LOCK_FILE]
 
 
+@pytest.mark.slow
 def test_the_batch_releases_its_folder(tmp_path):
     out = tmp_path / "batch"
     with pytest.raises(SystemExit) as exit_info:

@@ -23,6 +23,7 @@ ABOVE = 1.01
 RESTARTS = 4
 
 
+@pytest.mark.slow
 def test_seed_21dof_fast_path_is_within_1_percent_of_every_configuration(tmp_path: Path) -> None:
     """The seed's 21-DOF example: eps met at the 43 instants and within 10 eps on the 10x grid, and a
     displacement at most 1 % above the best of the other SQP libraries and of 5 starts of the fast path."""
@@ -39,6 +40,7 @@ def test_seed_21dof_fast_path_is_within_1_percent_of_every_configuration(tmp_pat
     assert fast["metrics"]["objective"] <= ABOVE * best
 
 
+@pytest.mark.slow
 def test_seed_15dof_penalty_fast_path_matches_lbfgsb(tmp_path: Path) -> None:
     """The seed's 15-DOF DOT example (165 design variables): Levenberg-Marquardt against scipy's L-BFGS-B."""
     seed = ["+experiment=seed_15dof_dot", "plots=false"]

@@ -78,6 +78,7 @@ def test_seed_example_converges_with_eps_met_at_every_instant() -> None:
     assert 0 < single.iterations < result.iterations
 
 
+@pytest.mark.slow
 def test_interior_point_within_1_percent_of_ipopt_at_scale_1() -> None:
     """The seed example and three sweep targets, the default objective scale 1."""
     for target in [None, *TARGETS]:

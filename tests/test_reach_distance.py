@@ -17,6 +17,7 @@ def reaches() -> dict[str, dict]:
     return found
 
 
+@pytest.mark.slow
 def test_targets_lie_at_their_named_reach_ratio(reaches) -> None:
     for reach, metrics in reaches.items():
         assert metrics["reach_ratio"] == pytest.approx(int(reach[-3:]) / 100, abs=0.005), reach
@@ -24,6 +25,7 @@ def test_targets_lie_at_their_named_reach_ratio(reaches) -> None:
         assert metrics["eps_met_at_instants"]
 
 
+@pytest.mark.slow
 def test_trunk_range_is_small_within_reach_and_grows_beyond(reaches) -> None:
     within = [reaches[name]["trunk_range_deg"] for name in ("ahead_050", "ahead_090")]
     beyond = [reaches[name]["trunk_range_deg"] for name in ("ahead_120", "ahead_130")]

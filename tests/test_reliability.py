@@ -255,6 +255,7 @@ def test_the_testers_chains_write_nothing(data: Path, tmp_path: Path, capsys) ->
     assert not (tmp_path / "copy_file").exists()  # refused before the run took its folder
 
 
+@pytest.mark.slow
 def test_the_command_line_may_still_allow_what_a_file_may_not(data: Path, tmp_path: Path, capsys, monkeypatch) -> None:
     args = [f"--config-dir={data}", *JOB, "+experiment=allow_targets"]
     status, stdout, stderr = run_app([*args, "allow_targets=true"], tmp_path / "command_line", capsys)
@@ -292,6 +293,7 @@ def test_an_output_folder_that_cannot_be_made(tmp_path: Path, capsys) -> None:
     assert stderr == f"motionpred: error: hydra.run.dir: cannot create {tmp_path / 'a_file' / 'run'}: Not a directory\n"
 
 
+@pytest.mark.slow
 def test_a_full_disk_is_one_line(tmp_path: Path, capsys, monkeypatch) -> None:
     def full(path, write, mode="w"):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
@@ -314,6 +316,7 @@ def stamps(folder: Path) -> dict[str, tuple[int, bytes]]:
     }
 
 
+@pytest.mark.slow
 def test_a_folder_holding_another_run_is_refused(tmp_path: Path, capsys) -> None:
     status, _, stderr = run_app(JOB, tmp_path, capsys)
     assert status == 0, stderr
@@ -388,6 +391,7 @@ def test_default_folders_do_not_collide() -> None:
     assert re.fullmatch(r"multirun/\d{4}-\d\d-\d\d/\d\d-\d\d-\d\d-[0-9a-f]{6}", str(configs[0].hydra.sweep.dir))
 
 
+@pytest.mark.slow
 def test_a_second_sweep_into_one_folder_is_refused(tmp_path: Path, capsys) -> None:
     sweep = tmp_path / "sweep"
     status, stdout, stderr = run_app(["-m", *JOB, "n_time=11,12", f"hydra.sweep.dir={sweep}"], tmp_path, capsys)

@@ -59,6 +59,7 @@ def test_a_killed_sweep_resumes_where_it_stopped(tmp_path: Path) -> None:
     assert again.stdout.count("motionpred: resume: skipped") == len(finished)
 
 
+@pytest.mark.slow
 def test_resume_runs_again_what_is_not_a_complete_result_of_this_config(tmp_path: Path, capsys) -> None:
     status, stdout, _ = run_app([*JOB, "n_time=11"], tmp_path, capsys)
     assert status == 0 and f"output: {tmp_path}" in stdout
