@@ -5,7 +5,9 @@ numba's ``cache=True`` writes beside the source file by default, which fails
 from a wheel into a system or shared environment. Unless the user has set
 ``NUMBA_CACHE_DIR``, the kernels go to ``$XDG_CACHE_HOME/motionpred/numba``
 (``~/.cache/motionpred/numba`` without it). Import this module before defining kernels; it also
-starts the clock of kernel loading (:mod:`motionpred.framework.numerics.kernel_timing`).
+starts the clock of kernel loading (:mod:`motionpred.framework.numerics.kernel_timing`), which also
+announces a first compilation (seconds, up to a minute on a loaded machine) so that a first run does not
+look stuck.
 """
 
 from __future__ import annotations
