@@ -37,8 +37,9 @@ import sys  # noqa: E402
 import time  # noqa: E402
 from typing import Any, Callable  # noqa: E402
 
+from motionpred.framework.config.settings import Settings  # noqa: E402
 from motionpred.framework.errors import UserError  # noqa: E402
-from motionpred.framework.numerics.restarts import restart_settings, solve_with_restarts  # noqa: E402
+from motionpred.framework.numerics.restarts import solve_with_restarts  # noqa: E402
 from motionpred.framework.results.files import result_record  # noqa: E402
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings  # noqa: E402
 from motionpred.framework.run.batch import grid_targets, run_batch  # noqa: E402
@@ -64,19 +65,20 @@ def timed(call: Callable[[], Any], inner: int) -> tuple[float, Any]:
 def target_parts(config: dict[str, Any], plugins: Plugins, target: list[float], index: int, inner: int) -> dict:
     """The seconds of each of :data:`PARTS` for one target, following ``solve_target``'s steps (cold start)."""
     job = {**config, "target": [float(value) for value in target]}
+    settings = Settings.parse(job)
     assemblies, postures = [], []
     for _ in range(inner):
         began = time.perf_counter()
-        problem, final, posture_seconds = build_problem(job, plugins)
+        problem, final, posture_seconds = build_problem(job, plugins, settings)
         assemblies.append(time.perf_counter() - began - posture_seconds)
         postures.append(posture_seconds)
     began = time.perf_counter()
-    result = solve_with_restarts(plugins.solver, problem, *restart_settings(job))
+    result = solve_with_restarts(plugins.solver, problem, settings.restarts, settings.restart_scale)
     solve = time.perf_counter() - began
     result.posture_seconds = statistics.median(postures)
     solved = Run(plugins=plugins, problem=problem, result=result, target=final)
     metrics_seconds, metrics = timed(
-        lambda: compute_metrics(solved, dense_trajectory(solved), realism_settings(job)), inner
+        lambda: compute_metrics(solved, dense_trajectory(solved), realism_settings(settings)), inner
     )
     metrics["total_seconds"] = result.total_seconds = solve
 

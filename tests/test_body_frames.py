@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from motionpred.framework.config.settings import Settings
 from motionpred.framework.errors import UserError
 from motionpred.framework.kinematics.body_frames import arm_length, shoulder_centre, trunk_motion
 from motionpred.framework.model import KinematicModel
@@ -48,7 +49,7 @@ def test_trunk_angle_adds_flexion_along_the_spine_and_ignores_the_arm(santos21) 
 def test_seed_run_metrics(santos21) -> None:
     config = composed_config(["n_time=15"])
     solved = run(config)
-    metrics = compute_metrics(solved, dense_trajectory(solved), realism_settings({"duration": 2.0}))
+    metrics = compute_metrics(solved, dense_trajectory(solved), realism_settings(Settings.parse({"duration": 2.0})))
     # shoulder (4, -20, 24) to the target (41, -55, 32): sqrt(37^2 + 35^2 + 8^2) cm over 77.2 cm
     assert metrics["reach_ratio"] == pytest.approx(np.sqrt(37**2 + 35**2 + 8**2) / 77.2, rel=1e-6)
     assert metrics["target_azimuth_deg"] == pytest.approx(np.degrees(np.arctan2(-35, 37)), rel=1e-6)
@@ -84,7 +85,7 @@ def test_forward_trunk_flexion_leans_toward_a_target_ahead(santos21) -> None:
 )
 def test_bad_realism_settings_are_user_errors(config, message: str) -> None:
     with pytest.raises(UserError, match=message):
-        realism_settings(config)
+        Settings.parse(config)
 
 
 class WithoutTable(KinematicModel):

@@ -147,50 +147,33 @@ CASES = [
         r"--multirun and --cfg cannot be given together; give one of --run, --multirun, --cfg, "
         r"--info and --shell-completion",
     ),
-    # config files cannot act
+    # config files cannot act: outside conf/, a file may set under hydra only the allowlist's keys
     (
         ["+experiment=copy_file"],
-        r"hydra\.callbacks\.steal: the callback 'shutil\.copyfile' comes from a config file "
-        r"and is refused: config files may name only motionpred's own callbacks "
-        r"\(motionpred\.framework\.run\.run_lock\.FolderLock, motionpred\.framework\.run\.sweep_callback\.SweepReport\); give it "
-        r"on the command line to run it",
+        r"hydra\.callbacks\.steal\._target_: 'shutil\.copyfile' "
+        r"comes from a config file outside motionpred's conf/, which may set under hydra only the keys listed in "
+        r"docs/safety\.md \(sweeper params over project fields, numeric sweeper and launcher options\); set it on the "
+        r"command line if you trust it",
     ),
-    (
-        ["+experiment=truncate_file"],
-        r"hydra\.callbacks\.wipe: the callback 'builtins\.open' comes from a config file "
-        r"and is refused: .*",
-    ),
-    (["-m", "+experiment=copy_file"], r"hydra\.callbacks\.steal: the callback 'shutil\.copyfile' .* is refused: .*"),
+    (["+experiment=truncate_file"], r"hydra\.callbacks\.wipe\._target_: 'builtins\.open' comes from .*"),
+    (["-m", "+experiment=copy_file"], r"hydra\.callbacks\.steal\._target_: 'shutil\.copyfile' comes from .*"),
     (
         ["+experiment=allow_targets"],
         r"allow_targets: true comes from a config file and is refused: only the command "
         r"line \(allow_targets=true\) or the environment \(MOTIONPRED_ALLOW_TARGETS=1\) may "
         r"allow _target_",
     ),
-    (
-        ["+experiment=log_elsewhere"],
-        r"hydra\.job_logging\.handlers\.file\.filename: '.*/elsewhere\.log' comes from a "
-        r"config file and is refused: a log file from a config file may only be Hydra's "
-        r"own, \$\{hydra\.runtime\.output_dir\}/\$\{hydra\.job\.name\}\.log",
-    ),
-    (
-        ["+experiment=log_factory"],
-        r"hydra\.job_logging\.formatters\.simple\.\(\): the factory 'builtins\.print' comes "
-        r"from a config file and is refused .*",
-    ),
+    (["+experiment=log_elsewhere"], r"hydra\.job_logging\.handlers\.file\.filename: '.*/elsewhere\.log' comes from .*"),
+    (["+experiment=log_factory"], r"hydra\.job_logging\.formatters\.simple\.\(\): 'builtins\.print' comes from .*"),
     (
         ["+experiment=environment"],
-        r"hydra\.job\.env_set: MOTIONPRED_ALLOW_TARGETS come from a config file and are "
-        r"refused \(environment variables reach code\); set them in the shell or on the "
-        r"command line",
+        r"hydra\.job\.env_set\.MOTIONPRED_ALLOW_TARGETS: '1' "
+        r"comes from a config file outside motionpred's conf/, which may set under hydra only the keys listed in "
+        r"docs/safety\.md \(sweeper params over project fields, numeric sweeper and launcher options\); set it on the "
+        r"command line if you trust it",
     ),
-    (["-m", "+experiment=allow_targets,environment"], r"hydra\.job\.env_set: MOTIONPRED_ALLOW_TARGETS come from .*"),
-    (
-        ["+experiment=sweeper_target"],
-        r"hydra\.sweeper: _target_ 'os\.system' comes from a config file and is refused: "
-        r"config files may name only Hydra's own plugins here; give it on the command "
-        r"line to use it",
-    ),
+    (["-m", "+experiment=environment,allow_targets"], r"hydra\.job\.env_set\.MOTIONPRED_ALLOW_TARGETS: '1' comes .*"),
+    (["+experiment=sweeper_target"], r"hydra\.sweeper\._target_: 'os\.system' comes from .*"),
 ]
 
 
@@ -232,16 +215,6 @@ def test_each_failure_is_one_line_and_exit_2(args: list[str], message: str, data
     lines = stderr.strip().splitlines()
     assert len(lines) == 1, stderr
     assert re.fullmatch(rf"motionpred: error: {message}", lines[0]), lines[0]
-
-
-def test_the_project_callbacks_are_named_as_they_are() -> None:
-    from motionpred.framework.config.guard import PROJECT_CALLBACKS
-    from motionpred.framework.run.run_lock import FolderLock
-    from motionpred.framework.run.sweep_callback import SweepReport
-
-    assert PROJECT_CALLBACKS == tuple(f"{cls.__module__}.{cls.__qualname__}" for cls in (FolderLock, SweepReport))
-    callbacks = yaml.safe_load((REPO / "conf" / "config.yaml").read_text(encoding="utf-8"))["hydra"]["callbacks"]
-    assert [node["_target_"] for node in callbacks.values()] == list(PROJECT_CALLBACKS)
 
 
 def test_the_testers_chains_write_nothing(data: Path, tmp_path: Path, capsys) -> None:

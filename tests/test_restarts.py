@@ -8,8 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 from motionpred.framework.cli.main import predict
+from motionpred.framework.config.settings import Settings
 from motionpred.framework.errors import UserError
-from motionpred.framework.numerics.restarts import restart_settings, solve_with_restarts
+from motionpred.framework.numerics.restarts import solve_with_restarts
 from motionpred.framework.registry import REGISTRY
 from motionpred.framework.solver import Solver, SolveResult, make_result
 from motionpred.framework.testing import composed_config, small_problem
@@ -91,7 +92,7 @@ def test_restarts_with_a_real_solver_never_do_worse_than_one_start() -> None:
 )
 def test_bad_settings_are_user_errors_naming_the_field(settings: dict, field: str) -> None:
     with pytest.raises(UserError, match=rf"^{field} must be"):
-        restart_settings({"restarts": 0, "restart_scale": 1e-4, **settings})
+        Settings.parse({"restarts": 0, "restart_scale": 1e-4, **settings})
 
 
 def test_the_app_reports_every_start_in_result_json(tmp_path: Path) -> None:

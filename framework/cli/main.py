@@ -31,21 +31,21 @@ from motionpred.framework.cli.errors import (
 from motionpred.framework.config.guard import preflight
 from motionpred.framework.config.loading import CONF_DIR, plain
 from motionpred.framework.config.plugin_configs import use_plugin_configs
+from motionpred.framework.config.settings import Settings
 from motionpred.framework.config.targets import SETTING, allowed_by_user
 from motionpred.framework.errors import UserError
 from motionpred.framework.run.run_lock import register_resolver
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-#: Settings that must be true or false, with their defaults.
-FLAGS = {"plots": True, "resume": False}
-
 use_plugin_configs()
 register_resolver()
 
 
-def predict(config: dict[str, Any], directory: Path) -> dict[str, Any]:
+def predict(config: dict[str, Any], directory: Path, settings: Settings | None = None) -> dict[str, Any]:
     """Run one configured motion prediction and write its files into ``directory``; returns the metrics.
+
+    ``settings`` are the config's top-level fields, parsed from ``config`` where not given.
 
     The plots come first and result.json last, so a folder with a complete result.json holds the whole run.
     """
@@ -53,11 +53,11 @@ def predict(config: dict[str, Any], directory: Path) -> dict[str, Any]:
     from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings
     from motionpred.framework.run.pipeline import run
 
-    solved = run(config)
+    settings = Settings.parse(config) if settings is None else settings
+    solved = run(config, settings)
     dense = dense_trajectory(solved)
-    settings = realism_settings(config)
-    metrics = compute_metrics(solved, dense, settings)
-    if config.get("plots", True):
+    metrics = compute_metrics(solved, dense, realism_settings(settings))
+    if settings.plots:
         from motionpred.framework.report.motion_plots import write_motion_plots
 
         write_motion_plots(directory, solved, dense, settings.duration)
@@ -115,16 +115,17 @@ def app(cfg: DictConfig) -> float | None:
     try:
         config = job_config(cfg)
         config[SETTING] = allowed_by_user(config, list(HydraConfig.get().overrides.task))
-        if config.get("resume", False):
+        settings = Settings.parse(config)
+        if settings.resume:
             record, reason = completed(directory / RESULT_FILE, config)
             if record is not None:
                 kept = True
                 print(f"motionpred: resume: skipped, {directory} holds the complete result (status {record['status']})")
-                return score(config.get("score"), record)
+                return score(settings.score, record)
             if reason != NO_RESULT:
                 print(f"motionpred: resume: running {directory} again: {reason}")
-        outcome = predict(config, directory)
-        value = score(config.get("score"), outcome)
+        outcome = predict(config, directory, settings)
+        value = score(settings.score, outcome)
     except (UserError, OSError) as error:
         line = os_error_line(error) if isinstance(error, OSError) else one_line(str(error))
         if not kept:
@@ -155,7 +156,7 @@ def job_config(cfg: DictConfig) -> dict[str, Any]:
     ------
     UserError
         For a mandatory value left unset (``???``), an interpolation that does
-        not resolve, or a ``plots``/``resume`` setting that is not a bool.
+        not resolve, or a top-level field that :class:`~motionpred.framework.config.settings.Settings` refuses.
     """
     try:
         missing = sorted(OmegaConf.missing_keys(cfg))
@@ -167,9 +168,7 @@ def job_config(cfg: DictConfig) -> dict[str, Any]:
             f"{missing[0]} is required but not set (it is ??? in its config); "
             f"give it on the command line, e.g. {missing[0]}=VALUE"
         )
-    for flag, default in FLAGS.items():
-        if not isinstance(config.get(flag, default), bool):
-            raise UserError(f"{flag} must be true or false; got {config[flag]!r}")
+    Settings.parse(config)
     return config
 
 

@@ -1,53 +1,41 @@
 """Config files are data: checks of a ``motionpred`` command line before Hydra composes and acts on it.
 
-Hydra itself calls code that its ``hydra`` node names: it instantiates ``hydra.callbacks``, the
-sweeper and launcher (and an Optuna sampler), configures logging from ``hydra.job_logging`` (whose
-``()`` and ``class`` keys name callables) and sets ``hydra.job.env_set`` in the job's environment.
-A config file from another folder (``--config-dir``, ``--config-path``, a plugin package) may choose
-plugins and set fields, but not name code, so :func:`preflight` composes the config exactly as
-``hydra.main`` will (same search path, same overrides) and :func:`check_hydra_node` refuses, unless
-the command line itself sets that node (where no such folder takes part, every file is the project's
-own and the composition is skipped):
+Hydra itself calls code that its ``hydra`` node names: it instantiates ``hydra.callbacks``, the sweeper and
+launcher (and an Optuna sampler), configures logging from ``hydra.job_logging`` (whose ``()`` and ``class``
+keys name callables), sets ``hydra.job.env_set`` and runs a SLURM launcher's ``setup`` lines. So a config
+file from a folder other than motionpred's own ``conf/`` (``--config-dir``, ``--config-path``,
+``hydra.searchpath``, a plugin package's folder) may set only what an allowlist names
+(:mod:`motionpred.framework.config.allowlist`): :func:`preflight` composes the config exactly as ``hydra.main``
+will (same search path, same overrides), composes the baseline from the project's own files, and refuses every
+difference the allowlist does not take, for the sweep and for each config group option a sweep chooses.
+Whatever the command line itself sets is the user's. Always refused: ``--config-name`` of a config that is
+not one of ``conf/`` and ``--experimental-rerun`` (which unpickles a file).
 
-* a callback other than the project's own (:data:`PROJECT_CALLBACKS`);
-* any other ``_target_`` outside Hydra's own plugins (:data:`TARGET_PREFIXES`);
-* an Optuna ``custom_search_space`` (a function called by name);
-* in the logging configs, a ``()`` factory, a ``class`` outside :mod:`logging`, or a log file
-  elsewhere than Hydra's default place in the output folder;
-* ``hydra.job.env_set``.
-
-Before composing, every YAML file of the folders the command line adds is checked against the
-bounds of :mod:`motionpred.framework.config.limits` (regular file, size, alias expansion), since Hydra loads them
-whole. This relies on Hydra 1.3's own search-path and composition functions (``hydra-core<1.4``).
+Before composing, every YAML file of the folders the command line adds (``--config-dir``, ``--config-path``,
+``hydra.searchpath``) and of the plugin packages' folders is checked against the bounds of
+:mod:`motionpred.framework.config.limits` (regular file, size, alias expansion, nesting), since Hydra loads them
+whole; symlinked folders are followed once each. This relies on Hydra 1.3's own search-path and composition
+functions (``hydra-core<1.4``).
 """
 
 from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, Iterator, Sequence
 
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.types import RunMode
+from motionpred.framework.config.allowlist import check_hydra
 from motionpred.framework.config.input_files import read_bytes_limited
 from motionpred.framework.config.limits import MAX_CONFIG_FILE_BYTES, MAX_CONFIG_FILES
 from motionpred.framework.config.yaml_bounds import check_yaml_text
 from motionpred.framework.errors import UserError
 from omegaconf import DictConfig, OmegaConf
 
-#: Classes of this project that ``hydra.callbacks`` may name from any config file (named, not imported, so that
-#: a run that does not sweep never imports the sweep report).
-PROJECT_CALLBACKS = (
-    "motionpred.framework.run.run_lock.FolderLock",
-    "motionpred.framework.run.sweep_callback.SweepReport",
-)
-#: Modules whose classes a ``_target_`` in the ``hydra`` node may name: Hydra's launchers and
-#: sweepers, and Optuna's samplers and pruners (the Optuna sweeper's options).
-TARGET_PREFIXES = ("hydra._internal.core_plugins.", "hydra_plugins.", "optuna.samplers.", "optuna.pruners.")
-#: Hydra's own log file: the only ``filename`` a logging config from a file may give.
-HYDRA_LOG_FILE = "${hydra.runtime.output_dir}/${hydra.job.name}.log"
-#: How deep below a config folder its YAML files are looked at (``hydra/sweeper/sampler/x.yaml``).
-CONFIG_DEPTH = 4
+#: The prefix of the search-path providers of plugin packages' config folders
+#: (:class:`motionpred.framework.config.plugin_configs.PluginConfigs`).
+PLUGIN_PROVIDER = "motionpred plugin"
 
 
 def preflight(task_function: Callable[..., Any], argv: Sequence[str]) -> None:
@@ -56,8 +44,9 @@ def preflight(task_function: Callable[..., Any], argv: Sequence[str]) -> None:
     Raises
     ------
     UserError
-        For more than one command (``-m --cfg job``), a config folder file beyond the bounds, or a
-        ``hydra`` node that names code from a config file (see the module docstring).
+        For more than one command (``-m --cfg job``), ``--experimental-rerun``, a ``--config-name`` outside
+        ``conf/``, a config folder file beyond the bounds, or a config file from outside the project that
+        sets what the allowlist does not take (see the module docstring).
     """
     from hydra._internal.utils import get_args_parser
 
@@ -81,20 +70,58 @@ def preflight(task_function: Callable[..., Any], argv: Sequence[str]) -> None:
         )
     if args.resolve and not (show_cfg or args.help):
         raise UserError("--resolve works only with --cfg or --help")
-    for folder in (args.config_dir, args.config_path):
-        if folder is not None and Path(folder).is_dir():
-            check_config_folder(Path(folder))
+    if args.experimental_rerun is not None:
+        raise UserError(
+            "--experimental-rerun is refused: it unpickles the file it is given, which can run any code; "
+            "run the job again with its overrides (its .hydra/overrides.yaml) instead"
+        )
+    check_config_name(args.config_name)
+    for folder in config_folders(args):
+        check_config_folder(folder)
     if args.help or args.hydra_help or commands and commands[0] not in ("--run", "--multirun"):
         return
     if not outside_config_folders(args):
-        return  # every config file is the project's own: there is nothing a file could name
+        return  # every config file is the project's own
     with composer(task_function, args) as compose:
         config = compose(args.overrides, RunMode.MULTIRUN)
-        check_hydra_node(OmegaConf.to_container(config.hydra, resolve=False), args.overrides)
+        jobs = [args.overrides]
         if config.hydra.mode == RunMode.MULTIRUN or args.multirun:
-            for overrides in one_choice_each(config, args.overrides, compose.is_group):
-                job = compose(overrides, RunMode.RUN)
-                check_hydra_node(OmegaConf.to_container(job.hydra, resolve=False), overrides)
+            jobs += one_choice_each(config, args.overrides, compose.is_group)
+        for overrides in jobs:  # the keys the command line itself sets are args.overrides' only
+            full = config if overrides is args.overrides else compose(overrides, RunMode.RUN)
+            check_outside_config(full, compose.baseline(full, args.overrides), args.overrides)
+
+
+def check_config_name(name: str | None) -> None:
+    """``--config-name`` may name only a primary config of ``conf/`` (``config``)."""
+    from motionpred.framework.config.loading import CONF_DIR
+
+    if name is None:
+        return
+    primaries = sorted(path.stem for path in CONF_DIR.glob("*.yaml"))
+    if name.removesuffix(".yaml") not in primaries:
+        raise UserError(
+            f"--config-name: {name!r} is refused: it may name only a primary config of motionpred's conf/ "
+            f"({', '.join(primaries)}); add your own files with --config-dir DIR and choose them as +experiment=NAME"
+        )
+
+
+def config_folders(args: Any) -> list[Path]:
+    """The existing folders whose config files Hydra may load besides ``conf/``: ``--config-dir``,
+    ``--config-path``, the command line's ``hydra.searchpath`` (``file://`` or plain paths) and the plugin
+    packages' folders."""
+    from motionpred.framework.config.plugin_configs import checked_config_dirs
+
+    folders = [folder for folder in (args.config_dir, args.config_path) if folder is not None]
+    for override in OverridesParser.create().parse_overrides(list(args.overrides)):
+        if override.key_or_group == "hydra.searchpath":
+            value = override.value()
+            for entry in value if isinstance(value, list) else [value]:
+                entry = str(entry)
+                if not entry.startswith("pkg://"):
+                    folders.append(entry.removeprefix("file://"))
+    folders += [str(folder) for _, folder in checked_config_dirs()]
+    return [Path(folder) for folder in folders if Path(folder).is_dir()]
 
 
 def outside_config_folders(args: Any) -> bool:
@@ -108,6 +135,26 @@ def outside_config_folders(args: Any) -> bool:
         or any("hydra.searchpath" in override for override in args.overrides)
         or bool(checked_config_dirs())
     )
+
+
+def command_line_keys(overrides: Sequence[str]) -> list[str]:
+    """The config keys (``hydra.callbacks.x``) and groups (``hydra/job_logging``) a command line sets, as dotted
+    keys."""
+    parsed = OverridesParser.create().parse_overrides(list(overrides))
+    return [override.key_or_group.replace("/", ".") for override in parsed]
+
+
+def check_outside_config(full: DictConfig, baseline: DictConfig, overrides: Sequence[str]) -> None:
+    """Refuse what a config file from outside the project sets in ``full`` beyond the allowlist
+    (:mod:`motionpred.framework.config.allowlist`); ``baseline`` is composed from the project's own files."""
+    from motionpred.framework.config.allowlist import check_project_fields, declared_top_level
+
+    keys = command_line_keys(overrides)
+    fields = declared_top_level()
+    check_hydra(full, baseline, keys, lambda field: field in fields and field != "allow_targets")
+    config = OmegaConf.to_container(full, resolve=False)
+    assert isinstance(config, dict)
+    check_project_fields(config, keys, fields)
 
 
 def one_choice_each(config: DictConfig, overrides: Sequence[str], is_group: Callable[[str], bool]) -> list[list[str]]:
@@ -135,28 +182,43 @@ def one_choice_each(config: DictConfig, overrides: Sequence[str], is_group: Call
 
 
 def check_config_folder(folder: Path) -> None:
-    """Every YAML file of a config folder: a regular file within :data:`MAX_CONFIG_FILE_BYTES` that does
-    not expand beyond :data:`motionpred.framework.config.limits.MAX_YAML_NODES` nodes; at most :data:`MAX_CONFIG_FILES` files.
+    """Every YAML file below a config folder, at any depth and through symlinked folders (each real folder
+    once): a regular file within :data:`MAX_CONFIG_FILE_BYTES` that does not expand beyond
+    :data:`motionpred.framework.config.limits.MAX_YAML_NODES` nodes nor nest too deeply; at most
+    :data:`MAX_CONFIG_FILES` files.
 
     A file that does not parse is left to Hydra, which reports it if it loads it.
     """
-    count = 0
-    for root, folders, files in os.walk(folder):
-        if len(Path(root).relative_to(folder).parts) >= CONFIG_DEPTH:
+    for count, path in enumerate(yaml_files(folder), start=1):
+        if count > MAX_CONFIG_FILES:
+            raise UserError(
+                f"config folder {folder} holds more than {MAX_CONFIG_FILES} YAML files "
+                f"(motionpred.framework.config.limits.MAX_CONFIG_FILES); give a folder of config groups"
+            )
+        what = f"config file {path}"
+        data = read_bytes_limited(what, path, MAX_CONFIG_FILE_BYTES)
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as error:
+            raise UserError(
+                f"{what} is not UTF-8 text (byte {data[error.start]:#04x} at offset {error.start}); save it as UTF-8"
+            ) from None
+        check_yaml_text(what, text, parse_errors=False)
+
+
+def yaml_files(folder: Path) -> Iterator[Path]:
+    """The ``.yaml``/``.yml`` files below ``folder``, symlinked folders followed, each real folder visited once."""
+    seen: set[str] = set()
+    for root, folders, files in os.walk(folder, followlinks=True):
+        real = os.path.realpath(root)
+        if real in seen:
             folders.clear()
+            continue
+        seen.add(real)
+        folders.sort()
         for name in sorted(files):
-            if not name.endswith((".yaml", ".yml")):
-                continue
-            count += 1
-            if count > MAX_CONFIG_FILES:
-                raise UserError(
-                    f"config folder {folder} holds more than {MAX_CONFIG_FILES} YAML files "
-                    f"(motionpred.framework.config.limits.MAX_CONFIG_FILES); give a folder of config groups"
-                )
-            path = Path(root) / name
-            what = f"config file {path}"
-            text = read_bytes_limited(what, path, MAX_CONFIG_FILE_BYTES).decode("utf-8", errors="replace")
-            check_yaml_text(what, text, parse_errors=False)
+            if name.endswith((".yaml", ".yml")):
+                yield Path(root) / name
 
 
 class composer:
@@ -210,98 +272,66 @@ class composer:
             config_name=self.config_name, overrides=list(overrides), run_mode=mode, with_log_configuration=False
         )
 
+    def baseline(self, full: DictConfig, overrides: Sequence[str]) -> DictConfig:
+        """The config of the project's own files (``conf/``, Hydra's and its installed plugins') for the command
+        line's ``hydra`` overrides and the Hydra config group options ``full`` chose (``hydra/sweeper=optuna``).
+
+        Raises
+        ------
+        UserError
+            When such an option is not on the project's own search path (it comes from a file outside).
+        """
+        from hydra._internal.config_loader_impl import ConfigLoaderImpl
+        from hydra._internal.hydra import Hydra
+        from hydra._internal.utils import create_automatic_config_search_path
+        from hydra.errors import HydraException
+        from motionpred.framework.config.loading import CONF_DIR
+
+        search_path = create_automatic_config_search_path(None, "motionpred.framework.cli", str(CONF_DIR))
+        search_path.config_search_path = [
+            element for element in search_path.config_search_path if not element.provider.startswith(PLUGIN_PROVIDER)
+        ]
+        hydra = Hydra(task_name=str(full.hydra.job.name), config_loader=ConfigLoaderImpl(search_path))
+        parsed = OverridesParser.create().parse_overrides(list(overrides))
+        own = [
+            override.input_line
+            for override in parsed
+            if override.key_or_group.startswith(("hydra.", "hydra/")) and override.key_or_group != "hydra.searchpath"
+        ]
+        given = {override.key_or_group for override in parsed}
+        choices = {
+            group: value
+            for group, value in OmegaConf.to_container(full.hydra.runtime.choices).items()
+            if group.startswith("hydra/") and group not in given
+        }
+
+        def compose(extra: list[str]) -> DictConfig:
+            try:
+                return hydra.compose_config(
+                    config_name=self.config_name,
+                    overrides=[*own, *extra],
+                    run_mode=RunMode.RUN,
+                    with_log_configuration=False,
+                )
+            except HydraException as error:
+                raise UserError(
+                    f"{' '.join(extra) or 'the hydra node'}: a config file from outside motionpred's conf/ chooses "
+                    f"a Hydra option that only such a folder provides, which is refused ({' '.join(str(error).split())[:160]})"
+                ) from None
+
+        baseline, extra = compose([]), []
+        for depth in sorted({group.count("/") for group in choices}):  # hydra/sweeper before hydra/sweeper/sampler
+            own_choices = OmegaConf.to_container(baseline.hydra.runtime.choices)
+            more = [
+                f"{'' if group in own_choices else '+'}{group}={'null' if value is None else value}"
+                for group, value in sorted(choices.items())
+                if group.count("/") == depth and own_choices.get(group, ...) != value
+            ]
+            if more:
+                extra += more
+                baseline = compose(extra)
+        return baseline
+
     def is_group(self, name: str) -> bool:
         """Whether ``name`` (``experiment``, ``model``, ``hydra/launcher``) is a config group on the search path."""
         return bool(self.hydra.config_loader.get_group_options(name))
-
-
-def command_line_keys(overrides: Sequence[str]) -> list[str]:
-    """The config keys (``hydra.callbacks.x``) and groups (``hydra/job_logging``) a command line sets, as dotted keys."""
-    parsed = OverridesParser.create().parse_overrides(list(overrides))
-    return [override.key_or_group.replace("/", ".") for override in parsed]
-
-
-def _set_on_command_line(path: str, keys: Sequence[str]) -> bool:
-    """Whether a command-line key sets ``path`` or a node above or below it."""
-    return any(key == path or key.startswith(f"{path}.") or path.startswith(f"{key}.") for key in keys)
-
-
-def check_hydra_node(hydra: Any, overrides: Sequence[str]) -> None:
-    """Refuse what an unresolved ``hydra`` node names as code unless the command line sets it (see the module docstring)."""
-    keys = command_line_keys(overrides)
-    for where, target in _targets(hydra, "hydra"):
-        if _set_on_command_line(where, keys):
-            continue
-        if where.startswith("hydra.callbacks."):
-            if target not in PROJECT_CALLBACKS:
-                raise UserError(
-                    f"{where}: the callback {target!r} comes from a config file and is refused: config "
-                    f"files may name only motionpred's own callbacks ({', '.join(PROJECT_CALLBACKS)}); "
-                    f"give it on the command line to run it"
-                )
-        elif not str(target).startswith(TARGET_PREFIXES):
-            raise UserError(
-                f"{where}: _target_ {target!r} comes from a config file and is refused: config files may "
-                f"name only Hydra's own plugins here; give it on the command line to use it"
-            )
-    sweeper = hydra.get("sweeper") or {}
-    if sweeper.get("custom_search_space") and not _set_on_command_line("hydra.sweeper.custom_search_space", keys):
-        raise UserError(
-            f"hydra.sweeper.custom_search_space: {sweeper['custom_search_space']!r} comes from a config "
-            f"file and is refused (it names a function to call); give it on the command line to use it"
-        )
-    for name in ("job_logging", "hydra_logging"):
-        if not _set_on_command_line(f"hydra.{name}", keys):
-            _check_logging(f"hydra.{name}", hydra.get(name) or {})
-    env_set = (hydra.get("job") or {}).get("env_set") or {}
-    if env_set and not _set_on_command_line("hydra.job.env_set", keys):
-        raise UserError(
-            f"hydra.job.env_set: {', '.join(map(str, env_set))} come from a config file and are refused "
-            f"(environment variables reach code); set them in the shell or on the command line"
-        )
-
-
-def _targets(node: Any, where: str) -> list[tuple[str, Any]]:
-    """Every ``(path of the node, target)`` of a ``_target_`` below ``node``, logging configs left out."""
-    found: list[tuple[str, Any]] = []
-    if isinstance(node, dict):
-        for key, value in node.items():
-            path = f"{where}.{key}"
-            if path in ("hydra.job_logging", "hydra.hydra_logging"):
-                continue
-            if key == "_target_":
-                found.append((where, value))
-            else:
-                found.extend(_targets(value, path))
-    elif isinstance(node, list):
-        for index, value in enumerate(node):
-            found.extend(_targets(value, f"{where}[{index}]"))
-    return found
-
-
-def _check_logging(where: str, node: Any) -> None:
-    """A logging config from a file: no ``()`` factory, ``class`` only from :mod:`logging`, Hydra's log file only."""
-    if isinstance(node, list):
-        for index, value in enumerate(node):
-            _check_logging(f"{where}[{index}]", value)
-        return
-    if not isinstance(node, dict):
-        return
-    for key, value in node.items():
-        path = f"{where}.{key}"
-        if key == "()":
-            raise UserError(
-                f"{path}: the factory {value!r} comes from a config file and is refused (it names code "
-                f"to call); give the logging config on the command line to use it"
-            )
-        if key == "class" and not (isinstance(value, str) and value.startswith("logging.")):
-            raise UserError(
-                f"{path}: {value!r} comes from a config file and is refused: a logging config from a file "
-                f"may name only classes of Python's logging package"
-            )
-        if key == "filename" and value != HYDRA_LOG_FILE:
-            raise UserError(
-                f"{path}: {value!r} comes from a config file and is refused: a log file from a config "
-                f"file may only be Hydra's own, {HYDRA_LOG_FILE}"
-            )
-        _check_logging(path, value)

@@ -43,3 +43,8 @@ MAX_YAML_NODES = 100_000
 #: YAML files looked at in one config folder (``--config-dir``), so that a folder given by mistake
 #: (a home folder) is refused instead of read for minutes.
 MAX_CONFIG_FILES = 2000
+#: ``restarts``, extra solves from perturbed starts. The studies here use up to 8; each restart keeps
+#: its result until the best is chosen, so 1e9 of them grew to gigabytes before failing.
+MAX_RESTARTS = 1000
+#: ``threads``, BLAS and OpenMP threads per process. The largest workstations have a few hundred cores.
+MAX_THREADS = 1024

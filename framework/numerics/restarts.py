@@ -8,20 +8,9 @@ perturbed starts makes the optimum reported less a matter of chance.
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
-from motionpred.framework.checks import non_negative_integer, positive
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.solver import Solver, SolveResult, ranking
-
-
-def restart_settings(config: Any) -> tuple[int, float]:
-    """``restarts`` (an integer >= 0) and ``restart_scale`` (rad, > 0) from a run's config."""
-    return (
-        non_negative_integer("restarts", config.get("restarts", 0)),
-        positive("restart_scale", config.get("restart_scale", 1e-4)),
-    )
 
 
 def perturbed_starts(start: np.ndarray, count: int, scale: float, seed: int = 0) -> list[np.ndarray]:

@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Mapping
 
 import numpy as np
-from motionpred.framework.checks import positive
-from motionpred.framework.errors import UserError
+from motionpred.framework.config.settings import Settings
 from motionpred.framework.kinematics.body_frames import arm_length, shoulder_centre, trunk_motion
 from motionpred.framework.measures import discomfort, displacement, inconsistency
 from motionpred.framework.model import BODY_PARTS
@@ -46,15 +44,11 @@ class RealismSettings:
     limit_margin: float = 0.05
 
 
-def realism_settings(config: Mapping[str, Any]) -> RealismSettings:
-    """The :class:`RealismSettings` of a config (fields ``duration``, ``reversal_threshold``, ``limit_margin``)."""
-    margin = positive("limit_margin", config.get("limit_margin", 0.05))
-    if margin >= 0.5:
-        raise UserError(f"limit_margin must be a share of the joint range in (0, 0.5); got {margin!r}")
+def realism_settings(settings: Settings) -> RealismSettings:
+    """The :class:`RealismSettings` of a run's settings (fields ``duration``, ``reversal_threshold``,
+    ``limit_margin``)."""
     return RealismSettings(
-        duration=positive("duration", config.get("duration", 1.0)),
-        reversal_threshold=positive("reversal_threshold", config.get("reversal_threshold", 2.0)),
-        limit_margin=margin,
+        duration=settings.duration, reversal_threshold=settings.reversal_threshold, limit_margin=settings.limit_margin
     )
 
 

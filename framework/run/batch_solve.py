@@ -14,8 +14,9 @@ from typing import Any, Iterator, Mapping, Sequence
 
 import numpy as np
 import yaml
+from motionpred.framework.config.settings import Settings
 from motionpred.framework.errors import UserError
-from motionpred.framework.numerics.restarts import restart_settings, solve_with_restarts
+from motionpred.framework.numerics.restarts import solve_with_restarts
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.results.aggregate import flatten_result
 from motionpred.framework.results.atomic import write_atomic
@@ -56,8 +57,9 @@ def solve_target(
     began = time.perf_counter()
     job = {**config, "target": [float(value) for value in target]}
     try:
-        problem, final, posture_seconds = build_problem(job, plugins)
-        restarts = restart_settings(job)
+        settings = Settings.parse(job)
+        problem, final, posture_seconds = build_problem(job, plugins, settings)
+        restarts = (settings.restarts, settings.restart_scale)
         if warm is None:
             result = solve_with_restarts(plugins.solver, problem, *restarts)
             start, discarded = None, 0
@@ -65,7 +67,7 @@ def solve_target(
             problem, result, start, discarded = _solve_warm(plugins.solver, problem, restarts, warm, job["target"])
         result.posture_seconds = posture_seconds
         solved = Run(plugins=plugins, problem=problem, result=result, target=final)
-        metrics = compute_metrics(solved, dense_trajectory(solved), realism_settings(job))
+        metrics = compute_metrics(solved, dense_trajectory(solved), realism_settings(settings))
         result.total_seconds = time.perf_counter() - began
         metrics["total_seconds"] = result.total_seconds
         if start is not None:
@@ -150,7 +152,7 @@ def solve_task(
     BLAS and OpenMP use at most the config's ``threads`` threads meanwhile, as in a run.
     """
     starts = WarmStarts() if warm else None
-    with limited_threads(config):
+    with limited_threads(Settings.parse(config).threads):
         for index, target, with_files in items:
             relative = f"{TARGETS_DIR}/{index}" if with_files and directory is not None else None
             folder = Path(directory) / relative if relative is not None else None

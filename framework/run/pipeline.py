@@ -7,13 +7,13 @@ from dataclasses import dataclass
 from typing import Any, Mapping
 
 import numpy as np
-from motionpred.framework.checks import one_of, positive, vector3
-from motionpred.framework.config.limits import MAX_DESIGN_VARIABLES, MAX_N_TIME, MAX_POSITION_CM
+from motionpred.framework.config.limits import MAX_DESIGN_VARIABLES
 from motionpred.framework.config.loading import plain
+from motionpred.framework.config.settings import Settings
 from motionpred.framework.config.targets import check_targets
 from motionpred.framework.errors import UserError
 from motionpred.framework.model import KinematicModel
-from motionpred.framework.numerics.restarts import restart_settings, solve_with_restarts
+from motionpred.framework.numerics.restarts import solve_with_restarts
 from motionpred.framework.objective import MotionContext, Objective
 from motionpred.framework.part_weights import checked_part_weights, weights_by_part
 from motionpred.framework.path import Path
@@ -26,8 +26,6 @@ from motionpred.framework.solver import Solver, SolveResult
 from motionpred.framework.trajectory import Trajectory
 
 INITIAL_POSTURES = ("zeros", "neutral", "predict")
-#: What the final posture's weighted displacement counts from (config field ``final_posture_reference``).
-FINAL_POSTURE_REFERENCES = ("neutral", "initial")
 #: End postures are predicted this much tighter than the path tolerance, so the
 #: path constraints at t = 0 and t = 1 keep slack rather than sit on their bound.
 END_POSTURE_TIGHTENING = 1e-2
@@ -75,14 +73,9 @@ def build_plugins(config: Mapping[str, Any]) -> Plugins:
     )
 
 
-def instants(n_time: Any) -> np.ndarray:
-    """``n_time`` evenly spaced normalized instants on [0, 1], shape (n_time,)."""
-    if not isinstance(n_time, int) or isinstance(n_time, bool) or n_time < 2:
-        raise UserError(f"n_time must be an integer >= 2; got {n_time!r}")
-    if n_time > MAX_N_TIME:
-        raise UserError(
-            f"n_time must be at most {MAX_N_TIME} (motionpred.framework.config.limits.MAX_N_TIME); got {n_time}"
-        )
+def instants(n_time: int) -> np.ndarray:
+    """``n_time`` (checked by :class:`~motionpred.framework.config.settings.Settings`) evenly spaced normalized
+    instants on [0, 1], shape (n_time,)."""
     return np.linspace(0.0, 1.0, n_time)
 
 
@@ -118,33 +111,28 @@ def initial_posture(model: KinematicModel, choice: Any) -> np.ndarray | None:
     return q
 
 
-def position(field: str, value: Any) -> np.ndarray:
-    """A point (3,) cm from a config field, each coordinate within :data:`motionpred.framework.config.limits.MAX_POSITION_CM`."""
-    point = vector3(field, value)
-    if np.any(np.abs(point) > MAX_POSITION_CM):
-        raise UserError(
-            f"{field} must lie within {MAX_POSITION_CM:g} cm of the base in each coordinate "
-            f"(motionpred.framework.config.limits.MAX_POSITION_CM); got {point.tolist()!r}"
-        )
-    return point
+def build_problem(
+    config: Mapping[str, Any], plugins: Plugins, settings: Settings | None = None
+) -> tuple[MotionProblem, np.ndarray, float]:
+    """Assemble the motion problem of ``config``; returns it, the target (3,) cm and the posture prediction time (s).
 
-
-def build_problem(config: Mapping[str, Any], plugins: Plugins) -> tuple[MotionProblem, np.ndarray, float]:
-    """Assemble the motion problem; returns it, the target (3,) cm and the posture prediction time (s)."""
+    ``settings`` are the config's top-level fields, parsed from ``config`` where not given.
+    """
+    settings = Settings.parse(config) if settings is None else settings
     model = plugins.model
-    times = instants(config.get("n_time", 43))
-    eps = positive("eps", config.get("eps", 1e-4))
-    target = position("target", config.get("target"))
-    q_init = initial_posture(model, config.get("initial_posture", "zeros"))
+    times = instants(settings.n_time)
+    eps = settings.eps
+    target = np.array(settings.target)
+    q_init = initial_posture(model, settings.initial_posture)
     if q_init is None:
-        if config.get("start") is None and plugins.path.uses_endpoints:
+        if settings.start is None and plugins.path.uses_endpoints:
             raise UserError("start: initial_posture=predict needs the path's start point, e.g. start=[20,-40,0] (cm)")
-        start = target if config.get("start") is None else position("start", config["start"])
+        start = target if settings.start is None else np.array(settings.start)
     else:
         start = model.fk(q_init)
     points = plugins.path.points(start, target, times)
     weights = weights_by_part(
-        checked_part_weights("posture_weights", config.get("posture_weights")),
+        checked_part_weights("posture_weights", settings.posture_weights),
         model.parts,
         model.weights,
         model.weights,
@@ -158,16 +146,13 @@ def build_problem(config: Mapping[str, Any], plugins: Plugins) -> tuple[MotionPr
             f"initial_posture: the hand at the initial posture is {gap:.3g} cm from the path's first "
             f"point; set initial_posture=predict"
         )
-    reference = one_of(
-        "final_posture_reference", config.get("final_posture_reference", "neutral"), FINAL_POSTURE_REFERENCES
-    )
     q_final = predict_posture(
         model,
         points[-1],
         eps,
         weights=weights,
         aim=END_POSTURE_TIGHTENING,
-        reference=q_init if reference == "initial" else None,
+        reference=q_init if settings.final_posture_reference == "initial" else None,
     ).q
     posture_seconds = time.perf_counter() - began
     maps = plugins.trajectory.maps(q_init, q_final, times, model.lower, model.upper)
@@ -182,15 +167,16 @@ def build_problem(config: Mapping[str, Any], plugins: Plugins) -> tuple[MotionPr
     return problem, points[-1], posture_seconds
 
 
-def run(config: Mapping[str, Any]) -> Run:
-    """Build and solve the motion problem a (composed) config describes."""
+def run(config: Mapping[str, Any], settings: Settings | None = None) -> Run:
+    """Build and solve the motion problem a (composed) config describes (``settings``: its top-level fields,
+    parsed from ``config`` where not given)."""
     began = time.perf_counter()
     config = plain(config)
-    restarts, restart_scale = restart_settings(config)
+    settings = Settings.parse(config) if settings is None else settings
     plugins = build_plugins(config)
-    with limited_threads(config):
-        problem, target, posture_seconds = build_problem(config, plugins)
-        result = solve_with_restarts(plugins.solver, problem, restarts, restart_scale)
+    with limited_threads(settings.threads):
+        problem, target, posture_seconds = build_problem(config, plugins, settings)
+        result = solve_with_restarts(plugins.solver, problem, settings.restarts, settings.restart_scale)
     result.posture_seconds = posture_seconds
     result.total_seconds = time.perf_counter() - began
     return Run(plugins=plugins, problem=problem, result=result, target=target)

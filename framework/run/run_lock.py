@@ -13,6 +13,11 @@ writes anything there, and gives it back at the end:
 * a sweep's folder keeps ``.motionpred-sweep.json``, a digest of the sweep (its config, its sweep
   overrides and sweeper settings); a second sweep into that folder must have the same digest.
 
+Every run folder is locked: a single run's, the sweep's, and each sweep job's (``on_job_start``); a run is
+refused a folder inside a live sweep's folder, and a sweep one whose job folders a live run holds.
+Symlinks at ``.hydra`` or at a result file are refused (a write would follow them elsewhere), and
+``hydra.output_subdir`` must stay inside the run folder.
+
 Hydra turns an exception in a callback into a warning, so a refusal is :class:`FolderRefused`, a
 ``BaseException`` that :func:`motionpred.framework.cli.errors.run_reporting_errors` reports as one line (exit 2).
 
@@ -142,6 +147,39 @@ def _read(path: Path) -> dict[str, Any] | None:
     return record if isinstance(record, dict) else None
 
 
+def check_folder_files(folder: Path, config: DictConfig, field: str) -> None:
+    """Refuse symlinks at ``.hydra`` or the result files of ``folder``, and an ``hydra.output_subdir`` outside it.
+
+    Raises
+    ------
+    FolderRefused
+        Naming the path and why.
+    """
+    subdir = config.hydra.get("output_subdir")
+    for name in (str(subdir or ".hydra"), *RESULT_FILES):
+        if (folder / name).is_symlink():
+            raise FolderRefused(
+                f"{field}: {folder / name} is a symbolic link, which is refused (a write would follow it "
+                f"elsewhere); remove it, or give another {field}"
+            )
+    if subdir is not None:
+        parts = Path(os.path.normpath(str(subdir))).parts
+        if Path(str(subdir)).is_absolute() or not parts or parts[0] in ("..", "."):
+            raise FolderRefused(
+                f"hydra.output_subdir: {str(subdir)!r} is refused: it must name a folder inside the run folder "
+                f"{folder} (default .hydra)"
+            )
+
+
+def live_holder(folders: Iterator[Path]) -> Path | None:
+    """The first of ``folders`` whose lock file a live run holds, or None."""
+    for folder in folders:
+        holder = _read(folder / LOCK_FILE)
+        if holder is not None and not is_stale(holder):
+            return folder
+    return None
+
+
 def job_part(config: DictConfig) -> dict[str, Any]:
     """A composed config less its ``hydra`` node and the keys that do not change results, unresolved."""
     container = OmegaConf.to_container(config, resolve=False)
@@ -218,9 +256,17 @@ class FolderLock(Callback):
 
     def __init__(self) -> None:
         self.lock: Path | None = None
+        self.job_lock: Path | None = None
 
     def on_run_start(self, config: DictConfig, **kwargs: Any) -> None:
         folder = Path(str(config.hydra.run.dir))
+        check_folder_files(folder, config, "hydra.run.dir")
+        sweep = live_holder(iter(folder.resolve().parents))
+        if sweep is not None:
+            raise FolderRefused(
+                f"hydra.run.dir: {folder} lies inside {sweep}, which a live run or sweep holds; give another "
+                f"hydra.run.dir, or leave it out for a new folder"
+            )
         self.lock = acquire(folder, "hydra.run.dir")
         try:
             check_run_folder(folder, config)
@@ -228,12 +274,36 @@ class FolderLock(Callback):
             release(self.lock)
             raise
 
+    def on_job_start(self, config: DictConfig, **kwargs: Any) -> None:
+        """A sweep job takes its own folder too (a single run's is taken by :meth:`on_run_start`)."""
+        from hydra.core.hydra_config import HydraConfig
+        from hydra.types import RunMode
+
+        if HydraConfig.get().mode != RunMode.MULTIRUN:
+            return
+        folder = Path(HydraConfig.get().runtime.output_dir)
+        check_folder_files(folder, config, "hydra.sweep.subdir")
+        self.job_lock = acquire(folder, "hydra.sweep.subdir")
+
+    def on_job_end(self, config: DictConfig, **kwargs: Any) -> None:
+        if self.job_lock is not None:
+            release(self.job_lock)
+            self.job_lock = None
+
     def on_run_end(self, config: DictConfig, **kwargs: Any) -> None:
         if self.lock is not None:
             release(self.lock)
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         folder = Path(str(config.hydra.sweep.dir))
+        for job in sorted(folder.glob("*/")) if folder.is_dir() else []:
+            check_folder_files(job, config, "hydra.sweep.dir")
+        held_job = live_holder(iter(sorted(path for path in folder.glob("*") if path.is_dir())))
+        if held_job is not None:
+            raise FolderRefused(
+                f"hydra.sweep.dir: its job folder {held_job} is held by a live run; give another hydra.sweep.dir, "
+                f"or leave it out for a new folder"
+            )
         self.lock = acquire(folder, "hydra.sweep.dir")
         identity = sweep_identity(config)
         try:
