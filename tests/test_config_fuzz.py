@@ -17,13 +17,12 @@ from pathlib import Path
 
 import pytest
 import yaml
+from app_runner import run_app
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from app_runner import run_app
 from motionpred.framework.cli.errors import run_reporting_errors
 from motionpred.framework.cli.main import app
 from motionpred.framework.config.guard import preflight
-
 
 MODULE = "mp_fuzz_sentinel"
 JOB = ["model=urdf_example", "target=[30,-40,10]", "n_time=11", "plots=false", "solver.max_iter=1"]
