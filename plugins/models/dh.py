@@ -7,7 +7,7 @@ from typing import Any, Sequence
 
 import numpy as np
 from motionpred.framework.checks import vector3
-from motionpred.framework.config.limits import MAX_JOINTS
+from motionpred.framework.config.limits import MAX_JOINTS, MAX_POSITION_CM
 from motionpred.framework.errors import UserError
 from motionpred.framework.kinematics.dh import JOINT_TYPES, PRISMATIC, DHTable, NumpyKinematics
 from motionpred.framework.kinematics.dh_chain_model import DHChainModel
@@ -72,6 +72,12 @@ class DHModel(DHChainModel):
         if not rows:
             raise UserError(f"model {label}: 'joints' is empty; give at least one joint row")
         self.joint_names = [row["name"] for row in rows]
+        repeated = sorted({name for name in self.joint_names if self.joint_names.count(name) > 1})
+        if repeated:
+            raise UserError(
+                f"model {label}: joint name(s) {', '.join(map(repr, repeated))} given more than once; each joint "
+                f"needs a name of its own (trajectory.csv has a column per joint name)"
+            )
         self.joint_types = [row["type"] for row in rows]
         self.parts = [row["part"] for row in rows]
         self.lower = np.array([row["lower"] for row in rows])
@@ -148,6 +154,11 @@ def _parse_joint(label: str, index: int, row: Any) -> dict[str, Any]:
             raise UserError(f"{where}: {field} must be a number; got {raw!r}") from None
         if not math.isfinite(value):
             raise UserError(f"{where}: {field} must be finite; got {raw!r}")
+        if field in ("d", "a") and abs(value) > MAX_POSITION_CM:
+            raise UserError(
+                f"{where}: {field} must be at most {MAX_POSITION_CM:g} cm in size "
+                f"(motionpred.framework.config.limits.MAX_POSITION_CM); got {raw!r}"
+            )
         values[field] = value
     angular = kind != PRISMATIC
     to_joint = math.radians if angular else float
