@@ -32,7 +32,10 @@ class RowJournal:
 
     def __init__(self, directory: Path) -> None:
         Path(directory).mkdir(parents=True, exist_ok=True)
-        self._stream = open(Path(directory) / ROWS_FILE, "a", encoding="utf-8")
+        path = Path(directory) / ROWS_FILE
+        self._stream = open(path, "a", encoding="utf-8")
+        if path.stat().st_size and not _ends_with_newline(path):  # a row cut short by a kill: start a new line
+            self._stream.write("\n")
 
     def append(self, row: Mapping[str, Any]) -> None:
         self._stream.write(json.dumps(row, default=_json_number) + "\n")
@@ -66,13 +69,19 @@ def finished_rows(directory: Path, targets: np.ndarray) -> dict[int, dict[str, A
             rows[int(row["job"])] = {key: value for key, value in row.items() if not _is_nan(value)}
     journal = Path(directory) / ROWS_FILE
     if journal.is_file():
-        with open(journal, encoding="utf-8") as stream:
-            for line in stream:
+        with open(journal, encoding="utf-8", errors="replace") as stream:
+            for number, line in enumerate(stream, start=1):
                 try:
                     row = json.loads(line)
                 except json.JSONDecodeError:  # a line cut short by a kill
                     continue
-                rows[int(row["job"])] = row
+                job = row.get("job") if isinstance(row, dict) else None
+                if not isinstance(job, int) or isinstance(job, bool):
+                    raise UserError(
+                        f"batch.resume: {journal} line {number} is not a batch row (a JSON object with an integer "
+                        f"'job'): {' '.join(line.split())[:80]}; remove that line, or give another batch.dir"
+                    )
+                rows[job] = row
     finished = {}
     for index, row in rows.items():
         if row.get("status") not in COMPLETE_STATUSES:
@@ -89,6 +98,12 @@ def finished_rows(directory: Path, targets: np.ndarray) -> dict[int, dict[str, A
             )
         finished[index] = row
     return finished
+
+
+def _ends_with_newline(path: Path) -> bool:
+    with open(path, "rb") as stream:
+        stream.seek(-1, 2)
+        return stream.read(1) == b"\n"
 
 
 def _is_nan(value: Any) -> bool:
