@@ -109,12 +109,26 @@ def job_folders(sweep_dir: Path) -> list[Path]:
 
 
 def read_result(folder: Path) -> dict[str, Any] | None:
-    """A job's result.json, or None when it has none (not finished) or it cannot be read."""
+    """A job's result.json, or None when it has none (not finished) or it cannot be read as one: not JSON,
+    nested too deeply, or with ``metrics``/``plugins`` that are not mappings or a ``target`` that is not 3 numbers."""
     try:
         record = json.loads((Path(folder) / RESULT_FILE).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+    except (OSError, ValueError, RecursionError):
         return None
-    return record if isinstance(record, dict) and "status" in record else None
+    if not isinstance(record, dict) or "status" not in record:
+        return None
+    target = record.get("target")
+    well_formed = (
+        isinstance(record.get("metrics") or {}, dict)
+        and isinstance(record.get("plugins") or {}, dict)
+        and (
+            target is None
+            or isinstance(target, list)
+            and len(target) == 3
+            and all(isinstance(value, (int, float)) and not isinstance(value, bool) for value in target)
+        )
+    )
+    return record if well_formed else None
 
 
 def job_config(folder: Path) -> dict[str, Any]:
@@ -155,7 +169,14 @@ def job_row(folder: Path, sweep_dir: Path) -> dict[str, Any]:
         row["experiment"] = choices["experiment"]
     record = read_result(folder)
     if record is None:
-        row.update(status=MISSING, success=False, message="no result.json: the job has not finished")
+        unreadable = (folder / RESULT_FILE).exists()
+        row.update(
+            status=MISSING,
+            success=False,
+            message="result.json cannot be read as a result (not JSON, nested too deeply, or malformed fields)"
+            if unreadable
+            else "no result.json: the job has not finished",
+        )
         row.update(
             {
                 column: name
