@@ -85,3 +85,13 @@ def test_a_sweep_whose_job_folder_a_live_run_holds_is_refused(tmp_path: Path, ca
         f"hydra.sweep.dir, or leave it out for a new folder"
     )
     assert sorted(path.name for path in (sweep / "0").iterdir()) == [LOCK_FILE]
+
+
+def test_an_optuna_study_without_a_score_is_refused_at_its_start(tmp_path: Path, capsys) -> None:
+    args = ["-m", "+experiment=tune_weights", *JOB, "score=null", f"hydra.sweep.dir={tmp_path / 'sweep'}"]
+    line = one_line(*run_app(args, tmp_path / "unused", capsys)[::2])
+    assert line == (
+        "motionpred: error: score: null, but the Optuna sweeper optimizes the metric each job returns; give "
+        "score=METRIC, e.g. score=integrated_sq_jerk (a numeric metric of result.json)"
+    )
+    assert not list((tmp_path / "sweep").glob("*/result.json"))

@@ -50,7 +50,8 @@ RESULT_FILES = ("result.json", "trajectory.csv", "problem.json")
 
 
 class FolderRefused(BaseException):
-    """A run or sweep refused its output folder; the message is one line."""
+    """A run or sweep refused at its start (its output folder, or a sweep setting that cannot work); the message
+    is one line."""
 
 
 def register_resolver() -> None:

@@ -99,7 +99,13 @@ class SweepReport(Callback):
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         from motionpred.framework.results.aggregate import write_sweep_info
+        from motionpred.framework.run.run_lock import FolderRefused
 
+        if "optuna" in str(config.hydra.sweeper.get("_target_", "")).lower() and config.get("score") is None:
+            raise FolderRefused(
+                "score: null, but the Optuna sweeper optimizes the metric each job returns; give score=METRIC, "
+                "e.g. score=integrated_sq_jerk (a numeric metric of result.json)"
+            )
         sweep_dir = Path(config.hydra.sweep.dir)
         shutil.rmtree(sweep_dir / PROGRESS_DIR, ignore_errors=True)
         write_sweep_info(sweep_dir, planned_jobs(config), list(sys.argv))
