@@ -321,14 +321,15 @@ def interrupts_as_keyboard_interrupt() -> Iterator[list[int]]:
 
 
 def main(arguments: Sequence[str] | None = None) -> None:
-    """Console script ``motionpred-batch``: a mistake ends it with one line on stderr and exit status 2."""
+    """Console script ``motionpred-batch``: a mistake, or a file that cannot be written (a full disk), ends it with one
+    line on stderr and exit status 2 (the batch folder's lock is given back)."""
     arguments = list(sys.argv[1:] if arguments is None else arguments)
     if any(argument in ("-h", "--help") for argument in arguments):
         print(__doc__)
         return
     try:
         status = batch(arguments)
-    except (UserError, HydraException, OmegaConfBaseException, FolderRefused) as error:
+    except (UserError, HydraException, OmegaConfBaseException, FolderRefused, OSError) as error:
         if full_error_requested():
             raise
         print(f"{PROG}: error: {error_line(error)}", file=sys.stderr)
