@@ -48,3 +48,6 @@ MAX_CONFIG_FILES = 2000
 MAX_RESTARTS = 1000
 #: ``threads``, BLAS and OpenMP threads per process. The largest workstations have a few hundred cores.
 MAX_THREADS = 1024
+#: Levels of nesting of a YAML document (a config is about 6 deep, a model table 4). Python's YAML
+#: loader recurses once per level and exceeds the recursion limit at a few thousand.
+MAX_YAML_DEPTH = 100
