@@ -7,7 +7,7 @@ from pathlib import Path as FilePath
 import numpy as np
 from motionpred.framework.checks import one_of
 from motionpred.framework.config.input_files import require_regular_file
-from motionpred.framework.config.limits import MAX_WAYPOINT_FILE_BYTES
+from motionpred.framework.config.limits import MAX_POSITION_CM, MAX_WAYPOINT_FILE_BYTES
 from motionpred.framework.errors import UserError
 from motionpred.framework.path import Path
 from motionpred.framework.registry import register
@@ -77,4 +77,14 @@ def read_waypoints(file: FilePath) -> tuple[np.ndarray, np.ndarray]:
     if np.any(np.diff(t) <= 0):
         row = int(np.argmax(np.diff(t) <= 0)) + 3
         raise UserError(f"{where}: t must increase strictly from row to row; line {row} does not")
-    return (t - t[0]) / (t[-1] - t[0]), data[:, 1:]
+    points = data[:, 1:]
+    far = np.abs(points) > MAX_POSITION_CM
+    if far.any():
+        row = int(np.argmax(far.any(axis=1))) + 2
+        raise UserError(
+            f"{where}: line {row} has a point beyond {MAX_POSITION_CM:g} cm of the base "
+            f"(motionpred.framework.config.limits.MAX_POSITION_CM); give x,y,z in cm"
+        )
+    if not np.isfinite(t[-1] - t[0]):
+        raise UserError(f"{where}: t spans more than a float can hold; give times in s, e.g. from 0 to 1")
+    return (t - t[0]) / (t[-1] - t[0]), points
