@@ -26,3 +26,21 @@ def test_a_full_disk_names_the_file_and_leaves_no_lock(tmp_path: Path, monkeypat
         f"motionpred-batch: error: cannot write {folder / 'batch_info.json'}: No space left on device\n"
     )
     assert not (folder / LOCK_FILE).exists()
+
+
+def test_a_search_path_alias_bomb_is_refused(tmp_path: Path, capsys) -> None:
+    bomb = tmp_path / "extra" / "deep" / "er" / "and" / "deeper" / "model"
+    bomb.mkdir(parents=True)
+    (bomb / "bomb.yaml").write_text(
+        "a: &a [x, x, x, x, x, x, x, x, x]\n"
+        + "".join(f"{chr(98 + i)}: &{chr(98 + i)} [{', '.join([f'*{chr(97 + i)}'] * 9)}]\n" for i in range(8)),
+        encoding="utf-8",
+    )
+    with pytest.raises(SystemExit) as stop:
+        batch_cli.main(["model=urdf_example", f"hydra.searchpath=[file://{tmp_path / 'extra'}]"])
+    assert stop.value.code == 2
+    assert capsys.readouterr().err == (
+        f"motionpred-batch: error: config file {bomb / 'bomb.yaml'} expands to more than 100000 YAML nodes once its "
+        "aliases (*name) are expanded; the limit (motionpred.framework.config.limits.MAX_YAML_NODES) guards against "
+        "alias bombs\n"
+    )

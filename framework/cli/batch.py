@@ -75,8 +75,9 @@ import yaml  # noqa: E402
 from hydra.errors import HydraException  # noqa: E402
 from motionpred.framework.checks import one_of  # noqa: E402
 from motionpred.framework.cli.errors import USAGE_STATUS, error_line, full_error_requested  # noqa: E402
+from motionpred.framework.config.guard import check_config_folder, search_path_folders  # noqa: E402
 from motionpred.framework.config.loading import CONF_DIR  # noqa: E402
-from motionpred.framework.config.plugin_configs import use_plugin_configs  # noqa: E402
+from motionpred.framework.config.plugin_configs import checked_config_dirs, use_plugin_configs  # noqa: E402
 from motionpred.framework.config.targets import SETTING, allowed_by_user  # noqa: E402
 from motionpred.framework.errors import UserError  # noqa: E402
 from motionpred.framework.results.aggregate import CRASHED, MISSING, SUMMARY_FILE  # noqa: E402
@@ -158,6 +159,9 @@ def compose_config(overrides: list[str]) -> tuple[dict[str, Any], dict[str, Any]
     from motionpred.framework.cli.main import job_config
 
     use_plugin_configs()
+    for folder in [*search_path_folders(overrides), *(folder for _, folder in checked_config_dirs())]:
+        if folder.is_dir():
+            check_config_folder(folder)  # alias bombs and deep nesting, before Hydra loads the files whole
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="config", overrides=overrides, return_hydra_config=True)
     hydra_node = OmegaConf.to_container(cfg.hydra, resolve=False)

@@ -112,16 +112,22 @@ def config_folders(args: Any) -> list[Path]:
     packages' folders."""
     from motionpred.framework.config.plugin_configs import checked_config_dirs
 
-    folders = [folder for folder in (args.config_dir, args.config_path) if folder is not None]
-    for override in OverridesParser.create().parse_overrides(list(args.overrides)):
+    folders = [Path(folder) for folder in (args.config_dir, args.config_path) if folder is not None]
+    folders += search_path_folders(args.overrides)
+    folders += [folder for _, folder in checked_config_dirs()]
+    return [folder for folder in folders if folder.is_dir()]
+
+
+def search_path_folders(overrides: Sequence[str]) -> list[Path]:
+    """The folders (``file://`` or plain paths) that a command line's ``hydra.searchpath`` adds."""
+    folders = []
+    for override in OverridesParser.create().parse_overrides(list(overrides)):
         if override.key_or_group == "hydra.searchpath":
             value = override.value()
             for entry in value if isinstance(value, list) else [value]:
-                entry = str(entry)
-                if not entry.startswith("pkg://"):
-                    folders.append(entry.removeprefix("file://"))
-    folders += [str(folder) for _, folder in checked_config_dirs()]
-    return [Path(folder) for folder in folders if Path(folder).is_dir()]
+                if not str(entry).startswith("pkg://"):
+                    folders.append(Path(str(entry).removeprefix("file://")))
+    return folders
 
 
 def outside_config_folders(args: Any) -> bool:
