@@ -218,6 +218,17 @@ def test_what_a_file_may_set_passes(tmp_path: Path) -> None:
     preflight(app, [f"--config-dir={folder}", *JOB, "+experiment=outside"])  # no refusal
 
 
+def test_a_sweep_from_a_file_may_choose_experiments(tmp_path: Path) -> None:
+    folder = experiment(tmp_path, "restarts: 1\n", "first")
+    experiment(
+        tmp_path, "hydra:\n  mode: MULTIRUN\n  sweeper:\n    params:\n      experiment: first,seed_poly6\n", "both"
+    )
+    preflight(app, [f"--config-dir={folder}", *JOB, "+experiment=both"])  # no refusal
+    experiment(tmp_path, "notes: 1\n", "first")
+    with pytest.raises(UserError, match=r"^notes: not a field of motionpred"):
+        preflight(app, [f"--config-dir={folder}", *JOB, "+experiment=both"])  # each job's choice is checked
+
+
 def test_a_sweep_value_must_resolve_to_plain_data(tmp_path: Path) -> None:
     folder = experiment(
         tmp_path,

@@ -89,7 +89,7 @@ def preflight(task_function: Callable[..., Any], argv: Sequence[str]) -> None:
             jobs += one_choice_each(config, args.overrides, compose.is_group)
         for overrides in jobs:  # the keys the command line itself sets are args.overrides' only
             full = config if overrides is args.overrides else compose(overrides, RunMode.RUN)
-            check_outside_config(full, compose.baseline(full, args.overrides), args.overrides)
+            check_outside_config(full, compose.baseline(full, args.overrides), args.overrides, compose.is_group)
 
 
 def check_config_name(name: str | None) -> None:
@@ -150,14 +150,24 @@ def command_line_keys(overrides: Sequence[str]) -> list[str]:
     return [override.key_or_group.replace("/", ".") for override in parsed]
 
 
-def check_outside_config(full: DictConfig, baseline: DictConfig, overrides: Sequence[str]) -> None:
+def check_outside_config(
+    full: DictConfig, baseline: DictConfig, overrides: Sequence[str], is_group: Callable[[str], bool]
+) -> None:
     """Refuse what a config file from outside the project sets in ``full`` beyond the allowlist
-    (:mod:`motionpred.framework.config.allowlist`); ``baseline`` is composed from the project's own files."""
+    (:mod:`motionpred.framework.config.allowlist`); ``baseline`` is composed from the project's own files, and
+    ``is_group`` tells a config group (``experiment``, which a sweep may choose) from a field."""
     from motionpred.framework.config.allowlist import check_project_fields, declared_top_level
 
     keys = command_line_keys(overrides)
     fields = declared_top_level()
-    check_hydra(full, baseline, keys, lambda field: field in fields and field != "allow_targets")
+    check_hydra(
+        full,
+        baseline,
+        keys,
+        lambda field: (
+            field != "allow_targets" and not field.startswith("hydra") and (field in fields or is_group(field))
+        ),
+    )
     config = OmegaConf.to_container(full, resolve=False)
     assert isinstance(config, dict)
     check_project_fields(config, keys, fields)
