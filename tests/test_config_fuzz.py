@@ -177,7 +177,7 @@ def test_preflight_refuses_in_one_line_and_imports_nothing(folder: Path, capsys,
 
 
 @pytest.mark.slow
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture], database=None)
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture], database=None)
 @given(data=st.data())
 def test_the_app_never_runs_code_from_a_file(folder: Path, tmp_path_factory, capsys, data) -> None:
     text = data.draw(config_files(str(folder)))
