@@ -258,8 +258,8 @@ def check_plugin_node(kind: str, where: str, node: Any, allowed: bool) -> None:
         if not allowed:
             raise UserError(
                 f"{where}: _target_ {node['_target_']!r} is refused: motionpred builds only registered plugins, "
-                f"chosen by 'name:' (list them with motionpred-plugins); set allow_targets=true on the command line "
-                f"to let a plugin node name its class by _target_"
+                f"chosen by 'name:' (list them with motionpred-plugins); set allow_targets=true to let a plugin node "
+                f"name its class by _target_"
             )
         return
     if "name" not in node:
