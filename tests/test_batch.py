@@ -100,11 +100,11 @@ def test_an_unexpected_failure_is_reported_not_lost(config, monkeypatch):
     calls = []
     original = batch_solve.build_problem
 
-    def failing(job, plugins):
+    def failing(job, plugins, settings):
         calls.append(job["target"])
         if len(calls) == 2:
             raise RuntimeError("boom")
-        return original(job, plugins)
+        return original(job, plugins, settings)
 
     monkeypatch.setattr(batch_solve, "build_problem", failing)
     summary = batch.run_batch(config, np.array([[35.0, -45.0, 20.0], [36.0, -45.0, 20.0]]), workers=1)

@@ -38,13 +38,13 @@ def test_a_killed_worker_costs_only_its_target_retried_once(config, tmp_path, mo
     marker = tmp_path / "killed once"
     original = batch_solve.build_problem
 
-    def killing(job, plugins):  # runs in the forked worker processes
+    def killing(job, plugins, settings):  # runs in the forked worker processes
         if job["target"] == ONCE_KILLED and not marker.exists():
             marker.touch()
             os.kill(os.getpid(), signal.SIGKILL)
         if job["target"] == ALWAYS_KILLED:
             os.kill(os.getpid(), signal.SIGKILL)
-        return original(job, plugins)
+        return original(job, plugins, settings)
 
     monkeypatch.setattr(batch_solve, "build_problem", killing)
     targets = batch.grid_targets(*GRID)
@@ -148,9 +148,9 @@ def test_resume_solves_only_the_targets_not_finished(tmp_path, monkeypatch, caps
     solved = []
     original = batch_solve.build_problem
 
-    def counting(job, plugins):
+    def counting(job, plugins, settings):
         solved.append(job["target"])
-        return original(job, plugins)
+        return original(job, plugins, settings)
 
     monkeypatch.setattr(batch_solve, "build_problem", counting)
     with pytest.raises(SystemExit) as again:
