@@ -73,8 +73,9 @@ import yaml  # noqa: E402
 from hydra.errors import HydraException  # noqa: E402
 from motionpred.framework.checks import one_of  # noqa: E402
 from motionpred.framework.cli.errors import USAGE_STATUS, error_line, full_error_requested  # noqa: E402
+from motionpred.framework.config.guard import check_config_folder, search_path_folders  # noqa: E402
 from motionpred.framework.config.loading import CONF_DIR  # noqa: E402
-from motionpred.framework.config.plugin_configs import use_plugin_configs  # noqa: E402
+from motionpred.framework.config.plugin_configs import checked_config_dirs, use_plugin_configs  # noqa: E402
 from motionpred.framework.config.targets import SETTING, allowed_by_user  # noqa: E402
 from motionpred.framework.errors import UserError  # noqa: E402
 from motionpred.framework.results.aggregate import CRASHED, MISSING, SUMMARY_FILE  # noqa: E402
@@ -156,6 +157,9 @@ def compose_config(overrides: list[str]) -> tuple[dict[str, Any], dict[str, Any]
     from motionpred.framework.cli.main import job_config
 
     use_plugin_configs()
+    for folder in [*search_path_folders(overrides), *(folder for _, folder in checked_config_dirs())]:
+        if folder.is_dir():
+            check_config_folder(folder)  # alias bombs and deep nesting, before Hydra loads the files whole
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="config", overrides=overrides, return_hydra_config=True)
     hydra_node = OmegaConf.to_container(cfg.hydra, resolve=False)
@@ -320,7 +324,8 @@ def interrupts_as_keyboard_interrupt() -> Iterator[list[int]]:
 
 
 def main(arguments: Sequence[str] | None = None) -> None:
-    """Console script ``motionpred-batch``: a mistake ends it with one line on stderr and exit status 2."""
+    """Console script ``motionpred-batch``: a mistake, or a file that cannot be written (a full disk), ends it with one
+    line on stderr and exit status 2 (the batch folder's lock is given back)."""
     arguments = list(sys.argv[1:] if arguments is None else arguments)
     if any(argument in ("-h", "--help") for argument in arguments):
         from motionpred.framework.cli.help_text import plain_text
@@ -329,7 +334,7 @@ def main(arguments: Sequence[str] | None = None) -> None:
         return
     try:
         status = batch(arguments)
-    except (UserError, HydraException, OmegaConfBaseException, FolderRefused) as error:
+    except (UserError, HydraException, OmegaConfBaseException, FolderRefused, OSError) as error:
         if full_error_requested():
             raise
         print(f"{PROG}: error: {error_line(error)}", file=sys.stderr)

@@ -31,52 +31,49 @@ from motionpred.framework.cli.errors import (
 from motionpred.framework.config.guard import preflight
 from motionpred.framework.config.loading import CONF_DIR, plain
 from motionpred.framework.config.plugin_configs import use_plugin_configs
+from motionpred.framework.config.settings import Settings
 from motionpred.framework.config.targets import SETTING, allowed_by_user
 from motionpred.framework.errors import UserError
 from motionpred.framework.run.run_lock import register_resolver
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-#: Settings that must be true or false, with their defaults.
-FLAGS = {"plots": True, "resume": False}
-
 use_plugin_configs()
 register_resolver()
 
 
-def predict(config: dict[str, Any], directory: Path) -> dict[str, Any]:
+def predict(config: dict[str, Any], directory: Path, settings: Settings | None = None) -> dict[str, Any]:
     """Run one configured motion prediction and write its files into ``directory``; returns the metrics.
 
-    The plots and the exports (config field ``export``: a list of formats of
-    :data:`motionpred.framework.export.writers.FORMATS`, checked before the solve) come first and
+    ``settings`` are the config's top-level fields, parsed from ``config`` where not given.
+
+    The plots and the exports (``settings.export``, checked with the settings before the solve) come first and
     result.json last, so a folder with a complete result.json holds the whole run.
     """
-    from motionpred.framework.export.writers import checked_formats
     from motionpred.framework.report.scene import scene_of
     from motionpred.framework.results.files import write_run
     from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings
     from motionpred.framework.run.pipeline import run
 
-    formats = checked_formats("export", config.get("export", []))
+    settings = Settings.parse(config) if settings is None else settings
     obstacles, load = scene_of(config)  # checked before the solve: a bad entry costs no solve
-    solved = run(config)
+    solved = run(config, settings)
     dense = dense_trajectory(solved)
-    settings = realism_settings(config)
-    metrics = compute_metrics(solved, dense, settings)
-    if config.get("plots", True):
+    metrics = compute_metrics(solved, dense, realism_settings(settings))
+    if settings.plots:
         from motionpred.framework.report.motion_plots import write_motion_plots
 
         write_motion_plots(directory, solved, dense, settings.duration, obstacles=obstacles, load=load)
         from motionpred.framework.report.torque_plots import write_torque_plot
 
         write_torque_plot(directory, solved)
-    if formats:
+    if settings.export:
         from motionpred.framework.export.run_motion import run_motion
         from motionpred.framework.export.writers import write_exports
         from motionpred.framework.results.files import problem_record, trajectory_table
 
         motion = run_motion(problem_record(solved, config), trajectory_table(solved), settings.duration)
-        write_exports(directory, motion, formats)
+        write_exports(directory, motion, list(settings.export))
     write_run(directory, solved, metrics, config)
     return {"success": solved.result.success, "message": solved.result.message, "metrics": metrics}
 
@@ -136,17 +133,18 @@ def app(cfg: DictConfig) -> float | None:
     try:
         config = job_config(cfg)
         config[SETTING] = allowed_by_user(config, list(HydraConfig.get().overrides.task))
-        if config.get("resume", False):
+        settings = Settings.parse(config)
+        if settings.resume:
             record, reason = completed(directory / RESULT_FILE, config)
             if record is not None:
                 kept = True
                 print(f"motionpred: resume: skipped, {directory} holds the complete result (status {record['status']})")
-                return score(config.get("score"), record)
+                return score(settings.score, record)
             if reason != NO_RESULT:
                 print(f"motionpred: resume: running {directory} again: {reason}")
         announce_compiles(sys.stderr)
-        outcome = predict(config, directory)
-        value = score(config.get("score"), outcome)
+        outcome = predict(config, directory, settings)
+        value = score(settings.score, outcome)
     except (UserError, OSError) as error:
         line = os_error_line(error) if isinstance(error, OSError) else one_line(str(error))
         if not kept:
@@ -177,7 +175,7 @@ def job_config(cfg: DictConfig) -> dict[str, Any]:
     ------
     UserError
         For a mandatory value left unset (``???``), an interpolation that does
-        not resolve, or a ``plots``/``resume`` setting that is not a bool.
+        not resolve, or a top-level field that :class:`~motionpred.framework.config.settings.Settings` refuses.
     """
     try:
         missing = sorted(OmegaConf.missing_keys(cfg))
@@ -189,9 +187,7 @@ def job_config(cfg: DictConfig) -> dict[str, Any]:
             f"{missing[0]} is required but not set (it is ??? in its config); "
             f"give it on the command line, e.g. {missing[0]}=VALUE"
         )
-    for flag, default in FLAGS.items():
-        if not isinstance(config.get(flag, default), bool):
-            raise UserError(f"{flag} must be true or false; got {config[flag]!r}")
+    Settings.parse(config)
     return config
 
 
