@@ -38,7 +38,7 @@ iterations), then the median of ``--repeats`` solves, one where the warm-up
 took longer than ``--slow`` seconds), the status, motionpred's displacement at
 Drake's solution, the largest hand distance from the path (mm) and whether eps
 holds at every instant (1 % slack on eps). Beside them: motionpred's default
-solver (``solver=sqp``, library ``interior_point``) on the same problem in the
+solver (``solver=interior_point``) on the same problem in the
 same run, and each peer's time over motionpred's.
 
 Needs pydrake (``pip install drake``; not a dependency of motionpred): without
@@ -346,7 +346,7 @@ def motionpred_solve(problem: MotionProblem, repeats: int) -> Outcome:
     seconds, result = timed(METHODS["interior_point"], problem, problem.maps.z0, repeats)
     distance = problem.max_distance(result.z)
     return Outcome(
-        "motionpred solver=sqp (interior_point)",
+        "motionpred solver=interior_point",
         seconds,
         str(result.iterations),
         "success" if result.success else result.message,

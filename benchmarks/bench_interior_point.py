@@ -2,14 +2,13 @@
 
 Problems: the seed 21-DOF example (default config: santos21, 43 instants,
 84 design variables, eps = 1e-4 cm^2) from its initial guess and from 4
-perturbed starts (:func:`motionpred.framework.numerics.restarts.perturbed_starts`,
+perturbed starts (:func:`motionpred.framework.solve_strategy.perturbed_starts`,
 1e-4 rad, seed 1), and a few targets of ``+experiment=sweep_targets`` from
-their initial guess. Methods: ``solver=sqp`` with ``solver.library=gauss_newton``
-and with ``solver.library=interior_point`` (objective scales ``[1.0]``, the
-default, ``[0.1]`` and ``[1.0, 0.3]``) and, where cyipopt is installed, with
-``solver.library=ipopt`` (IPOPT on the same lifted problem, objective scales
-``[1.0]`` and ``[0.1]``), each through the solver's ``solve`` as a run calls it
-(retries and fallback included where they run: not for ipopt).
+their initial guess. Methods: ``solver=gauss_newton_sqp`` and ``solver=interior_point``
+(``strategy.objective_scales`` ``[1.0]``, the default, ``[0.1]`` and ``[1.0, 0.3]``) and,
+where cyipopt is installed, ``solver=ipopt`` (IPOPT on the same lifted problem, objective
+scales ``[1.0]`` and ``[0.1]``), each through the solve strategy as a run calls it
+(retries and fallback included where they run: not for ipopt, which runs alone).
 
 Time per solve: median of ``--repeats`` solves after one warm-up solve, so that
 numba's compilation (or loading of its cache) is excluded. The compile time is
@@ -50,21 +49,25 @@ import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
-from motionpred.framework.numerics.restarts import perturbed_starts  # noqa: E402
 from motionpred.framework.registry import REGISTRY  # noqa: E402
 from motionpred.framework.run.pipeline import build_plugins, build_problem  # noqa: E402
+from motionpred.framework.solve_strategy import SolveStrategy, StrategySettings, perturbed_starts  # noqa: E402
 from motionpred.framework.testing import composed_config  # noqa: E402
 
-METHODS = {
-    "gauss_newton": {"name": "sqp", "library": "gauss_newton"},
-    "interior_point": {"name": "sqp", "library": "interior_point"},
-    "ip scale 0.1": {"name": "sqp", "library": "interior_point", "objective_scales": [0.1]},
-    "ip scales [1, 0.3]": {"name": "sqp", "library": "interior_point", "objective_scales": [1.0, 0.3]},
+#: A method: the solver's config node and the strategy's settings.
+Method = tuple[dict, dict]
+#: Each method alone: no retries, fallback or path fit.
+ALONE = {"retries": 0, "fallback": "none", "path_fit": False}
+METHODS: dict[str, Method] = {
+    "gauss_newton": ({"name": "gauss_newton_sqp"}, {}),
+    "interior_point": ({"name": "interior_point"}, {}),
+    "ip scale 0.1": ({"name": "interior_point"}, {"objective_scales": [0.1]}),
+    "ip scales [1, 0.3]": ({"name": "interior_point"}, {"objective_scales": [1.0, 0.3]}),
 }
-#: IPOPT on the lifted problem, where cyipopt is installed.
-IPOPT_METHODS = {
-    "ipopt": {"name": "sqp", "library": "ipopt"},
-    "ipopt scale 0.1": {"name": "sqp", "library": "ipopt", "objective_scales": [0.1]},
+#: IPOPT on the lifted problem, where cyipopt is installed; alone, so that its result is IPOPT's own.
+IPOPT_METHODS: dict[str, Method] = {
+    "ipopt": ({"name": "ipopt"}, ALONE),
+    "ipopt scale 0.1": ({"name": "ipopt"}, {"objective_scales": [0.1], **ALONE}),
 }
 TARGETS = [(20, -65, 0), (20, -65, 25), (35, -65, 25), (50, -40, 25), (35, -15, 0)]
 #: What a fresh process runs to time the first solve (compilation or cache loading included).
@@ -90,9 +93,15 @@ def problem_of(overrides: list[str]):
     return problem
 
 
-def timed(method: dict, problem, start: np.ndarray, repeats: int) -> tuple[float, object]:
+def strategy_of(method: Method) -> SolveStrategy:
+    """The solve strategy a run of ``method`` uses."""
+    solver, settings = method
+    return SolveStrategy(REGISTRY.create("solver", solver), StrategySettings(**settings))
+
+
+def timed(method: Method, problem, start: np.ndarray, repeats: int) -> tuple[float, object]:
     """Median seconds of ``repeats`` solves after one warm-up, and the last result."""
-    solver = REGISTRY.create("solver", method)
+    solver = strategy_of(method)
     result = solver.solve(problem, start)
     times = []
     for _ in range(repeats):
@@ -127,9 +136,8 @@ def compile_times() -> None:
 
 
 #: The grid study's methods, each alone (no retries, fallback or path fit).
-ALONE = {"retries": 0, "fallback": "none", "path_fit": False}
-GRID_METHODS = {"gauss_newton": {"name": "sqp", "library": "gauss_newton", **ALONE}} | {
-    f"scale {scale:g}": {"name": "sqp", "library": "interior_point", "objective_scales": [scale], **ALONE}
+GRID_METHODS: dict[str, Method] = {"gauss_newton": ({"name": "gauss_newton_sqp"}, ALONE)} | {
+    f"scale {scale:g}": ({"name": "interior_point"}, {"objective_scales": [scale], **ALONE})
     for scale in (0.1, 0.3, 1.0)
 }
 GRID_BEST_OF = {
@@ -145,7 +153,7 @@ def grid_study() -> None:
         problem = problem_of(["+experiment=sweep_targets", *(f"grid.{a}={v}" for a, v in zip("xyz", target))])
         cells = []
         for name, method in GRID_METHODS.items():
-            result = REGISTRY.create("solver", method).solve(problem)
+            result = strategy_of(method).solve(problem)
             value = result.objective if result.success else float("nan")
             optima[name].append(value)
             cells.append(f"{name} {value:9.3f} {result.iterations:4d} it")
@@ -172,15 +180,15 @@ def hard_targets() -> None:
     solve each, after a warm-up solve of each library on the seed example."""
     seed = problem_of([])
     for library in ("ipopt", "interior_point"):
-        REGISTRY.create("solver", {"name": "sqp", "library": library, **ALONE}).solve(seed)
+        strategy_of(({"name": library}, ALONE)).solve(seed)
     print(f"{'target / method':<40} {'status':<28} {'iters':>6} {'objective':>10} {'max mm':>8} {'ms':>8}")
     for target in HARD_TARGETS:
         problem = problem_of(["+experiment=sweep_targets", *(f"grid.{a}={v}" for a, v in zip("xyz", target))])
         for scale in (1.0, 0.1):
             for library in ("ipopt", "interior_point"):
-                method = {"name": "sqp", "library": library, "objective_scales": [scale], **ALONE}
+                method = ({"name": library}, {"objective_scales": [scale], **ALONE})
                 began = time.perf_counter()
-                result = REGISTRY.create("solver", method).solve(problem)
+                result = strategy_of(method).solve(problem)
                 seconds = time.perf_counter() - began
                 print(
                     f"{f'{target} {library} scale {scale:g}':<40} {result.status:<28} {result.iterations:>6d} "

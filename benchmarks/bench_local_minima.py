@@ -27,6 +27,7 @@ import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 from motionpred.framework.run.pipeline import build_plugins, build_problem  # noqa: E402
+from motionpred.framework.solve_strategy import SolveStrategy  # noqa: E402
 from motionpred.framework.testing import composed_config  # noqa: E402
 
 #: Optima closer than this (in the objective) count as one.
@@ -49,6 +50,7 @@ def main() -> None:
     config = composed_config(args.overrides)
     plugins = build_plugins(config)
     problem, _, _ = build_problem(config, plugins)
+    strategy = SolveStrategy.from_config(config, plugins.solver)
     rng = np.random.default_rng(args.seed)
     starts = [("initial guess", 0.0, problem.maps.z0)]
     for scale in args.scales:
@@ -58,18 +60,18 @@ def main() -> None:
         ]
     print(
         f"config: {' '.join(args.overrides) or '(default)'}; {problem.n_design} design variables, "
-        f"{problem.n_time} instants; solver {config['solver']['name']} {config['solver'].get('library', '')}"
+        f"{problem.n_time} instants; solver {config['solver']['name']}"
     )
     print(f"{'start':<15} {'scale':>8} {'objective':>12} {'iterations':>10} {'solve s':>8}  feasible  attempts")
     found: list[tuple[float, str]] = []
     times = []
     for label, scale, start in starts:
         began = time.perf_counter()
-        result = plugins.solver.solve(problem, start)
+        result = strategy.solve(problem, start)
         seconds = time.perf_counter() - began
         times.append(seconds)
         feasible = bool(result.success and problem.max_distance(result.z) ** 2 <= problem.eps * (1 + 1e-9))
-        attempts = result.message.count("; then ") + 1  # the sqp solver's retries and fallback, if any ran
+        attempts = result.message.count("; then ") + 1  # the strategy's retries and fallback, if any ran
         print(
             f"{label:<15} {scale:>8.0e} {result.objective:>12.4f} {result.iterations:>10d} {seconds:>8.3f}  "
             f"{str(feasible):<8}  {attempts}"

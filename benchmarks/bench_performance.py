@@ -9,20 +9,20 @@ Rows (with their targets; medians of repeated measurements):
   :func:`motionpred.framework.run.posture.predict_posture` (Newton's method, :mod:`motionpred.framework.numerics.posture_newton`);
   baseline: scipy SLSQP on the same problem from the neutral posture, exact gradients, no scaling.
 * the seed 21-DOF example (default config: 84 design variables, 43 instants, eps met at
-  every instant; <= 30 ms solve): the default solver; baseline ``solver.library=scipy``
+  every instant; <= 30 ms solve): the default solver; baseline ``solver=scipy_slsqp``
   (SLSQP from the seed's initial guess, no scaling).
 * the seed 15-DOF example with the penalty solver (``+experiment=seed_15dof_dot``, 165
-  design variables; <= 50 ms): the default penalty library; baseline: the same penalty
+  design variables; <= 50 ms): the default penalty solver; baseline: the same penalty
   problem by scipy (L-BFGS-B, the seed's DOT role; SLSQP on a bounds-only problem is
   reported too when it gets anywhere).
 * a ``sweep_targets``-style reach study of 1000 targets (a 10 x 10 x 10 grid in front of
   and beside the body) in one process (``motionpred.framework.run.batch``, every target reported and
-  feasible; <= 40 s wall); baseline: the same batch with ``solver=sqp solver.library=scipy`` (SLSQP) on an
+  feasible; <= 40 s wall); baseline: the same batch with ``solver=scipy_slsqp`` (SLSQP) on an
   evenly spread subset of the targets, its wall time scaled to the full count; beside it the same
   batch with ``warm_start=True`` (wall time, iterations incl. discarded warm attempts). ``--reach
   OVERRIDES`` changes the fast path's config (e.g. another solver while the default is slow).
 * quality, default settings: the fast path's displacement against the best that any solver
-  configuration (every library of the ``sqp`` and ``penalty`` solvers) finds from the
+  configuration (every solver plugin, constrained and penalty) finds from the
   seed's initial guess (<= 1 % above), eps met at every instant and on the 10x grid
   within 10 x eps (metrics of :func:`motionpred.framework.results.metrics.compute_metrics`).
 
@@ -53,7 +53,7 @@ import platform  # noqa: E402
 import statistics  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
-from dataclasses import asdict, dataclass, field  # noqa: E402
+from dataclasses import asdict, dataclass, field, replace  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any, Callable  # noqa: E402
 
@@ -63,10 +63,12 @@ from motionpred.framework.config.loading import load_model  # noqa: E402
 from motionpred.framework.errors import UserError  # noqa: E402
 from motionpred.framework.kinematics import dh  # noqa: E402
 from motionpred.framework.model import KinematicModel  # noqa: E402
+from motionpred.framework.registry import REGISTRY  # noqa: E402
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory  # noqa: E402
 from motionpred.framework.run.batch import default_workers, grid_targets, run_batch  # noqa: E402
 from motionpred.framework.run.pipeline import END_POSTURE_TIGHTENING, Run, build_plugins, build_problem  # noqa: E402
 from motionpred.framework.run.posture import predict_posture  # noqa: E402
+from motionpred.framework.solve_strategy import OLD_SOLVERS, SolveStrategy  # noqa: E402
 from motionpred.framework.testing import composed_config  # noqa: E402
 from scipy.optimize import minimize  # noqa: E402
 
@@ -133,7 +135,7 @@ def timed_solve(
     config = composed_config(overrides)
     plugins = build_plugins(config)
     problem, target, posture_seconds = build_problem(config, plugins)
-    solve = solve or (lambda p, pl: pl.solver.solve(p))
+    solve = solve or (lambda p, pl: SolveStrategy.from_config(config, pl.solver).solve(p))
     result = solve(problem, plugins)  # warm-up: numba's kernels compile (or load from its cache) on first use
     times = []
     began = time.perf_counter()
@@ -141,8 +143,7 @@ def timed_solve(
         start = time.perf_counter()
         result = solve(problem, plugins)
         times.append(time.perf_counter() - start)
-    result.posture_seconds = posture_seconds
-    result.total_seconds = result.solve_seconds
+    result = replace(result, posture_seconds=posture_seconds, total_seconds=result.solve_seconds)
     run = Run(plugins=plugins, problem=problem, result=result, target=target)
     metrics = compute_metrics(run, dense_trajectory(run))
     return Solve(
@@ -291,7 +292,7 @@ def posture_figure(repeats: int) -> Figure:
 
 def seed21_figures(repeats: int) -> tuple[list[Figure], dict[str, Any]]:
     fast = timed_solve([], repeats)
-    plain_solve = timed_solve(["solver.library=scipy"], repeats, budget_s=15.0)
+    plain_solve = timed_solve(["solver=scipy_slsqp"], repeats, budget_s=15.0)
     instants, dense = quality_flags(fast.metrics)
     rows = [
         Figure(
@@ -308,8 +309,7 @@ def seed21_figures(repeats: int) -> tuple[list[Figure], dict[str, Any]]:
         )
     ]
     # quality: every solver configuration of the project from the seed's initial guess
-    configurations = [["solver=sqp", f"solver.library={library}"] for library in _libraries("sqp")]
-    configurations += [["solver=penalty", f"solver.library={library}"] for library in _libraries("penalty")]
+    configurations = [[f"solver={name}"] for name in REGISTRY.names("solver") if name not in OLD_SOLVERS]
     found = []
     for overrides in configurations:
         try:
@@ -380,10 +380,10 @@ def seed21_figures(repeats: int) -> tuple[list[Figure], dict[str, Any]]:
 def seed15_figure(repeats: int) -> Figure:
     experiment = ["+experiment=seed_15dof_dot"]
     fast = timed_solve(experiment, repeats)
-    plain_solve = timed_solve(experiment + ["solver.library=scipy"], repeats, budget_s=15.0)
+    plain_solve = timed_solve(experiment + ["solver=scipy_lbfgsb"], repeats, budget_s=15.0)
 
     def slsqp(problem, plugins):  # SLSQP on the same bounds-only penalty problem, from the seed's guess
-        from motionpred.framework.solver import make_result
+        from motionpred.framework.solver import SolverOutcome, SolveStatus, make_result
 
         bounds = list(
             zip(
@@ -396,16 +396,9 @@ def seed15_figure(repeats: int) -> Figure:
         result = minimize(
             problem.objective, start, jac=True, method="SLSQP", bounds=bounds, options={"maxiter": 3000, "ftol": 1e-10}
         )
-        return make_result(
-            problem,
-            result.x,
-            f"SLSQP_{result.status}",
-            bool(result.success),
-            f"scipy SLSQP: {result.message}",
-            int(result.nit),
-            int(result.nfev),
-            time.perf_counter() - began,
-        )
+        status = SolveStatus.CONVERGED if result.success else SolveStatus.FAILED
+        outcome = SolverOutcome(result.x, status, f"scipy SLSQP: {result.message}", int(result.nit), int(result.nfev))
+        return make_result(problem, outcome, time.perf_counter() - began)
 
     slsqp_solve = timed_solve(experiment, max(1, repeats // 2), budget_s=15.0, solve=slsqp)
     return Figure(
@@ -445,7 +438,7 @@ def reach_figure(quick: bool, workers: int, baseline_targets: int, overrides: li
     cold_iterations = float(summary["iterations"].sum())
     warm_iterations = float(warm["iterations"].sum() + warm["discarded_iterations"].fillna(0).sum())
     subset = targets[np.linspace(0, len(targets) - 1, baseline_targets).round().astype(int)]
-    plain_config = composed_config(["+experiment=sweep_targets", *overrides, "solver=sqp", "solver.library=scipy"])
+    plain_config = composed_config(["+experiment=sweep_targets", *overrides, "solver=scipy_slsqp"])
     began = time.perf_counter()
     plain_summary = run_batch(plain_config, subset, workers=workers)
     plain_wall = (time.perf_counter() - began) * len(targets) / len(subset)
@@ -484,14 +477,6 @@ def reach_figure(quick: bool, workers: int, baseline_targets: int, overrides: li
             "warm_iterations": warm_iterations,
         },
     )
-
-
-def _libraries(solver: str) -> tuple[str, ...]:
-    try:
-        module = __import__(f"motionpred.plugins.solvers.{solver}", fromlist=["LIBRARIES"])
-        return tuple(module.LIBRARIES)
-    except (ImportError, AttributeError):  # pragma: no cover
-        return ("scipy",)
 
 
 # ------------------------------------------------------------------ the table
@@ -538,7 +523,7 @@ def main() -> None:
         nargs="*",
         default=[],
         metavar="OVERRIDE",
-        help="extra config overrides for the reach study (e.g. solver.library=nlopt)",
+        help="extra config overrides for the reach study (e.g. solver=nlopt_slsqp)",
     )
     parser.add_argument(
         "--skip",

@@ -1,7 +1,7 @@
-"""The solver comparison table of docs/performance.md: every library of the constrained and penalty solvers on a few problems.
+"""The solver comparison table of docs/performance.md: every solver plugin, constrained and penalty, on a few problems.
 
-Each row is a problem (config overrides, as for ``motionpred``); each column a
-solver library. A cell gives the median solve time (``solve_seconds`` of
+Each row is a problem (config overrides, as for ``motionpred``); each column an
+algorithm family: its constrained solver on the constrained rows, its penalty solver on the penalty row. A cell gives the median solve time (``solve_seconds`` of
 repeated solves of the already built problem), the iterations, the objective
 and whether eps is met at every instant.
 
@@ -21,7 +21,7 @@ import argparse  # noqa: E402
 
 from bench_performance import timed_solve  # noqa: E402  (the script's folder is on sys.path)
 
-#: Rows: a label and the overrides of the problem (constrained form, with ``solver=sqp``).
+#: Rows: a label and the overrides of the problem (the constrained form, but for the ``seed_15dof_dot`` row).
 PROBLEMS = [
     ("seed 21-DOF example (84 vars, all-zero start posture)", []),
     ("same, from the neutral posture", ["initial_posture=neutral"]),
@@ -37,19 +37,30 @@ PROBLEMS = [
     ),
     ("seed 15-DOF, penalty (165 vars)", ["+experiment=seed_15dof_dot"]),
 ]
-LIBRARIES = ("interior_point", "gauss_newton", "scipy", "nlopt")
+#: Columns: a label, the constrained solver and the penalty solver of the column (None: no such solver).
+COLUMNS = (
+    ("interior point | Levenberg-Marquardt", "interior_point", "levenberg_marquardt"),
+    ("Gauss-Newton SQP", "gauss_newton_sqp", None),
+    ("scipy SLSQP | L-BFGS-B", "scipy_slsqp", "scipy_lbfgsb"),
+    ("nlopt SLSQP | LBFGS", "nlopt_slsqp", "nlopt_lbfgs"),
+)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3, help="solves per cell (default 3; fewer past 10 s)")
     args = parser.parse_args()
-    print(f"| problem | {' | '.join(LIBRARIES)} |")
-    print(f"|---|{'---|' * len(LIBRARIES)}")
+    print(f"| problem | {' | '.join(column for column, _, _ in COLUMNS)} |")
+    print(f"|---|{'---|' * len(COLUMNS)}")
     for label, overrides in PROBLEMS:
         cells = []
-        for library in LIBRARIES:
-            solve = timed_solve([*overrides, f"solver.library={library}"], args.repeats)
+        penalty = "+experiment=seed_15dof_dot" in overrides
+        for _, constrained, penalized in COLUMNS:
+            solver = penalized if penalty else constrained
+            if solver is None:
+                cells.append("-")
+                continue
+            solve = timed_solve([*overrides, f"solver={solver}"], args.repeats)
             met = (
                 "eps met"
                 if solve.metrics["eps_met_at_instants"]

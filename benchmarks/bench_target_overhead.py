@@ -7,7 +7,7 @@ five parts, timed here one by one on the targets of a small grid, with the plugi
   (instants, path points, weights, the trajectory's maps, the end-velocity check, the problem);
 * posture: the final posture's prediction (:func:`motionpred.framework.run.posture.predict_posture`),
   ``posture_seconds`` of the same call;
-* solve: the solver with its restarts (:func:`motionpred.framework.numerics.restarts.solve_with_restarts`);
+* solve: the solver with its strategy (:class:`motionpred.framework.solve_strategy.SolveStrategy`);
 * metrics: :func:`motionpred.framework.results.metrics.dense_trajectory` and
   :func:`~motionpred.framework.results.metrics.compute_metrics` (distances, measures, realism);
 * row: :func:`motionpred.framework.results.files.result_record` and
@@ -35,15 +35,16 @@ import json  # noqa: E402
 import statistics  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
+from dataclasses import replace  # noqa: E402
 from typing import Any, Callable  # noqa: E402
 
 from motionpred.framework.errors import UserError  # noqa: E402
-from motionpred.framework.numerics.restarts import restart_settings, solve_with_restarts  # noqa: E402
 from motionpred.framework.results.files import result_record  # noqa: E402
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings  # noqa: E402
 from motionpred.framework.run.batch import grid_targets, run_batch  # noqa: E402
 from motionpred.framework.run.batch_solve import target_row  # noqa: E402
 from motionpred.framework.run.pipeline import Plugins, Run, build_plugins, build_problem  # noqa: E402
+from motionpred.framework.solve_strategy import SolveStrategy  # noqa: E402
 from motionpred.framework.testing import composed_config  # noqa: E402
 
 #: The small reach grid (cm): 5 x 5 x 4 = 100 targets of ``+experiment=sweep_targets``.
@@ -71,14 +72,14 @@ def target_parts(config: dict[str, Any], plugins: Plugins, target: list[float], 
         assemblies.append(time.perf_counter() - began - posture_seconds)
         postures.append(posture_seconds)
     began = time.perf_counter()
-    result = solve_with_restarts(plugins.solver, problem, *restart_settings(job))
+    result = SolveStrategy.from_config(job, plugins.solver).solve(problem)
     solve = time.perf_counter() - began
-    result.posture_seconds = statistics.median(postures)
+    result = replace(result, posture_seconds=statistics.median(postures), total_seconds=solve)
     solved = Run(plugins=plugins, problem=problem, result=result, target=final)
     metrics_seconds, metrics = timed(
         lambda: compute_metrics(solved, dense_trajectory(solved), realism_settings(job)), inner
     )
-    metrics["total_seconds"] = result.total_seconds = solve
+    metrics["total_seconds"] = solve
 
     def row() -> dict[str, Any]:
         record = result_record(solved, metrics, job)

@@ -1,13 +1,13 @@
 # The seed's 21-DOF example (Farrell 2004, section 4.4): santos21, a minimum-jerk
 # hand path from the all-zero posture to (41, -55, 32) cm at 43 instants, cubic
 # B-splines with 8 coefficients and zero end velocities (84 design variables),
-# the displacement objective, solved by constrained SQP.
+# the displacement objective, solved with the path as constraints by the interior point.
 defaults:
   - model: santos21
   - path: minimum_jerk
   - trajectory: bspline
   - objective: [displacement]
-  - solver: sqp
+  - solver: interior_point
   - _self_
 
 target: [41.0, -55.0, 32.0]   # cm, base frame (x forward, y left, z up)
@@ -17,8 +17,6 @@ final_posture_reference: neutral  # the final posture moves least (weighted) fro
 posture_weights: null         # weights by body part of the predicted postures, e.g. {torso: 200, clavicle: 5}; null: the model's
 n_time: 43                    # instants on the path
 eps: 1.0e-4                   # cm^2: ||hand - path||^2 <= eps at every instant (0.1 mm)
-restarts: 0                   # also solve from this many perturbed copies of the initial guess; keep the best
-restart_scale: 1.0e-4         # rad: standard deviation of those perturbations
 duration: 1.0                 # s: the movement's duration (normalized time t is duration * t seconds), for speeds
 reversal_threshold: 2.0       # deg: a joint's direction reversal counts when it swings this much on both sides
 limit_margin: 0.05            # share of a joint's range within which it counts as near its limit
@@ -26,6 +24,14 @@ threads: 1                    # BLAS and OpenMP threads per process for a solve 
 plots: true                   # write PNG plots and motion.gif beside result.json
 resume: false                 # true: skip a job whose folder holds its complete result.json (same config)
 allow_targets: false          # true: a plugin node may name its class by _target_ instead of name (trusted configs only)
+strategy:                     # how the solver is used (any solver; docs/solvers.md)
+  restarts: 0                 # also solve from this many perturbed copies of the initial guess; keep the best
+  restart_scale: 1.0e-4       # rad: standard deviation of those perturbations
+  objective_scales: [1.0]     # solve with the objective times each scale, keep the best (interior_point, ipopt)
+  retries: null               # where an attempt fails, solve again from up to this many perturbed starts (null: 2; penalty: 0)
+  retry_scale: 1.0e-4         # rad: standard deviation of those perturbations (seeded)
+  fallback: null              # where the attempt and its retries fail, solve again by this solver (null: scipy_slsqp; penalty: none)
+  path_fit: null              # where no attempt succeeds, fit the hand to the path, solve from there (null: true; penalty: false)
 score: null                   # a metric of result.json the app returns to an optimizing sweeper (Optuna), e.g. integrated_sq_jerk
 
 hydra:

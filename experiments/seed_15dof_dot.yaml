@@ -10,7 +10,7 @@ defaults:
   - override /path: minimum_jerk
   - override /trajectory: bspline
   - override /objective: [displacement, inconsistency, nonsmoothness, path_penalty]
-  - override /solver: penalty
+  - override /solver: levenberg_marquardt
 
 trajectory:
   n_coeffs: 13

@@ -8,7 +8,7 @@ defaults:
   - override /path: minimum_jerk
   - override /trajectory: poly6
   - override /objective: [displacement]
-  - override /solver: sqp
+  - override /solver: interior_point
 
 target: [41.0, -55.0, 32.0]
 initial_posture: zeros

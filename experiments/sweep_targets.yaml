@@ -16,7 +16,7 @@ defaults:
   - override /path: minimum_jerk
   - override /trajectory: bspline
   - override /objective: [displacement]
-  - override /solver: sqp
+  - override /solver: interior_point
 
 grid: {x: 35.0, y: -40.0, z: 25.0}
 target: ["${grid.x}", "${grid.y}", "${grid.z}"]

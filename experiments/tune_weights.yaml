@@ -18,7 +18,7 @@ defaults:
   - override /path: minimum_jerk
   - override /trajectory: bspline
   - override /objective: [displacement, inconsistency, nonsmoothness]
-  - override /solver: sqp
+  - override /solver: interior_point
   - override /hydra/sweeper: optuna
   - override /hydra/sweeper/sampler: tpe
 

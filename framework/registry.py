@@ -137,7 +137,7 @@ REGISTRY = Registry()
 
 
 def register(kind: str, name: str) -> Callable[[T], T]:
-    """Class decorator: ``@register("solver", "sqp")``."""
+    """Class decorator: ``@register("solver", "interior_point")``."""
 
     def decorate(cls: T) -> T:
         REGISTRY.add(kind, name, cls)

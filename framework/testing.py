@@ -48,7 +48,7 @@ from motionpred.framework.path import Path
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import REGISTRY
 from motionpred.framework.run.posture import predict_posture
-from motionpred.framework.solver import FEASIBILITY_SLACK, SolveResult
+from motionpred.framework.solver import FEASIBILITY_SLACK, SolveResult, SolveStatus
 from motionpred.framework.trajectory import ORDERS, Trajectory, TrajectoryMaps
 
 #: Link lengths of the small planar arm, cm.
@@ -165,7 +165,7 @@ def small_problem(
     With the default ``seed=0`` the Gauss-Newton SQP does not converge on it, nor
     from its retries' perturbed starts (its merit penalty reaches the cap after 40
     iterations, the hand about 0.4 cm off the path) where scipy's and nlopt's SLSQP
-    reach 32.55 in 0.02 s: the ``sqp`` solver's fallback then solves it (a
+    reach 32.55 in 0.02 s: the solve strategy's fallback then solves it (a
     reproducer of that weakness).
 
     The 3-link planar arm of :func:`small_model` moves from q = (0, 30, 30) deg
@@ -557,7 +557,7 @@ def check_solver_result(result: SolveResult, problem: MotionProblem) -> None:
         f"result.q must be an ndarray of shape {shape}; got {type(q).__name__} {np.shape(q)}"
     )
     _assert_close("result.q vs problem.maps.sample(result.z)", q, problem.maps.sample(z, 0), 1e-12, 1e-12)
-    for field, kind in (("status", str), ("message", str), ("success", (bool, np.bool_))):
+    for field, kind in (("status", SolveStatus), ("message", str), ("success", (bool, np.bool_))):
         value = getattr(result, field)
         assert isinstance(value, kind), f"result.{field} must be {kind}; got {type(value).__name__} {value!r}"
     for field in ("iterations", "evaluations"):

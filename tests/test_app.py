@@ -22,7 +22,7 @@ def test_default_config_is_the_seed_21dof_example() -> None:
     assert config["path"]["name"] == "minimum_jerk"
     assert config["trajectory"] == {"name": "bspline", "n_coeffs": 8, "degree": 3, "zero_end_velocity": True}
     assert list(config["objective"]) == ["displacement"]
-    assert config["solver"]["name"] == "sqp"
+    assert config["solver"]["name"] == "interior_point"
     assert config["target"] == [41.0, -55.0, 32.0]
     assert config["n_time"] == 43
 
@@ -52,7 +52,7 @@ def test_santos15_penalty_reports_violation(tmp_path: Path) -> None:
             "model=santos15",
             "trajectory.n_coeffs=13",
             "trajectory.zero_end_velocity=false",
-            "solver=penalty",
+            "solver=levenberg_marquardt",
             "plots=false",
         ]
     )

@@ -24,7 +24,7 @@ from motionpred.framework.run.run_lock import LOCK_FILE
 from motionpred.framework.testing import composed_config
 
 #: A small, quick problem: the seed's 21-DOF formulation on 9 instants, scipy SLSQP.
-OVERRIDES = ["n_time=9", "solver.library=scipy", "plots=false"]
+OVERRIDES = ["n_time=9", "solver=scipy_slsqp", "plots=false"]
 #: Far out of reach of the right arm (2 m in front).
 UNREACHABLE = [200.0, -40.0, 20.0]
 

@@ -58,17 +58,17 @@ clash = "mp_clash"
 packages = ["mp_clash"]
 """,
     "mp_clash/__init__.py": '''\
-"""A plugin module that takes the name of motionpred's own SQP solver."""
+"""A plugin module that takes the name of motionpred's own interior point solver."""
 
 from motionpred.framework.registry import register
 from motionpred.framework.solver import Solver
 
 
-@register("solver", "sqp")
+@register("solver", "interior_point")
 class Impostor(Solver):
-    """Not an SQP solver."""
+    """Not an interior point solver."""
 
-    def solve(self, problem, z0=None):
+    def solve(self, problem, z0=None, callback=None):
         raise NotImplementedError
 ''',
 }
@@ -176,7 +176,8 @@ def clash_package(tmp_path_factory) -> Path:
 
 def test_a_duplicate_plugin_name_names_both_packages(clash_package: Path, tmp_path: Path) -> None:
     message = (
-        "duplicate solver plugin name 'sqp': registered by motionpred (motionpred.plugins.solvers.sqp.SQPSolver) and "
+        "duplicate solver plugin name 'interior_point': registered by motionpred "
+        "(motionpred.plugins.solvers.interior_point.InteriorPointSolver) and "
         "again by motionpred-clash-plugin (mp_clash.Impostor); uninstall one of the packages or rename "
         "one plugin"
     )

@@ -62,10 +62,10 @@ def test_experiment_composes_and_instantiates(name: str) -> None:
             "santos15",
             165,
             ["displacement", "inconsistency", "nonsmoothness", "path_penalty"],
-            "penalty",
+            "levenberg_marquardt",
         ),
-        ("seed_21dof_sqp", "santos21", 84, ["displacement"], "sqp"),
-        ("seed_poly6", "santos21", 21, ["displacement"], "sqp"),
+        ("seed_21dof_sqp", "santos21", 84, ["displacement"], "interior_point"),
+        ("seed_poly6", "santos21", 21, ["displacement"], "interior_point"),
     ],
 )
 def test_seed_cases_build_the_seed_problems(
@@ -90,13 +90,13 @@ def test_compare_seed_sweeps_the_three_seed_cases() -> None:
     assert planned_jobs(hydra_config(["+experiment=compare_seed"])) == 3
     # What a job of the sweep composes: its `experiment=` override replaces compare_seed.
     config, _ = composed(["experiment=seed_15dof_dot", "+experiment=compare_seed"])
-    assert config["model"]["label"] == "santos15" and config["solver"]["name"] == "penalty"
+    assert config["model"]["label"] == "santos15" and config["solver"]["name"] == "levenberg_marquardt"
 
 
 def test_sweep_coeffs_crosses_5_to_15_coefficients_with_both_solvers() -> None:
     config, hydra = composed(["+experiment=sweep_coeffs"])
     params = hydra["sweeper"]["params"]
-    assert params == {"trajectory.n_coeffs": "range(5,16)", "solver": "penalty,sqp"}
+    assert params == {"trajectory.n_coeffs": "range(5,16)", "solver": "levenberg_marquardt,interior_point"}
     assert planned_jobs(hydra_config(["+experiment=sweep_coeffs"])) == 22
     # The smallest case is valid: fixed ends need degree + 1 = 4 coefficients.
     smallest, _ = composed(["+experiment=sweep_coeffs", "trajectory.n_coeffs=5"])

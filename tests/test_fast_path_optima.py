@@ -1,8 +1,7 @@
 """The fast path's optima against the plain path's (quality must not pay for speed).
 
-The fast path is the default: ``solver=sqp`` with ``solver.library=interior_point``
-(the lifted interior point) and, for the penalty form, ``solver=penalty
-solver.library=gauss_newton`` (Levenberg-Marquardt). The plain path is scipy
+The fast path is the default: ``solver=interior_point`` (the lifted interior point) and,
+for the penalty form, ``solver=levenberg_marquardt``. The plain path is scipy
 (SLSQP, L-BFGS-B) from the same initial guess, no scaling. The motion problems
 have local minima close together (docs/performance.md, Local minima), so the
 references are the best of several configurations.
@@ -25,15 +24,15 @@ RESTARTS = 4
 
 def test_seed_21dof_fast_path_is_within_1_percent_of_every_configuration(tmp_path: Path) -> None:
     """The seed's 21-DOF example: eps met at the 43 instants and within 10 eps on the 10x grid, and a
-    displacement at most 1 % above the best of the other SQP libraries and of 5 starts of the fast path."""
+    displacement at most 1 % above the best of the SLSQP solvers and of 5 starts of the fast path."""
     seed = ["+experiment=seed_21dof_sqp", "plots=false"]
     fast = predict(composed_config(seed), tmp_path / "fast")
     assert fast["success"], fast["message"]
     assert fast["metrics"]["eps_met_at_instants"] and fast["metrics"]["eps_met_dense_10x"]
-    candidates = [predict(composed_config([*seed, f"restarts={RESTARTS}"]), tmp_path / "restarts")]
+    candidates = [predict(composed_config([*seed, f"strategy.restarts={RESTARTS}"]), tmp_path / "restarts")]
     candidates += [
-        predict(composed_config([*seed, f"solver.library={library}"]), tmp_path / library)
-        for library in ("scipy", "nlopt")
+        predict(composed_config([*seed, f"solver={solver}"]), tmp_path / solver)
+        for solver in ("scipy_slsqp", "nlopt_slsqp")
     ]
     best = min(outcome["metrics"]["objective"] for outcome in candidates if outcome["success"])
     assert fast["metrics"]["objective"] <= ABOVE * best
@@ -43,7 +42,7 @@ def test_seed_15dof_penalty_fast_path_matches_lbfgsb(tmp_path: Path) -> None:
     """The seed's 15-DOF DOT example (165 design variables): Levenberg-Marquardt against scipy's L-BFGS-B."""
     seed = ["+experiment=seed_15dof_dot", "plots=false"]
     fast = predict(composed_config(seed), tmp_path / "fast")
-    plain = predict(composed_config([*seed, "solver.library=scipy"]), tmp_path / "plain")
+    plain = predict(composed_config([*seed, "solver=scipy_lbfgsb"]), tmp_path / "plain")
     assert fast["metrics"]["objective"] <= ABOVE * plain["metrics"]["objective"]
     assert fast["metrics"]["objective"] == pytest.approx(plain["metrics"]["objective"], rel=1e-3)
     assert fast["metrics"]["max_distance_cm"] == pytest.approx(plain["metrics"]["max_distance_cm"], rel=1e-2)
@@ -57,8 +56,8 @@ def test_fast_path_is_within_1_percent_of_slsqp_on_other_targets(target: tuple[i
     The fast path solves from the initial guess and 4 perturbed starts (the problems have close local minima).
     """
     sweep = ["+experiment=sweep_targets", *(f"grid.{axis}={value}" for axis, value in zip("xyz", target))]
-    plain = run(composed_config([*sweep, "solver.library=scipy"])).result
+    plain = run(composed_config([*sweep, "solver=scipy_slsqp"])).result
     assert plain.success, plain.message
-    fast = run(composed_config([*sweep, f"restarts={RESTARTS}"])).result
+    fast = run(composed_config([*sweep, f"strategy.restarts={RESTARTS}"])).result
     assert fast.success, fast.message
     assert fast.objective <= ABOVE * plain.objective

@@ -21,6 +21,7 @@ from motionpred.framework.numerics.lifted_problem import LiftedProblem
 from motionpred.framework.numerics.optimizers import scipy_minimize
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.run.pipeline import build_plugins, build_problem
+from motionpred.framework.solver import SolveStatus
 from motionpred.framework.testing import composed_config, small_problem
 from motionpred.plugins.solvers.gauss_newton import gauss_newton_sqp
 
@@ -201,10 +202,10 @@ def test_acceptable_iterations_in_a_row_end_the_run() -> None:
     is met, converged, on the path and at the optimum the run to tol reaches (within 1e-8)."""
     problem = built(tuple(SEED))
     reference = interior_point(LiftedProblem(problem), problem.maps.z0)
-    assert reference.status == "CONVERGED"
+    assert reference.status is SolveStatus.CONVERGED
     options = InteriorPointOptions(acceptable_tol=1e-2, acceptable_iter=3)
     outcome = interior_point(LiftedProblem(problem), problem.maps.z0, options)
-    assert outcome.status == "ACCEPTABLE" and "for 3 iterations" in outcome.message, outcome.message
+    assert outcome.status is SolveStatus.ACCEPTABLE and "for 3 iterations" in outcome.message, outcome.message
     assert outcome.converged and outcome.iterations < reference.iterations
     assert problem.max_distance(outcome.z) ** 2 <= problem.eps * (1 + 1e-4)
     assert problem.objective(outcome.z)[0] == pytest.approx(problem.objective(reference.z)[0], rel=1e-8)
@@ -217,7 +218,7 @@ def test_a_run_that_fails_after_an_acceptable_iterate_ends_there() -> None:
     problem = built(tuple(SEED))
     options = InteriorPointOptions(max_iter=40, acceptable_tol=1e-2, acceptable_iter=1000)
     outcome = interior_point(LiftedProblem(problem), problem.maps.z0, options)
-    assert outcome.converged and outcome.status == "ACCEPTABLE", outcome.message
+    assert outcome.converged and outcome.status is SolveStatus.ACCEPTABLE, outcome.message
     assert "after 40 iterations without convergence at iteration 40" in outcome.message
     assert problem.max_distance(outcome.z) ** 2 <= problem.eps * (1 + 1e-4)
     value = problem.objective(outcome.z)[0]
@@ -233,10 +234,10 @@ def test_a_run_that_fails_after_an_acceptable_iterate_ends_there() -> None:
         max_iter=200,
         ftol=1e-10,
     )
-    assert problem.max_violation(polished.x) <= 1e-2 * problem.eps
-    assert problem.objective(polished.x)[0] >= value * (1 - 1e-4)
+    assert problem.max_violation(polished.z) <= 1e-2 * problem.eps
+    assert problem.objective(polished.z)[0] >= value * (1 - 1e-4)
     strict = InteriorPointOptions(max_iter=40, acceptable_tol=0.0)
-    assert interior_point(LiftedProblem(problem), problem.maps.z0, strict).status == "MAXITER_REACHED"
+    assert interior_point(LiftedProblem(problem), problem.maps.z0, strict).status is SolveStatus.MAXITER_REACHED
 
 
 def test_a_line_search_the_filter_blocks_at_an_almost_feasible_point_goes_on_after_a_filter_reset() -> None:
@@ -245,7 +246,7 @@ def test_a_line_search_the_filter_blocks_at_an_almost_feasible_point_goes_on_aft
     tol without a restoration, on the path."""
     problem = built(sweep((48, -30, 35)))
     outcome = interior_point(LiftedProblem(problem), problem.maps.z0, InteriorPointOptions(max_iter=1000))
-    assert outcome.status == "CONVERGED" and "0 restorations" in outcome.message, outcome.message
+    assert outcome.status is SolveStatus.CONVERGED and "0 restorations" in outcome.message, outcome.message
     assert problem.max_distance(outcome.z) ** 2 <= problem.eps * (1 + 1e-4)
 
 
@@ -253,7 +254,7 @@ def test_a_path_the_trajectory_cannot_follow_stops_unconverged() -> None:
     """The polynomial (one free coefficient per joint) cannot keep the small arm's hand within 0.1 cm."""
     problem = small_problem(trajectory="poly6", n_time=21, eps=1e-2, seed=None)
     outcome = interior_point(LiftedProblem(problem), problem.maps.z0)
-    assert not outcome.converged and outcome.status == "STALLED"
+    assert not outcome.converged and outcome.status is SolveStatus.STALLED
     assert problem.max_distance(outcome.z) ** 2 > problem.eps
     a, b = problem.limit_constraints()
     assert np.all(a @ outcome.z - b <= 1e-8)  # the sampled limits hold throughout
@@ -310,14 +311,14 @@ def test_a_model_without_a_dh_table_uses_its_own_kinematics() -> None:
 @pytest.mark.parametrize(
     "value, message",
     [
-        ([], r"solver\.objective_scales must be a non-empty list of numbers > 0; got \[\]"),
-        ("fast", r"solver\.objective_scales must be a list; got 'fast'"),
-        ([1.0, -0.3], r"solver\.objective_scales must be a number > 0; got -0\.3"),
+        ([], r"strategy\.objective_scales must be a non-empty list of numbers > 0; got \[\]"),
+        ("fast", r"strategy\.objective_scales must be a non-empty list of numbers > 0; got 'fast'"),
+        ([1.0, -0.3], r"strategy\.objective_scales must be a number > 0; got -0\.3"),
     ],
 )
 def test_bad_objective_scales_raise_user_error(value, message: str) -> None:
     from motionpred.framework.errors import UserError
-    from motionpred.framework.registry import REGISTRY
+    from motionpred.framework.solve_strategy import StrategySettings
 
     with pytest.raises(UserError, match=message):
-        REGISTRY.create("solver", {"name": "sqp", "objective_scales": value})
+        StrategySettings.from_config({"strategy": {"objective_scales": value}})

@@ -1,4 +1,4 @@
-"""``solver.library=ipopt``: IPOPT on the lifted problem, its derivatives, and the interior point measured against it.
+"""``solver=ipopt``: IPOPT on the lifted problem, its derivatives, and the interior point measured against it.
 
 The motion problems have close local minima, and which one a solver reaches
 depends on its barrier path (docs/performance.md, Local minima): IPOPT and the
@@ -26,6 +26,8 @@ from motionpred.framework.numerics.lifted_problem import LiftedProblem
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import REGISTRY
 from motionpred.framework.run.pipeline import build_plugins, build_problem
+from motionpred.framework.solve_strategy import SolveStrategy, StrategySettings
+from motionpred.framework.solver import SolveStatus
 from motionpred.framework.testing import composed_config, small_problem
 
 pytest.importorskip("cyipopt")
@@ -59,20 +61,20 @@ def objectives(problem: MotionProblem, scale: float) -> tuple[float, float]:
 
 
 def test_seed_example_converges_with_eps_met_at_every_instant() -> None:
-    """Through the sqp solver with two objective scales: IPOPT succeeds at each, the hand within the tube at
+    """Through the solve strategy with two objective scales: IPOPT succeeds at each, the hand within the tube at
     the 43 instants, and the better scale is kept."""
     problem = problem_of()
-    solver = REGISTRY.create("solver", {"name": "sqp", "library": "ipopt", "objective_scales": [1.0, 0.1]})
-    result = solver.solve(problem)
+    solver = REGISTRY.create("solver", {"name": "ipopt"})
+    result = SolveStrategy(solver, StrategySettings(objective_scales=(1.0, 0.1))).solve(problem)
     assert result.success, result.message
-    assert result.status == "Solve_Succeeded"
+    assert result.status is SolveStatus.CONVERGED
     assert "objective scale 1: IPOPT Solve_Succeeded" in result.message
     assert "objective scale 0.1: IPOPT Solve_Succeeded" in result.message
     hand = problem.model.fk(problem.maps.sample(result.z))
     squared = np.sum((hand - problem.context.path) ** 2, axis=1)
     assert squared.shape == (43,)
     assert np.all(squared <= problem.eps * (1.0 + 1e-6))
-    single = REGISTRY.create("solver", {"name": "sqp", "library": "ipopt"}).solve(problem)
+    single = REGISTRY.create("solver", {"name": "ipopt"}).solve(problem)
     assert single.success, single.message
     assert result.objective <= single.objective
     assert 0 < single.iterations < result.iterations
@@ -94,7 +96,7 @@ def test_same_local_minimum_at_scale_0_1(target: tuple[int, int, int] | None) ->
 def test_iteration_limit_is_reported_not_converged() -> None:
     problem = problem_of()
     outcome = ipopt_lifted(LiftedProblem(problem), problem.maps.z0, max_iter=3)
-    assert (outcome.status, outcome.converged, outcome.iterations) == ("Maximum_Iterations_Exceeded", False, 3)
+    assert (outcome.status, outcome.converged, outcome.iterations) == (SolveStatus.MAXITER_REACHED, False, 3)
     assert outcome.message.startswith("IPOPT Maximum_Iterations_Exceeded after 3 iterations: Maximum number")
     assert np.all(outcome.z >= problem.maps.lower) and np.all(outcome.z <= problem.maps.upper)
 
@@ -103,10 +105,11 @@ def test_acceptable_level_counts_as_converged() -> None:
     """A tolerance IPOPT cannot reach (1e-20): it stops at its acceptable level (error below 1e-6 for 15
     iterations), a success at the optimum that tol 1e-8 reaches."""
     problem = small_problem(n_time=21, seed=None)
-    strict = REGISTRY.create("solver", {"name": "sqp", "library": "ipopt"}).solve(problem)
-    assert strict.status == "Solve_Succeeded", strict.message
-    acceptable = REGISTRY.create("solver", {"name": "sqp", "library": "ipopt", "tol": 1e-20}).solve(problem)
-    assert acceptable.status == "Solved_To_Acceptable_Level", acceptable.message
+    strict = REGISTRY.create("solver", {"name": "ipopt"}).solve(problem)
+    assert strict.status is SolveStatus.CONVERGED, strict.message
+    acceptable = REGISTRY.create("solver", {"name": "ipopt", "tol": 1e-20}).solve(problem)
+    assert acceptable.status is SolveStatus.ACCEPTABLE, acceptable.message
+    assert "IPOPT Solved_To_Acceptable_Level" in acceptable.message
     assert acceptable.success
     assert acceptable.objective == pytest.approx(strict.objective, rel=1e-6)
 
@@ -173,25 +176,24 @@ def test_derivatives_match_finite_differences(case: str) -> None:
 def test_missing_cyipopt_is_one_line_before_any_solve(monkeypatch, tmp_path: Path, capsys) -> None:
     monkeypatch.setitem(sys.modules, "cyipopt", None)  # import cyipopt now raises ImportError
     with pytest.raises(UserError) as raised:
-        REGISTRY.create("solver", {"name": "sqp", "library": "ipopt"})
+        REGISTRY.create("solver", {"name": "ipopt"})
     message = str(raised.value)
     assert "\n" not in message
-    assert message.startswith("solver.library=ipopt needs cyipopt, which is not installed: ")
+    assert message.startswith("solver=ipopt needs cyipopt, which is not installed: ")
     assert "pip install 'motionpred[ipopt]'" in message
-    status, _, stderr = run_app(["solver.library=ipopt", "plots=false"], tmp_path, capsys)
+    status, _, stderr = run_app(["solver=ipopt", "plots=false"], tmp_path, capsys)
     assert status == 2
     assert stderr.strip() == f"motionpred: error: {message}"
-    with pytest.raises(UserError, match=r"^solver\.fallback=ipopt needs cyipopt, which is not installed: "):
-        REGISTRY.create("solver", {"name": "sqp", "fallback": "ipopt"})
+    with pytest.raises(UserError, match=r"^strategy\.fallback=ipopt: solver=ipopt needs cyipopt, which is not "):
+        SolveStrategy(REGISTRY.create("solver", {"name": "interior_point"}), StrategySettings(fallback="ipopt"))
 
 
 def test_ipopt_runs_as_the_fallback_where_the_fast_library_does_not_converge() -> None:
-    """solver.fallback=ipopt: after the interior point stops at its iteration limit (no retries), IPOPT solves
+    """strategy.fallback=ipopt: after the interior point stops at its iteration limit (no retries), IPOPT solves
     from the same start, and the result's message names both attempts."""
-    solver = REGISTRY.create(
-        "solver", {"name": "sqp", "retries": 0, "max_iter": 5, "fallback": "ipopt", "path_fit": False}
-    )
-    result = solver.solve(problem_of())
+    solver = REGISTRY.create("solver", {"name": "interior_point", "max_iter": 5})
+    settings = StrategySettings(retries=0, fallback="ipopt", path_fit=False)
+    result = SolveStrategy(solver, settings).solve(problem_of())
     first, _, then = result.message.partition("; then ")
     assert first.startswith("interior point stopped: 5 iterations without convergence"), result.message
     assert then.startswith("IPOPT "), result.message

@@ -62,7 +62,7 @@ def test_a_run_of_the_numpy_model_imports_neither_torch_nor_pytorch_kinematics(t
     code = (
         "import sys; from motionpred.framework.run.pipeline import run; "
         "from motionpred.framework.testing import composed_config; "
-        "run(composed_config(['n_time=5', 'solver=penalty'])); "
+        "run(composed_config(['n_time=5', 'solver=levenberg_marquardt'])); "
         "print(sorted(m for m in ('torch', 'pytorch_kinematics') if m in sys.modules))"
     )
     completed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, timeout=300)

@@ -7,6 +7,7 @@ import warnings
 import numpy as np
 import pytest
 from motionpred.framework.numerics.optimizers import nlopt_minimize, scipy_minimize
+from motionpred.framework.solver import SolveStatus
 
 LOWER, UPPER = np.full(2, -5.0), np.full(2, 5.0)
 
@@ -35,7 +36,7 @@ def half_plane(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def test_a_constrained_minimum_is_found_and_reported_converged(solve) -> None:
     outcome = solve()
     assert outcome.converged
-    np.testing.assert_allclose(outcome.x, [0.0, 1.0], atol=1e-6)
+    np.testing.assert_allclose(outcome.z, [0.0, 1.0], atol=1e-6)
     assert outcome.evaluations >= 2 and outcome.iterations >= 1
 
 
@@ -47,14 +48,14 @@ def test_bounds_clip_the_start_and_bind_the_optimum() -> None:
         scipy_minimize("L-BFGS-B", bowl, np.array([9.0, 9.0]), LOWER, upper, ftol=1e-14, gtol=1e-10),
     ):
         assert outcome.converged, outcome.message
-        np.testing.assert_allclose(outcome.x, [1.0, 1.5], atol=1e-6)
+        np.testing.assert_allclose(outcome.z, [1.0, 1.5], atol=1e-6)
 
 
 def test_an_evaluation_limit_is_not_convergence() -> None:
     outcome = nlopt_minimize(
         "LD_SLSQP", bowl, np.array([3.0, -4.0]), LOWER, UPPER, [(half_plane, 1e-10)], ftol_rel=1e-15, max_evaluations=2
     )
-    assert not outcome.converged and outcome.status == "MAXEVAL_REACHED" and outcome.evaluations == 2
+    assert not outcome.converged and outcome.status is SolveStatus.MAXITER_REACHED and outcome.evaluations == 2
     assert outcome.message == "nlopt LD_SLSQP: MAXEVAL_REACHED"
 
 
@@ -62,4 +63,15 @@ def test_scipy_without_constraints_does_not_warn() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         outcome = scipy_minimize("L-BFGS-B", bowl, np.zeros(2), LOWER, UPPER, ftol=1e-14)
-    assert outcome.converged and outcome.status.startswith("LBFGSB_")
+    assert outcome.converged and outcome.status is SolveStatus.CONVERGED
+    assert outcome.message.startswith("scipy L-BFGS-B (status 0): ")
+
+
+def test_scipy_reports_each_iterate_and_its_iteration_limit() -> None:
+    """The per-iterate callback sees as many iterates as scipy counts iterations; its limit is MAXITER_REACHED."""
+    seen: list[np.ndarray] = []
+    outcome = scipy_minimize("L-BFGS-B", bowl, np.array([9.0, 9.0]), LOWER, UPPER, ftol=1e-14, on_iterate=seen.append)
+    assert outcome.converged and len(seen) == outcome.iterations
+    np.testing.assert_allclose(seen[-1], outcome.z, atol=1e-12)
+    limited = scipy_minimize("SLSQP", bowl, np.array([3.0, -4.0]), LOWER, UPPER, [half_plane], max_iter=1, ftol=1e-15)
+    assert limited.status is SolveStatus.MAXITER_REACHED and not limited.converged

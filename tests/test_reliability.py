@@ -75,7 +75,10 @@ EXPERIMENTS = {
         "hydra": {"callbacks": {"wipe": {"_target_": "builtins.open", "file": "DATA/keep.txt", "mode": "w"}}}
     },
     # the tester's chain (b): a config file allows _target_ itself, then uses it
-    "allow_targets": {"allow_targets": True, "solver": {"_target_": "motionpred.plugins.solvers.sqp.SQPSolver"}},
+    "allow_targets": {
+        "allow_targets": True,
+        "solver": {"_target_": "motionpred.plugins.solvers.interior_point.InteriorPointSolver"},
+    },
     "log_elsewhere": {"hydra": {"job_logging": {"handlers": {"file": {"filename": "DATA/elsewhere.log"}}}}},
     "log_factory": {"hydra": {"job_logging": {"formatters": {"simple": {"()": "builtins.print"}}}}},
     "environment": {"hydra": {"job": {"env_set": {"MOTIONPRED_ALLOW_TARGETS": "1"}}}},
@@ -474,7 +477,7 @@ def test_a_violated_constraint_is_given_with_its_unit() -> None:
     from hydra import compose, initialize_config_dir
     from motionpred.framework.config.loading import CONF_DIR, plain
     from motionpred.framework.run.pipeline import build_plugins, build_problem
-    from motionpred.framework.solver import make_result
+    from motionpred.framework.solver import SolverOutcome, SolveStatus, make_result
 
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         config = plain(compose(config_name="config", overrides=JOB))
@@ -482,7 +485,7 @@ def test_a_violated_constraint_is_given_with_its_unit() -> None:
     z = np.zeros(problem.n_design)
     gap = float(np.max(problem.distance_constraints(z)[0]))
     assert gap > 0  # zero coefficients leave the hand far off the path
-    result = make_result(problem, z, "OK", True, "converged", 1, 1, 0.0)
+    result = make_result(problem, SolverOutcome(z, SolveStatus.CONVERGED, "converged", 1, 1), 0.0)
     assert not result.success
     assert result.message == f"converged; but a constraint is violated by {gap:.3g} cm^2 (||hand - path||^2 above eps)"
 

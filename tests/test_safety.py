@@ -22,8 +22,10 @@ from motionpred.framework.registry import REGISTRY, Registry
 from motionpred.framework.report.drawing import save_figure
 from motionpred.framework.results.atomic import write_atomic
 from motionpred.plugins.models.urdf import declares_dtd
-from motionpred.plugins.solvers.penalty import PenaltySolver
+from motionpred.plugins.solvers.levenberg_marquardt import LevenbergMarquardtSolver
 
+LEVENBERG_MARQUARDT = "motionpred.plugins.solvers.levenberg_marquardt.LevenbergMarquardtSolver"
+INTERIOR_POINT = "motionpred.plugins.solvers.interior_point.InteriorPointSolver"
 JOB = ["model=urdf_example", "target=[30,-40,10]", "n_time=11", "plots=false"]
 
 
@@ -58,7 +60,7 @@ def test_find_targets_skips_hydra_and_names_each_place() -> None:
             "objective.<term>) may name a class by _target_, even with allow_targets=true",
         ),
         (
-            {"allow_targets": True, "solver": {"name": "sqp", "callback": {"_target_": "os.system"}}},
+            {"allow_targets": True, "solver": {"name": "interior_point", "callback": {"_target_": "os.system"}}},
             "solver.callback: _target_ 'os.system' is refused: only a plugin node (model, path, trajectory, solver, "
             "objective.<term>) may name a class by _target_, even with allow_targets=true",
         ),
@@ -73,10 +75,8 @@ def test_targets_are_refused(config: dict, message: str) -> None:
 
 def test_allowed_target_must_be_a_plugin_class() -> None:
     assert check_targets({"allow_targets": True, "solver": {"_target_": "x.Y"}, "objective": {"t": {"_target_": "z"}}})
-    built = REGISTRY.create(
-        "solver", {"_target_": "motionpred.plugins.solvers.penalty.PenaltySolver", "max_iter": 50}, allow_target=True
-    )
-    assert isinstance(built, PenaltySolver) and built.max_iter == 50
+    built = REGISTRY.create("solver", {"_target_": LEVENBERG_MARQUARDT, "max_iter": 50}, allow_target=True)
+    assert isinstance(built, LevenbergMarquardtSolver) and built.max_iter == 50
     for target, message in (
         ("os.system", "solver: _target_ 'os.system' is not a subclass of motionpred.framework.solver.Solver"),
         ("nowhere.Solver", "solver: _target_ 'nowhere.Solver' cannot be found: No module named 'nowhere'"),
@@ -84,26 +84,23 @@ def test_allowed_target_must_be_a_plugin_class() -> None:
         with pytest.raises(UserError) as error:
             REGISTRY.create("solver", {"_target_": target}, allow_target=True)
         assert str(error.value) == message
-    with pytest.raises(UserError, match=r"^solver\.penalty: unknown field\(s\) 'maxiter'; accepted: library, "):
-        REGISTRY.create(
-            "solver", {"_target_": "motionpred.plugins.solvers.penalty.PenaltySolver", "maxiter": 5}, allow_target=True
-        )
     with pytest.raises(
-        UserError, match=r"^solver: _target_ 'motionpred\.plugins\.solvers\.penalty\.PenaltySolver' is refused"
+        UserError, match=r"^solver\.levenberg_marquardt: unknown field\(s\) 'maxiter'; accepted: weight, "
     ):
-        REGISTRY.create("solver", {"_target_": "motionpred.plugins.solvers.penalty.PenaltySolver"})
+        REGISTRY.create("solver", {"_target_": LEVENBERG_MARQUARDT, "maxiter": 5}, allow_target=True)
+    with pytest.raises(UserError, match=r"^solver: _target_ 'motionpred\.plugins\.solvers\.levenberg_marquardt\."):
+        REGISTRY.create("solver", {"_target_": LEVENBERG_MARQUARDT})
 
 
 def test_allow_targets_runs_a_plugin_named_by_its_class(tmp_path: Path, capsys) -> None:
     (tmp_path / "conf" / "solver").mkdir(parents=True)
     (tmp_path / "conf" / "solver" / "by_class.yaml").write_text(
-        "_target_: motionpred.plugins.solvers.sqp.SQPSolver\nmax_iter: 1\n", encoding="utf-8"
+        f"_target_: {INTERIOR_POINT}\nmax_iter: 1\n", encoding="utf-8"
     )
-    args = [f"--config-dir={tmp_path / 'conf'}", *JOB, "solver=by_class"]
+    alone = ["strategy.fallback=none", "strategy.path_fit=false"]
+    args = [f"--config-dir={tmp_path / 'conf'}", *JOB, "solver=by_class", *alone]
     status, _, stderr = run_app(args, tmp_path / "refused", capsys)
-    assert status == 2 and stderr.startswith(
-        "motionpred: error: solver: _target_ 'motionpred.plugins.solvers.sqp.SQPSolver' is refused"
-    )
+    assert status == 2 and stderr.startswith(f"motionpred: error: solver: _target_ '{INTERIOR_POINT}' is refused")
     status, stdout, stderr = run_app([*args, "allow_targets=true"], tmp_path / "allowed", capsys)
     assert status == 0, stderr
     assert "interior point stopped: 1 iterations without convergence" in stdout

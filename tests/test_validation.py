@@ -88,7 +88,7 @@ CASES = [
     # fields that do not exist, overrides that do not parse
     (
         ["+solver.maxiter=5"],
-        r"solver\.sqp: unknown field\(s\) 'maxiter'; accepted: library, ftol_rel, xtol_rel, max_iter, retries, retry_scale, fallback, path_fit, tol, objective_scales",
+        r"solver\.interior_point: unknown field\(s\) 'maxiter'; accepted: tol, max_iter, acceptable_tol, acceptable_iter, mu_init, bound_push",
     ),
     (
         ["n_tme=3"],
@@ -102,8 +102,10 @@ CASES = [
     (["n_time=1"], r"n_time must be an integer >= 2; got 1"),
     (["n_time=abc"], r"n_time must be an integer >= 2; got 'abc'"),
     (["eps=-1e-4"], r"eps must be a number > 0; got -0\.0001"),
-    (["restarts=-1"], r"restarts must be an integer >= 0; got -1"),
-    (["restart_scale=0"], r"restart_scale must be a number > 0; got 0"),
+    (["strategy.restarts=-1"], r"strategy\.restarts must be an integer >= 0; got -1"),
+    (["strategy.restart_scale=0"], r"strategy\.restart_scale must be a number > 0; got 0"),
+    (["restarts=2"], r"restarts was renamed strategy\.restarts: write strategy\.restarts=2; see docs/solvers\.md"),
+    (["solver=sqp"], r"solver=sqp is now solver=interior_point \(one solver per algorithm: .*; see docs/solvers\.md"),
     (["target=abc"], r"target must be 3 numbers \(cm\); got 'abc'"),
     (["target=[1,2]"], r"target must be 3 finite numbers \(cm\); got \[1, 2\]"),
     (
@@ -119,7 +121,7 @@ CASES = [
     (["objective.displacement.weight=-1"], r"objective\.displacement\.weight must be a number >= 0; got -1"),
     (["solver.max_iter=0"], r"solver\.max_iter must be an integer >= 1; got 0"),
     (
-        ["solver.library=snopt"],
+        ["solver=sqp", "solver.library=snopt"],
         r"solver\.library 'snopt' is not known; accepted: interior_point, gauss_newton, ipopt, nlopt, scipy",
     ),
     (
@@ -260,9 +262,9 @@ def test_a_solver_short_of_its_tolerance_is_a_warning_not_an_error(tmp_path: Pat
     status, stdout, stderr = run_app(
         [
             "solver.max_iter=1",
-            "solver.retries=0",
-            "solver.fallback=none",
-            "solver.path_fit=false",
+            "strategy.retries=0",
+            "strategy.fallback=none",
+            "strategy.path_fit=false",
             "n_time=11",
             "plots=false",
         ],

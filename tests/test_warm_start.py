@@ -8,7 +8,8 @@ from motionpred.framework.run import batch
 from motionpred.framework.run.batch_solve import _solve_warm
 from motionpred.framework.run.pipeline import build_plugins, build_problem
 from motionpred.framework.run.warm_start import COLD, COLD_AFTER_WARM, WARM, WarmStarts
-from motionpred.framework.solver import Solver, SolveResult
+from motionpred.framework.solve_strategy import SolveStrategy, StrategySettings
+from motionpred.framework.solver import Solver, SolveResult, SolveStatus
 from motionpred.framework.testing import composed_config
 from motionpred.framework.trajectory import TrajectoryMaps
 
@@ -45,14 +46,14 @@ class _Scripted(Solver):
     def __init__(self, cold_z0: np.ndarray, always: bool = False) -> None:
         self.cold_z0, self.always, self.starts = cold_z0, always, []
 
-    def solve(self, problem, z0=None):
+    def solve(self, problem, z0=None, callback=None):
         start = problem.maps.z0 if z0 is None else z0
         self.starts.append(start.copy())
         cold = np.array_equal(start, self.cold_z0)
         return SolveResult(
             z=start + 1e-3,
             q=np.zeros((1, 1)),
-            status="S",
+            status=SolveStatus.CONVERGED,
             success=cold or self.always,
             message="",
             iterations=3 if cold else 7,
@@ -61,6 +62,11 @@ class _Scripted(Solver):
             max_violation=0.0 if cold or self.always else 1.0,
             solve_seconds=0.5 if cold else 2.0,
         )
+
+
+def alone(solver: Solver) -> SolveStrategy:
+    """``solver`` with no restarts, retries, fallback or path fit."""
+    return SolveStrategy(solver, StrategySettings(retries=0, fallback="none", path_fit=False))
 
 
 @pytest.fixture(scope="module")
@@ -73,7 +79,7 @@ def test_a_failed_warm_start_falls_back_to_the_cold_start(problem):
     starts = WarmStarts()
     starts.add(np.array([35.0, -45.0, 25.0]), problem.maps, problem.maps.z0 + 0.01)
     solver = _Scripted(problem.maps.z0)
-    solved, result, start, discarded = _solve_warm(solver, problem, (0, 1e-4), starts, [35.0, -45.0, 20.0])
+    solved, result, start, discarded = _solve_warm(alone(solver), problem, starts, [35.0, -45.0, 20.0])
     expected_warm = np.clip(problem.maps.z0 + 0.01, problem.maps.lower, problem.maps.upper)
     np.testing.assert_array_equal(solver.starts[0], expected_warm)
     np.testing.assert_array_equal(solver.starts[1], problem.maps.z0)
@@ -86,7 +92,7 @@ def test_a_warm_start_that_succeeds_is_kept_and_its_problem_starts_there(problem
     starts = WarmStarts()
     starts.add(np.array([35.0, -45.0, 25.0]), problem.maps, problem.maps.z0 + 0.01)
     solver = _Scripted(problem.maps.z0, always=True)
-    solved, result, start, discarded = _solve_warm(solver, problem, (0, 1e-4), starts, [35.0, -45.0, 20.0])
+    solved, result, start, discarded = _solve_warm(alone(solver), problem, starts, [35.0, -45.0, 20.0])
     assert (start, discarded, result.iterations, len(solver.starts)) == (WARM, 0, 7, 1)
     np.testing.assert_array_equal(solved.maps.z0, solver.starts[0])
     np.testing.assert_array_equal(problem.maps.z0, solver.cold_z0)  # the cold problem is left as it was

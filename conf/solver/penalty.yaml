@@ -1,7 +1,8 @@
-# The seed's DOT formulation: path distance folded into the objective (weight 1000), bounds only.
+# Old name: solver=penalty (solver.library=X) is one solver per algorithm now; a run with it stops with the new
+# spelling (docs/solvers.md): levenberg_marquardt, scipy_lbfgsb, nlopt_lbfgs.
 name: penalty
-library: gauss_newton   # gauss_newton (Levenberg-Marquardt, the fast path) | scipy (L-BFGS-B) | nlopt (LD_LBFGS)
-weight: 1000.0      # path penalty weight, used when the objectives hold no path_penalty term
-limit_weight: 1.0e4
-ftol_rel: 1.0e-10
-max_iter: 3000
+library: null
+weight: null
+limit_weight: null
+ftol_rel: null
+max_iter: null

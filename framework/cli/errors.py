@@ -98,6 +98,10 @@ def error_line(error: BaseException) -> str:
         return f"cannot parse the override {error.override!r}: {reason}; see {OVERRIDE_GRAMMAR}"
     cause = error.__cause__
     parent = getattr(cause, "parent_node", None)
+    if isinstance(cause, OmegaConfBaseException) and "not in struct" in str(cause):
+        renamed = renamed_field_line(str(cause.full_key), str(error))
+        if renamed is not None:
+            return renamed
     if isinstance(cause, OmegaConfBaseException) and "not in struct" in str(cause) and parent is not None:
         known = ", ".join(str(key) for key in parent.keys() if key != "hydra")
         added = str(error).rpartition(" use ")[2].strip()
@@ -106,6 +110,19 @@ def error_line(error: BaseException) -> str:
         return one_line(str(error).split("full_key:")[0])
     text = str(error).split("Config search path:")[0].split("Set the environment variable HYDRA_FULL_ERROR")[0]
     return one_line(text)
+
+
+def renamed_field_line(key: str, text: str) -> str | None:
+    """The line for an override of a field that was renamed or removed (``restarts=2``, ``solver.retries=3``,
+    ``solver.library=scipy``): its new spelling; None for any other field."""
+    from motionpred.framework.solve_strategy import REMOVED, RENAMED
+
+    if key in RENAMED:
+        value = text.rpartition("=")[2].strip() if "=" in text else "VALUE"
+        return f"{key} was renamed {RENAMED[key]}: write {RENAMED[key]}={value}; see docs/solvers.md"
+    if key in REMOVED:
+        return f"{key} was removed: {REMOVED[key]}; see docs/solvers.md"
+    return None
 
 
 def os_error_line(error: OSError) -> str:

@@ -86,7 +86,7 @@ def check_fields(where: str, prefix: str, cls: type, values: Mapping[str, Any]) 
     Parameters
     ----------
     where : str
-        The plugin, for messages about the node (``"solver.sqp"``).
+        The plugin, for messages about the node (``"solver.interior_point"``).
     prefix : str
         The config path of the node, for messages about one field (``"solver"``,
         ``"objective.discomfort"``).

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 from motionpred.framework.numerics import lifted_kernels
 from motionpred.framework.numerics.lifted_problem import LiftedProblem
-from motionpred.framework.solver import SolverOutcome
+from motionpred.framework.solver import Iteration, IterationCallback, SolverOutcome, SolveStatus
 from scipy.linalg.lapack import dpotrf
 
 
@@ -171,24 +171,33 @@ class _Filter:
 
 
 def interior_point(
-    lifted: LiftedProblem, z0: np.ndarray, options: InteriorPointOptions = InteriorPointOptions()
+    lifted: LiftedProblem,
+    z0: np.ndarray,
+    options: InteriorPointOptions = InteriorPointOptions(),
+    callback: IterationCallback | None = None,
 ) -> SolverOutcome:
     """Minimize the lifted problem from ``z0`` (N,); see the module docstring.
+
+    ``callback``, where given, gets each iterate's :class:`~motionpred.framework.solver.Iteration`: the
+    objective (unscaled), the violation theta of the lifted constraints (cm) and the step's max norm in z.
 
     Returns
     -------
     SolverOutcome
-        ``z`` the last iterate; ``converged`` when the optimality error fell below
-        ``options.tol``; ``evaluations`` counts kinematics evaluations at trial points.
+        ``z`` the last iterate; converged (``CONVERGED``) when the optimality error fell below
+        ``options.tol`` (``ACCEPTABLE``: the acceptable level); ``evaluations`` counts kinematics evaluations
+        at trial points.
     """
-    return _Solver(lifted, options).run(np.asarray(z0, dtype=float))
+    return _Solver(lifted, options, callback).run(np.asarray(z0, dtype=float))
 
 
 class _Solver:
     """One run of the method; the state lives on the instance to keep the steps' signatures short."""
 
-    def __init__(self, lifted: LiftedProblem, options: InteriorPointOptions) -> None:
-        self.lifted, self.options = lifted, options
+    def __init__(
+        self, lifted: LiftedProblem, options: InteriorPointOptions, callback: IterationCallback | None = None
+    ) -> None:
+        self.lifted, self.options, self.callback = lifted, options, callback
         relax = options.bound_relax
         self.bound = lifted.eps * (1.0 - options.tube_margin) * (1.0 + relax)  # w <= bound
         self.has_lower, self.has_upper = np.isfinite(lifted.lower), np.isfinite(lifted.upper)
@@ -429,14 +438,19 @@ class _Solver:
         theta_min = 1e-4 * max(1.0, theta)
         restorations = 0
         best_theta, best_at = theta, 0
+        previous = it.z
         for iteration in range(o.max_iter):
             theta = self._theta(it, point)
+            if self.callback is not None:
+                step = float(np.max(np.abs(it.z - previous), initial=0.0))
+                self.callback(Iteration(iteration, point.value / self.lifted.scale, theta, step))
+                previous = it.z.copy()
             if theta < 0.99 * best_theta:
                 best_theta, best_at = theta, iteration
             elif best_theta > o.stall_violation and iteration - best_at >= o.stall_iterations:
                 return self._failed(
                     it,
-                    "STALLED",
+                    SolveStatus.STALLED,
                     "interior point stopped: the path constraints' violation "
                     f"has not fallen for {o.stall_iterations} iterations (hand up to "
                     f"{self._max_distance(point):.3g} cm off the path)",
@@ -447,8 +461,7 @@ class _Solver:
             if optimality <= o.tol:
                 return self._outcome(
                     it,
-                    "CONVERGED",
-                    True,
+                    SolveStatus.CONVERGED,
                     "interior point converged: optimality error below tol "
                     f"({iteration} iterations, {restorations} restorations)",
                     iteration,
@@ -456,8 +469,7 @@ class _Solver:
             if self._note_acceptable(it, point, optimality, iteration):
                 return self._outcome(
                     it,
-                    "ACCEPTABLE",
-                    True,
+                    SolveStatus.ACCEPTABLE,
                     f"interior point converged to the acceptable level: optimality error below "
                     f"{o.acceptable_tol:g} for {o.acceptable_iter} iterations ({iteration} iterations, "
                     f"{restorations} restorations)",
@@ -470,7 +482,10 @@ class _Solver:
             system = self._factor(it, point, mu)
             if system is None:
                 return self._failed(
-                    it, "INERTIA_FAILED", "interior point stopped: the Hessian could not be regularized", iteration
+                    it,
+                    SolveStatus.INERTIA_FAILED,
+                    "interior point stopped: the Hessian could not be regularized",
+                    iteration,
                 )
             hand_residual, ball_residual = self._residuals(it, point)
             step = self._direction(it, point, mu, system, hand_residual, ball_residual)
@@ -480,14 +495,14 @@ class _Solver:
                 accepted = self._line_search(it, point, mu, tau, system, step, filter_, theta_min)
             if accepted is None:
                 if self.acceptable is not None and theta <= o.almost_feasible:
-                    return self._failed(it, "LINE_SEARCH_FAILED", "the line search failed", iteration)
+                    return self._failed(it, SolveStatus.LINE_SEARCH_FAILED, "the line search failed", iteration)
                 restorations += 1
                 filter_.add(self._theta(it, point), self._phi(it, point, mu))
                 restored = self._restore(it, point, mu, filter_)
                 if restored is None:
                     return self._failed(
                         it,
-                        "RESTORATION_FAILED",
+                        SolveStatus.RESTORATION_FAILED,
                         "interior point stopped: the restoration "
                         "phase found no acceptable point (the path may be out of reach here)",
                         iteration,
@@ -497,7 +512,10 @@ class _Solver:
             it, point = accepted
             self._safeguard(it, mu)
         return self._failed(
-            it, "MAXITER_REACHED", f"interior point stopped: {o.max_iter} iterations without convergence", o.max_iter
+            it,
+            SolveStatus.MAXITER_REACHED,
+            f"interior point stopped: {o.max_iter} iterations without convergence",
+            o.max_iter,
         )
 
     def _note_acceptable(self, it: _Iterate, point: _Point, optimality: float, iteration: int) -> bool:
@@ -510,17 +528,16 @@ class _Solver:
             self.acceptable_run = 0
         return self.acceptable_run >= self.options.acceptable_iter
 
-    def _failed(self, it: _Iterate, status: str, message: str, iterations: int) -> SolverOutcome:
+    def _failed(self, it: _Iterate, status: SolveStatus, message: str, iterations: int) -> SolverOutcome:
         """The outcome of a run that stops without converging at ``it``: the last acceptable iterate, converged,
         where there was one."""
         if self.acceptable is None:
-            return self._outcome(it, status, False, message, iterations)
+            return self._outcome(it, status, message, iterations)
         kept, at = self.acceptable
         reason = message.removeprefix("interior point stopped: ")
         return self._outcome(
             kept,
-            "ACCEPTABLE",
-            True,
+            SolveStatus.ACCEPTABLE,
             f"interior point converged to the acceptable level: ended at iteration {at}, the last with an "
             f"optimality error below {self.options.acceptable_tol:g}, after {reason} at iteration {iterations}",
             iterations,
@@ -757,9 +774,9 @@ class _Solver:
     def _max_distance(self, point: _Point) -> float:
         return float(np.sqrt(self._max_squared_distance(point)))
 
-    def _outcome(self, it: _Iterate, status: str, converged: bool, message: str, iterations: int) -> SolverOutcome:
+    def _outcome(self, it: _Iterate, status: SolveStatus, message: str, iterations: int) -> SolverOutcome:
         z = np.clip(it.z, self.lifted.lower, self.lifted.upper)  # within the relaxation of the bounds
-        return SolverOutcome(z, status, converged, message, iterations, self.evaluations)
+        return SolverOutcome(z, status, message, iterations, self.evaluations)
 
 
 def _add_to_diagonal(matrix: np.ndarray, values: np.ndarray | float) -> None:

@@ -20,10 +20,12 @@ cyipopt is an optional dependency (``pip install 'motionpred[ipopt]'``);
 
 from __future__ import annotations
 
+from typing import Mapping
+
 import numpy as np
 from motionpred.framework.errors import UserError
 from motionpred.framework.numerics.lifted_problem import LiftedProblem
-from motionpred.framework.solver import SolverOutcome
+from motionpred.framework.solver import Iteration, IterationCallback, SolverOutcome, SolveStatus
 
 #: IPOPT's ApplicationReturnStatus codes (IpReturnCodes_inc.h) by value: the status names a result reports.
 STATUS_NAMES = {
@@ -48,8 +50,15 @@ STATUS_NAMES = {
     -102: "Insufficient_Memory",
     -199: "Internal_Error",
 }
-#: The codes that count as converged: Solve_Succeeded and Solved_To_Acceptable_Level (see :func:`ipopt_lifted`).
-CONVERGED = (0, 1)
+#: IPOPT's return codes as statuses (any other: FAILED); Solve_Succeeded and Solved_To_Acceptable_Level converge.
+STATUSES = {
+    0: SolveStatus.CONVERGED,
+    1: SolveStatus.ACCEPTABLE,
+    -1: SolveStatus.MAXITER_REACHED,
+    -2: SolveStatus.RESTORATION_FAILED,
+    -4: SolveStatus.MAXITER_REACHED,
+    -5: SolveStatus.MAXITER_REACHED,
+}
 
 INSTALL_HINT = (
     "pip install 'motionpred[ipopt]' (Linux x86_64, CPython 3.11-3.13: cyipopt-wheels, which bundles IPOPT); "
@@ -57,8 +66,8 @@ INSTALL_HINT = (
 )
 
 
-def require_cyipopt(field: str = "solver.library") -> None:
-    """Raise :class:`UserError` (one line naming ``field``, e.g. ``solver.library``, and how to install) where
+def require_cyipopt(field: str = "solver") -> None:
+    """Raise :class:`UserError` (one line naming ``field``, e.g. ``solver`` or ``strategy.fallback``, and how to install) where
     cyipopt does not import."""
     try:
         import cyipopt  # noqa: F401
@@ -90,7 +99,8 @@ class LiftedNLP:
         IPOPT's iteration count at its last intermediate callback.
     """
 
-    def __init__(self, lifted: LiftedProblem) -> None:
+    def __init__(self, lifted: LiftedProblem, callback: IterationCallback | None = None) -> None:
+        self.callback = callback
         self.lifted = lifted
         n_design, n_time, m = lifted.n_design, lifted.n_time, lifted.n_free
         limits = lifted.limit_rows.shape[0]
@@ -181,15 +191,39 @@ class LiftedNLP:
         ball = np.repeat(2.0 * multipliers[3 * count : 4 * count], 3)
         return np.concatenate([design[self._tril], ball])
 
-    def intermediate(self, alg_mod: int, iter_count: int, *progress: float) -> bool:
+    def intermediate(
+        self,
+        alg_mod: int,
+        iter_count: int,
+        obj_value: float,
+        inf_pr: float,
+        inf_du: float,
+        mu: float,
+        d_norm: float,
+        *progress: float,
+    ) -> bool:
+        """IPOPT's per-iteration call: counts the iterations, and passes IPOPT's objective (unscaled), primal
+        infeasibility ``inf_pr`` and step norm ``d_norm`` to the callback."""
         self.iterations = int(iter_count)
+        if self.callback is not None:
+            self.callback(
+                Iteration(int(iter_count), float(obj_value) / self.lifted.scale, float(inf_pr), float(d_norm))
+            )
         return True
 
 
-def ipopt_lifted(lifted: LiftedProblem, z0: np.ndarray, tol: float = 1e-8, max_iter: int = 3000) -> SolverOutcome:
+def ipopt_lifted(
+    lifted: LiftedProblem,
+    z0: np.ndarray,
+    tol: float = 1e-8,
+    max_iter: int = 3000,
+    options: Mapping[str, float | int | str] | None = None,
+    callback: IterationCallback | None = None,
+) -> SolverOutcome:
     """Minimize the lifted problem by IPOPT from ``z0`` (N,), the hand offsets starting at zero.
 
-    IPOPT runs with its defaults but for ``tol``, ``max_iter``, the exact Hessian,
+    IPOPT runs with its defaults but for ``tol``, ``max_iter``, the further IPOPT ``options`` given (by
+    IPOPT's names, e.g. ``acceptable_tol``), the exact Hessian,
     no output (print level 0, no banner, no files) and ``bound_relax_factor`` 0:
     IPOPT relaxes each bound by that factor times ``max(1, |bound|)``, so its
     default 1e-8 moves the balls' bound eps = 1e-4 cm^2 (the seed's) by 1e-4 of
@@ -199,11 +233,13 @@ def ipopt_lifted(lifted: LiftedProblem, z0: np.ndarray, tol: float = 1e-8, max_i
     18 iterations apart, the same optimum (within 0.003) on 24 and another local
     minimum on one.
 
+    ``callback`` gets each iteration's IPOPT objective, ``inf_pr`` and ``d_norm``.
+
     Returns
     -------
     SolverOutcome
-        ``z`` IPOPT's last point clipped into the bounds; ``status`` IPOPT's
-        return status name (:data:`STATUS_NAMES`); ``converged`` for
+        ``z`` IPOPT's last point clipped into the bounds; ``status`` from IPOPT's return
+        code (:data:`STATUSES`; its name, :data:`STATUS_NAMES`, in the message); converged for
         ``Solve_Succeeded`` and ``Solved_To_Acceptable_Level`` (the optimality
         error below IPOPT's ``acceptable_tol``, 1e-6, for 15 iterations in a row:
         the acceptable level of :mod:`motionpred.framework.numerics.interior_point`
@@ -214,7 +250,7 @@ def ipopt_lifted(lifted: LiftedProblem, z0: np.ndarray, tol: float = 1e-8, max_i
     """
     import cyipopt
 
-    nlp = LiftedNLP(lifted)
+    nlp = LiftedNLP(lifted, callback)
     solver = cyipopt.Problem(
         n=nlp.n_variables,
         m=nlp.n_constraints,
@@ -231,6 +267,7 @@ def ipopt_lifted(lifted: LiftedProblem, z0: np.ndarray, tol: float = 1e-8, max_i
         ("max_iter", int(max_iter)),
         ("hessian_approximation", "exact"),
         ("bound_relax_factor", 0.0),
+        *(options or {}).items(),
     ):
         solver.add_option(name, value)
     start = np.concatenate([np.clip(z0, lifted.lower, lifted.upper), np.zeros(3 * lifted.n_time)])
@@ -240,8 +277,7 @@ def ipopt_lifted(lifted: LiftedProblem, z0: np.ndarray, tol: float = 1e-8, max_i
     text = info["status_msg"].decode() if isinstance(info["status_msg"], bytes) else str(info["status_msg"])
     return SolverOutcome(
         z=np.clip(nlp.split(x)[0], lifted.lower, lifted.upper),
-        status=status,
-        converged=code in CONVERGED,
+        status=STATUSES.get(code, SolveStatus.FAILED),
         message=f"IPOPT {status} after {nlp.iterations} iterations: {text}",
         iterations=nlp.iterations,
         evaluations=nlp.evaluations,

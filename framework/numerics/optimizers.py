@@ -2,8 +2,9 @@
 
 Every call takes the same pieces, a function ``fun(x) -> (value, gradient (N,))``,
 bounds and inequality constraints ``c(x) -> (values (m,), jacobian (m, N))``
-meant as ``c(x) <= 0``, and returns a :class:`LibraryOutcome` with one meaning of
-``converged`` for every library: the library reports that its tolerance was met.
+meant as ``c(x) <= 0``, and returns a :class:`~motionpred.framework.solver.SolverOutcome` with one
+:class:`~motionpred.framework.solver.SolveStatus` for every library (its own result code stays in
+the message): converged where the library reports that its tolerance was met.
 nlopt's ROUNDOFF_LIMITED and its failures are not convergence: the outcome then
 holds the last point the library evaluated (nlopt raises instead of returning
 it), and callers judge that point by its distance to feasibility.
@@ -11,10 +12,10 @@ it), and callers judge that point by its distance to feasibility.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Callable, Sequence
 
 import numpy as np
+from motionpred.framework.solver import SolverOutcome, SolveStatus
 
 Function = Callable[[np.ndarray], tuple[float, np.ndarray]]
 Inequality = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
@@ -23,31 +24,15 @@ Inequality = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 NLOPT_CONVERGED = ("SUCCESS", "STOPVAL_REACHED", "FTOL_REACHED", "XTOL_REACHED")
 
 
-@dataclass
-class LibraryOutcome:
-    """What a library optimizer returned.
-
-    Attributes
-    ----------
-    x : ndarray, shape (N,)
-        The point it ended at, clipped to the bounds.
-    status : str
-        The library's result code by name (``nlopt.FTOL_REACHED`` -> ``"FTOL_REACHED"``,
-        scipy's SLSQP mode 0 -> ``"SLSQP_0"``).
-    converged : bool
-        Whether the library reports its tolerance met.
-    message : str
-        ``"<library> <algorithm>: <what it said>"``.
-    iterations, evaluations : int
-        Iterations (scipy's ``nit``; nlopt, which counts none, its evaluations) and function evaluations.
-    """
-
-    x: np.ndarray
-    status: str
-    converged: bool
-    message: str
-    iterations: int
-    evaluations: int
+#: nlopt's result codes by name, as statuses.
+NLOPT_STATUSES = {
+    **{name: SolveStatus.CONVERGED for name in NLOPT_CONVERGED},
+    "MAXEVAL_REACHED": SolveStatus.MAXITER_REACHED,
+    "MAXTIME_REACHED": SolveStatus.MAXITER_REACHED,
+    "ROUNDOFF_LIMITED": SolveStatus.ROUNDOFF_LIMITED,
+}
+#: scipy's status codes that mean its iteration or evaluation limit, by method.
+SCIPY_LIMIT_CODES = {"SLSQP": (9,), "L-BFGS-B": (1,)}
 
 
 def nlopt_minimize(
@@ -61,7 +46,7 @@ def nlopt_minimize(
     xtol_rel: float | None = None,
     ftol_abs: float | None = None,
     max_evaluations: int = 1000,
-) -> LibraryOutcome:
+) -> SolverOutcome:
     """Minimize ``fun`` by nlopt's ``algorithm`` (``"LD_SLSQP"``, ``"LD_LBFGS"``) within the bounds.
 
     Parameters
@@ -80,7 +65,9 @@ def nlopt_minimize(
 
     Returns
     -------
-    LibraryOutcome
+    SolverOutcome
+        ``z`` the point it ended at, clipped to the bounds; ``iterations`` its evaluations (nlopt counts no
+        iterations); the message ``"nlopt <algorithm>: <result code or what it said>"``.
     """
     import nlopt
 
@@ -137,10 +124,9 @@ def nlopt_minimize(
     except (nlopt.runtime_error, RuntimeError) as error:
         x, status = last[0], "FAILURE"
         said = f"failed: {error or 'generic failure'}"
-    return LibraryOutcome(
-        x=np.clip(x, lower, upper),
-        status=status,
-        converged=status in NLOPT_CONVERGED,
+    return SolverOutcome(
+        z=np.clip(x, lower, upper),
+        status=NLOPT_STATUSES.get(status, SolveStatus.FAILED),
         message=f"nlopt {algorithm}: {said}",
         iterations=count[0],
         evaluations=count[0],
@@ -157,7 +143,8 @@ def scipy_minimize(
     max_iter: int = 1000,
     ftol: float = 1e-6,
     gtol: float | None = None,
-) -> LibraryOutcome:
+    on_iterate: Callable[[np.ndarray], None] | None = None,
+) -> SolverOutcome:
     """Minimize ``fun`` by ``scipy.optimize.minimize`` with ``method`` (``"SLSQP"``, ``"L-BFGS-B"``).
 
     Parameters
@@ -172,10 +159,14 @@ def scipy_minimize(
     max_iter : int
     ftol, gtol : float
         scipy's tolerances (``gtol`` for L-BFGS-B).
+    on_iterate : callable, optional
+        Called with each iterate x (N,) (scipy's ``callback``).
 
     Returns
     -------
-    LibraryOutcome
+    SolverOutcome
+        ``z`` the point it ended at, clipped to the bounds; the message
+        ``"scipy <method> (status <code>): <what it said>"``.
     """
     from scipy.optimize import minimize
 
@@ -200,13 +191,18 @@ def scipy_minimize(
         bounds=bounds,
         constraints=constraints,
         options=options,
+        callback=on_iterate,
     )
-    label = method.replace("-", "")
-    return LibraryOutcome(
-        x=np.clip(result.x, lower, upper),
-        status=f"{label}_{result.status}",
-        converged=bool(result.success),
-        message=f"scipy {method}: {result.message}",
+    if result.success:
+        status = SolveStatus.CONVERGED
+    elif result.status in SCIPY_LIMIT_CODES.get(method, ()):
+        status = SolveStatus.MAXITER_REACHED
+    else:
+        status = SolveStatus.FAILED
+    return SolverOutcome(
+        z=np.clip(result.x, lower, upper),
+        status=status,
+        message=f"scipy {method} (status {result.status}): {result.message}",
         iterations=int(result.nit),
         evaluations=count[0],
     )

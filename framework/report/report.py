@@ -41,6 +41,7 @@ from matplotlib.ticker import FuncFormatter, NullFormatter
 from motionpred.framework.errors import UserError
 from motionpred.framework.model import BODY_PARTS, KinematicModel
 from motionpred.framework.registry import REGISTRY
+from motionpred.framework.report.convergence_plot import sweep_convergence_figure
 from motionpred.framework.report.drawing import add_3d_axes, draw_postures, new_figure, part_legend_handles, save_figure
 from motionpred.framework.report.motion_plots import SNAPSHOT_TIMES
 from motionpred.framework.results.aggregate import CRASHED, MISSING, SUMMARY_FILE, job_config, status_counts
@@ -142,6 +143,7 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame) -> Path:
         ("report_snapshots.png", lambda: snapshots_figure(sweep_dir, finished)),
         ("report_reach.png", lambda: reach_figure(finished)),
         ("report_targets.png", lambda: target_map(summary)),
+        ("report_convergence.png", lambda: sweep_convergence_figure(sweep_dir, finished)),
     ]
     for name, make in makers:
         made = make()

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import asdict
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -96,7 +97,9 @@ def problem_record(run: Run, config: dict[str, Any]) -> dict[str, Any]:
 
 def result_record(run: Run, metrics: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
     """The content of result.json: status, metrics, timings, counts, the chosen plugins, the target (cm: the
-    path's last point) and the config digest."""
+    path's last point), the convergence trace of the attempt kept (``objective``, ``infeasibility``, ``step`` per
+    ``iteration``: :class:`motionpred.framework.solver.Iteration`; empty where the solver reports no iterations)
+    and the config digest."""
     result = run.result
     return {
         "status": "success" if result.success else "not_converged",
@@ -109,6 +112,7 @@ def result_record(run: Run, metrics: dict[str, Any], config: dict[str, Any]) -> 
         "q_final_deg": _degrees(run, run.problem.context.q_final),
         "design": result.z,
         "starts": result.starts,
+        "convergence": [asdict(iteration) for iteration in result.trace],
         "target": run.target,
         "config_digest": config_digest(config),
     }

@@ -9,13 +9,13 @@ problem is assembled and solved in turn with the same
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, Iterator, Mapping, Sequence
 
 import numpy as np
 import yaml
 from motionpred.framework.errors import UserError
-from motionpred.framework.numerics.restarts import restart_settings, solve_with_restarts
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.results.aggregate import flatten_result
 from motionpred.framework.results.atomic import write_atomic
@@ -24,7 +24,8 @@ from motionpred.framework.results.metrics import compute_metrics, dense_trajecto
 from motionpred.framework.run.pipeline import Plugins, Run, build_problem
 from motionpred.framework.run.threads import limited_threads
 from motionpred.framework.run.warm_start import COLD, COLD_AFTER_WARM, WARM, WarmStarts, with_start
-from motionpred.framework.solver import Solver, SolveResult, ranking
+from motionpred.framework.solve_strategy import SolveStrategy
+from motionpred.framework.solver import SolveResult
 
 #: Folder (inside the batch folder) of the per-target run files.
 TARGETS_DIR = "targets"
@@ -56,17 +57,18 @@ def solve_target(
     began = time.perf_counter()
     job = {**config, "target": [float(value) for value in target]}
     try:
+        strategy = SolveStrategy.from_config(job, plugins.solver)
         problem, final, posture_seconds = build_problem(job, plugins)
-        restarts = restart_settings(job)
         if warm is None:
-            result = solve_with_restarts(plugins.solver, problem, *restarts)
+            result = strategy.solve(problem)
             start, discarded = None, 0
         else:
-            problem, result, start, discarded = _solve_warm(plugins.solver, problem, restarts, warm, job["target"])
-        result.posture_seconds = posture_seconds
+            problem, result, start, discarded = _solve_warm(strategy, problem, warm, job["target"])
+        result = replace(result, posture_seconds=posture_seconds)
         solved = Run(plugins=plugins, problem=problem, result=result, target=final)
         metrics = compute_metrics(solved, dense_trajectory(solved), realism_settings(job))
-        result.total_seconds = time.perf_counter() - began
+        result = replace(result, total_seconds=time.perf_counter() - began)
+        solved = Run(plugins=plugins, problem=problem, result=result, target=final)
         metrics["total_seconds"] = result.total_seconds
         if start is not None:
             metrics["discarded_iterations"] = discarded
@@ -85,25 +87,18 @@ def solve_target(
 
 
 def _solve_warm(
-    solver: Solver, problem: MotionProblem, restarts: tuple[int, float], warm: WarmStarts, target: list[float]
+    strategy: SolveStrategy, problem: MotionProblem, warm: WarmStarts, target: list[float]
 ) -> tuple[MotionProblem, SolveResult, str, int]:
-    """The warm solve, and the cold one where it fails: (problem solved, result kept, its start, iterations of
-    the attempt not kept)."""
+    """The warm solve, and the cold one where it fails (:meth:`SolveStrategy.solve_warm`): (problem solved, result
+    kept, its start, iterations of the attempt not kept)."""
     z_warm = warm.start(np.asarray(target), problem.maps)
     cold_problem = problem
     if z_warm is None:
-        result, start, discarded = solve_with_restarts(solver, problem, *restarts), COLD, 0
+        result, start, discarded = strategy.solve(problem), COLD, 0
     else:
-        problem = with_start(problem, z_warm)
-        result, start, discarded = solve_with_restarts(solver, problem, *restarts), WARM, 0
-        if not result.success:
-            cold = solve_with_restarts(solver, cold_problem, *restarts)
-            seconds = cold.solve_seconds + result.solve_seconds
-            if ranking(cold) <= ranking(result):
-                problem, start, discarded, result = cold_problem, COLD_AFTER_WARM, result.iterations, cold
-            else:
-                discarded = cold.iterations
-            result.solve_seconds = seconds
+        warm_problem = with_start(problem, z_warm)
+        result, from_warm, discarded = strategy.solve_warm(problem, warm_problem)
+        problem, start = (warm_problem, WARM) if from_warm else (problem, COLD_AFTER_WARM)
     if result.success:
         warm.add(np.asarray(target), cold_problem.maps, result.z)
     return problem, result, start, discarded

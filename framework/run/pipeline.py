@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Mapping
 
 import numpy as np
@@ -13,7 +13,6 @@ from motionpred.framework.config.loading import plain
 from motionpred.framework.config.targets import check_targets
 from motionpred.framework.errors import UserError
 from motionpred.framework.model import KinematicModel
-from motionpred.framework.numerics.restarts import restart_settings, solve_with_restarts
 from motionpred.framework.objective import MotionContext, Objective
 from motionpred.framework.part_weights import checked_part_weights, weights_by_part
 from motionpred.framework.path import Path
@@ -22,6 +21,7 @@ from motionpred.framework.registry import REGISTRY
 from motionpred.framework.run.end_velocity import check_end_velocities
 from motionpred.framework.run.posture import predict_posture
 from motionpred.framework.run.threads import limited_threads
+from motionpred.framework.solve_strategy import SolveStrategy
 from motionpred.framework.solver import Solver, SolveResult
 from motionpred.framework.trajectory import Trajectory
 
@@ -186,11 +186,10 @@ def run(config: Mapping[str, Any]) -> Run:
     """Build and solve the motion problem a (composed) config describes."""
     began = time.perf_counter()
     config = plain(config)
-    restarts, restart_scale = restart_settings(config)
     plugins = build_plugins(config)
+    strategy = SolveStrategy.from_config(config, plugins.solver)
     with limited_threads(config):
         problem, target, posture_seconds = build_problem(config, plugins)
-        result = solve_with_restarts(plugins.solver, problem, restarts, restart_scale)
-    result.posture_seconds = posture_seconds
-    result.total_seconds = time.perf_counter() - began
+        result = strategy.solve(problem)
+    result = replace(result, posture_seconds=posture_seconds, total_seconds=time.perf_counter() - began)
     return Run(plugins=plugins, problem=problem, result=result, target=target)

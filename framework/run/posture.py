@@ -229,7 +229,7 @@ def _least_displacement(
         xtol_rel=1e-10,
         max_evaluations=limit,
     )
-    return outcome.x, outcome.evaluations
+    return outcome.z, outcome.evaluations
 
 
 def _closest_posture(
@@ -248,7 +248,7 @@ def _closest_posture(
             "LD_LBFGS", gap_squared, guess, model.lower, model.upper, ftol_abs=1e-14, max_evaluations=limit
         )
         evaluations += outcome.evaluations
-        value = _squared_distance(model, outcome.x, target)
+        value = _squared_distance(model, outcome.z, target)
         if value < best_value:
-            best, best_value = outcome.x, value
+            best, best_value = outcome.z, value
     return best, evaluations

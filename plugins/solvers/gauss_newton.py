@@ -16,14 +16,29 @@ its violation most, as in SNOPT), and is accepted by a backtracking line search
 on the l1 merit function ``f + rho * sum max(0, c)``, with a second-order
 correction when a full step strays from the path. The iteration may stop
 within 1 % of the tube's radius and then projects the last point inside.
+
+The solver plugin ``gauss_newton_sqp`` (:class:`GaussNewtonSQPSolver`) runs it.
 """
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
+from motionpred.framework.checks import positive, positive_integer
 from motionpred.framework.numerics.qp import solve_qp
 from motionpred.framework.problem import MotionProblem
-from motionpred.framework.solver import SolverOutcome
+from motionpred.framework.registry import register
+from motionpred.framework.solver import (
+    Iteration,
+    IterationCallback,
+    Solver,
+    SolveResult,
+    SolverOutcome,
+    SolveStatus,
+    make_result,
+    start_of,
+)
 
 #: Iterations without progress of the merit function, away from feasibility, before giving up.
 STALL_ITERATIONS = 5
@@ -33,8 +48,41 @@ MAX_PENALTY = 1e8
 NEAR = 1e-2
 
 
+@register("solver", "gauss_newton_sqp")
+class GaussNewtonSQPSolver(Solver):
+    """The Gauss-Newton SQP (:func:`gauss_newton_sqp`) as a solver plugin (constrained formulation).
+
+    Parameters
+    ----------
+    ftol_rel, xtol_rel : float
+        Stop when, with the constraints met, the objective changes by less than ``ftol_rel (1 + |f|)`` or the
+        step is below ``xtol_rel (1 + ||z||)`` (max norms). Defaults 1e-6 and 1e-8.
+    max_iter : int
+        Iteration limit (default 1000).
+    """
+
+    def __init__(self, ftol_rel: float = 1e-6, xtol_rel: float = 1e-8, max_iter: int = 1000) -> None:
+        self.ftol_rel = positive("solver.ftol_rel", ftol_rel)
+        self.xtol_rel = positive("solver.xtol_rel", xtol_rel)
+        self.max_iter = positive_integer("solver.max_iter", max_iter)
+
+    def solve(
+        self, problem: MotionProblem, z0: np.ndarray | None = None, callback: IterationCallback | None = None
+    ) -> SolveResult:
+        began = time.perf_counter()
+        outcome = gauss_newton_sqp(
+            problem, start_of(problem, z0), self.ftol_rel, self.xtol_rel, self.max_iter, callback=callback
+        )
+        return make_result(problem, outcome, time.perf_counter() - began)
+
+
 def gauss_newton_sqp(
-    problem: MotionProblem, z0: np.ndarray, ftol_rel: float = 1e-8, xtol_rel: float = 1e-8, max_iter: int = 200
+    problem: MotionProblem,
+    z0: np.ndarray,
+    ftol_rel: float = 1e-8,
+    xtol_rel: float = 1e-8,
+    max_iter: int = 200,
+    callback: IterationCallback | None = None,
 ) -> SolverOutcome:
     """Minimize the problem's objectives subject to its path constraints, bounds and sampled limits.
 
@@ -47,6 +95,9 @@ def gauss_newton_sqp(
         Stop when, with the constraints met, the objective changes by less than
         ``ftol_rel (1 + |f|)`` and the step is below ``xtol_rel (1 + ||z||)`` (max norms).
     max_iter : int
+    callback : callable, optional
+        Gets each iterate's :class:`~motionpred.framework.solver.Iteration`: the objective, the largest
+        ``||x_j - p_j||^2 - eps`` or joint-limit excess (0 when feasible) and the step's max norm.
 
     Returns
     -------
@@ -136,6 +187,11 @@ def gauss_newton_sqp(
         last_alpha = alpha
         moved = np.max(np.abs(trial - z))
         z = trial
+        if callback is not None:
+            excess = max(
+                0.0, float(np.max(trial_distance)) ** 2 - problem.eps, float(np.max(trial_limits, initial=0.0))
+            )
+            callback(Iteration(iteration, float(trial_value), excess, float(moved)))
         nearly_feasible = np.all(trial_distance <= radius * (1.0 + NEAR)) and np.all(trial_limits <= 1e-9)
         small_change = abs(trial_value - value) <= ftol_rel * (1.0 + abs(value))
         small_step = moved <= xtol_rel * (1.0 + np.max(np.abs(z)))
@@ -157,12 +213,13 @@ def gauss_newton_sqp(
                 if small_step
                 else "merit function settled"
             )
-            return SolverOutcome(z, "CONVERGED", True, f"Gauss-Newton SQP converged: {reason}", iteration, evaluations)
+            return SolverOutcome(
+                z, SolveStatus.CONVERGED, f"Gauss-Newton SQP converged: {reason}", iteration, evaluations
+            )
         if rho >= MAX_PENALTY:
             return SolverOutcome(
                 z,
-                "PENALTY_LIMIT",
-                False,
+                SolveStatus.PENALTY_LIMIT,
                 "Gauss-Newton SQP stopped: the merit penalty reached "
                 f"its cap {MAX_PENALTY:g} (the linearized path constraints are nearly inconsistent "
                 f"here; hand up to {float(trial_distance.max()):.3g} cm off the path)",
@@ -172,8 +229,7 @@ def gauss_newton_sqp(
         if stalled >= STALL_ITERATIONS:
             return SolverOutcome(
                 z,
-                "STALLED",
-                False,
+                SolveStatus.STALLED,
                 "Gauss-Newton SQP stalled: the path constraints cannot "
                 f"be met from here (hand up to {float(trial_distance.max()):.3g} cm off the path)",
                 iteration,
@@ -181,12 +237,11 @@ def gauss_newton_sqp(
             )
         if alpha < 1e-4 and not qp.converged:
             return SolverOutcome(
-                z, "QP_FAILED", False, "Gauss-Newton SQP stopped: the QP subproblem failed", iteration, evaluations
+                z, SolveStatus.QP_FAILED, "Gauss-Newton SQP stopped: the QP subproblem failed", iteration, evaluations
             )
     return SolverOutcome(
         z,
-        "MAXITER_REACHED",
-        False,
+        SolveStatus.MAXITER_REACHED,
         f"Gauss-Newton SQP stopped: {max_iter} iterations without convergence",
         max_iter,
         evaluations,

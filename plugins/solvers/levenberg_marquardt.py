@@ -1,110 +1,52 @@
-"""Levenberg-Marquardt for the penalty form: the objective terms and the path penalty are sums of squares.
-
-With the path penalty ``W sum_j ||r_j||^2`` among the terms, the Gauss-Newton
-Hessian ``H_f + 2 W J_z^T J_z`` (the problem's :meth:`objective_hessian`) is
-the natural model; each step minimizes it plus a damping term within the
-bounds (a bound-constrained QP) and the damping follows the ratio of actual to
-predicted decrease.
-"""
+"""Levenberg-Marquardt (:mod:`motionpred.framework.numerics.levenberg_marquardt`) on the penalty formulation."""
 
 from __future__ import annotations
 
-from typing import Callable
+import time
 
 import numpy as np
-from motionpred.framework.numerics.qp import solve_qp
+from motionpred.framework.checks import positive, positive_integer
+from motionpred.framework.numerics.levenberg_marquardt import levenberg_marquardt
 from motionpred.framework.problem import MotionProblem
-from motionpred.framework.solver import SolverOutcome
+from motionpred.framework.registry import register
+from motionpred.framework.solver import IterationCallback, SolveResult, make_result, start_of
+from motionpred.plugins.solvers.penalty import PenaltyFormulation
 
 
-def levenberg_marquardt(
-    problem: MotionProblem,
-    terms: list,
-    z0: np.ndarray,
-    extra: Callable[[np.ndarray], tuple[float, np.ndarray, np.ndarray]] | None = None,
-    ftol_rel: float = 1e-10,
-    max_iter: int = 200,
-    rows: tuple[np.ndarray, np.ndarray] | None = None,
-) -> SolverOutcome:
-    """Minimize ``sum of terms + extra`` within the design bounds (and ``rows``).
+@register("solver", "levenberg_marquardt")
+class LevenbergMarquardtSolver(PenaltyFormulation):
+    """The penalty formulation (:class:`~motionpred.plugins.solvers.penalty.PenaltyFormulation`) by
+    Levenberg-Marquardt on its sums of squares: the fast path of the seed's DOT runs.
 
     Parameters
     ----------
-    problem : MotionProblem
-    terms : list of Objective
-        The terms to minimize (objectives and the path penalty).
-    z0 : ndarray, shape (N,)
-    extra : callable, optional
-        ``z -> (value, gradient (N,), Gauss-Newton Hessian (N, N))`` of a further
-        penalty (the sampled joint limits); None: none.
+    weight, limit_weight : float
+        The penalty formulation's weights.
     ftol_rel : float
-        Stop when an accepted step changes the value by less than ``ftol_rel (1 + |F|)``.
+        Stop when an accepted step changes the penalized objective by less than ``ftol_rel (1 + |F|)``
+        (default 1e-10).
     max_iter : int
-    rows : (ndarray (M, N), ndarray (M,)), optional
-        Linear inequalities ``A z <= b`` every step keeps (the sampled joint limits,
-        imposed instead of penalized); z0 should meet them. A step whose QP
-        fails counts as rejected.
-
-    Returns
-    -------
-    SolverOutcome
+        Iteration limit (default 3000).
     """
-    lower, upper = problem.maps.lower, problem.maps.upper
-    a, b = rows if rows is not None else (np.zeros((0, problem.n_design)), np.zeros(0))
 
-    def total(point: np.ndarray) -> tuple[float, np.ndarray]:
-        value, gradient = problem.objective(point, terms)
-        if extra is None:
-            return value, gradient
-        more, more_gradient, _ = extra(point)
-        return value + more, gradient + more_gradient
+    def __init__(
+        self, weight: float = 1000.0, limit_weight: float = 1.0e4, ftol_rel: float = 1e-10, max_iter: int = 3000
+    ) -> None:
+        super().__init__(weight, limit_weight)
+        self.ftol_rel = positive("solver.ftol_rel", ftol_rel)
+        self.max_iter = positive_integer("solver.max_iter", max_iter)
 
-    z = np.clip(z0, lower, upper)
-    value, gradient = total(z)
-    evaluations = 1
-    damping = 1e-6
-    active_set = None
-    for iteration in range(1, max_iter + 1):
-        hessian = problem.objective_hessian(z, terms) + (extra(z)[2] if extra is not None else 0.0)
-        scale = np.maximum(np.diag(hessian), 1e-12 * max(1.0, float(np.max(np.diag(hessian)))))
-        while True:
-            damped = hessian + damping * np.diag(scale)
-            qp = solve_qp(damped, gradient, a, b - a @ z, lower - z, upper - z, warm=active_set)
-            active_set = qp.active_set or active_set
-            step = qp.x
-            step = np.clip(z + step, lower, upper) - z
-            predicted = -(gradient @ step + 0.5 * step @ hessian @ step)
-            trial_value, trial_gradient = total(z + step)
-            evaluations += 1
-            if (qp.converged or rows is None) and predicted > 0 and value - trial_value > 1e-4 * predicted:
-                change = value - trial_value
-                z, value, gradient = z + step, trial_value, trial_gradient
-                damping = max(damping / 3.0, 1e-12)
-                break
-            damping *= 4.0
-            if damping > 1e12:
-                return SolverOutcome(
-                    z,
-                    "CONVERGED",
-                    True,
-                    "Levenberg-Marquardt converged: no step decreases the objective",
-                    iteration,
-                    evaluations,
-                )
-        if change <= ftol_rel * (1.0 + abs(value)):
-            return SolverOutcome(
-                z,
-                "CONVERGED",
-                True,
-                "Levenberg-Marquardt converged: objective change below ftol_rel",
-                iteration,
-                evaluations,
-            )
-    return SolverOutcome(
-        z,
-        "MAXITER_REACHED",
-        False,
-        f"Levenberg-Marquardt stopped: {max_iter} iterations without convergence",
-        max_iter,
-        evaluations,
-    )
+    def solve(
+        self, problem: MotionProblem, z0: np.ndarray | None = None, callback: IterationCallback | None = None
+    ) -> SolveResult:
+        began = time.perf_counter()
+        outcome = levenberg_marquardt(
+            problem,
+            self.penalized_terms(problem),
+            start_of(problem, z0),
+            lambda z: self.limit_penalty(problem, z),
+            self.ftol_rel,
+            self.max_iter,
+            callback=callback,
+        )
+        return make_result(problem, outcome, time.perf_counter() - began)

@@ -8,7 +8,15 @@ import numpy as np
 from motionpred.framework.errors import UserError
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import register
-from motionpred.framework.solver import FEASIBILITY_SLACK, Solver, SolveResult, make_result
+from motionpred.framework.solver import (
+    FEASIBILITY_SLACK,
+    IterationCallback,
+    Solver,
+    SolveResult,
+    SolverOutcome,
+    SolveStatus,
+    make_result,
+)
 from scipy.optimize import minimize
 
 
@@ -37,7 +45,9 @@ class PenaltyContinuation(Solver):
             )
         self.weight, self.growth, self.max_rounds = weight, growth, max_rounds
 
-    def solve(self, problem: MotionProblem, z0: np.ndarray | None = None) -> SolveResult:
+    def solve(
+        self, problem: MotionProblem, z0: np.ndarray | None = None, callback: IterationCallback | None = None
+    ) -> SolveResult:
         lower, upper = problem.maps.lower, problem.maps.upper
         z = np.clip(problem.maps.z0 if z0 is None else z0, lower, upper)
         bounds = list(zip(np.where(np.isfinite(lower), lower, None), np.where(np.isfinite(upper), upper, None)))
@@ -63,24 +73,10 @@ class PenaltyContinuation(Solver):
             )
             z, iterations, evaluations = result.x, iterations + result.nit, evaluations + result.nfev
             if problem.max_violation(z) <= FEASIBILITY_SLACK * problem.eps:
-                return make_result(
-                    problem,
-                    z,
-                    "FEASIBLE",
-                    True,
-                    f"continuation: constraints met after {rounds} round(s), weight {weight:g}",
-                    iterations,
-                    evaluations,
-                    time.perf_counter() - began,
-                )
+                message = f"continuation: constraints met after {rounds} round(s), weight {weight:g}"
+                outcome = SolverOutcome(z, SolveStatus.CONVERGED, message, iterations, evaluations)
+                return make_result(problem, outcome, time.perf_counter() - began)
             weight *= self.growth
-        return make_result(
-            problem,
-            z,
-            "MAX_ROUNDS",
-            False,
-            f"continuation: constraints still violated after {self.max_rounds} rounds",
-            iterations,
-            evaluations,
-            time.perf_counter() - began,
-        )
+        message = f"continuation: constraints still violated after {self.max_rounds} rounds"
+        outcome = SolverOutcome(z, SolveStatus.MAXITER_REACHED, message, iterations, evaluations)
+        return make_result(problem, outcome, time.perf_counter() - began)
