@@ -1,7 +1,7 @@
 # @package _global_
 # The seed's alternate formulation (Farrell 2004, sec. 4.5): the 21-DOF reach of sec. 4.4 with
 # sixth-order polynomial joint trajectories (zero end velocity and acceleration, one free
-# coefficient per joint: 21 design variables), displacement, constrained SQP.
+# coefficient per joint: 21 design variables), displacement, the constrained formulation (interior point).
 #   motionpred +experiment=seed_poly6
 defaults:
   - override /model: santos21

@@ -1,6 +1,6 @@
 # @package _global_
 # A reach study: the seed's 21-DOF formulation (santos21 from the all-zero posture, minimum-jerk
-# path, 8 coefficients with zero end velocities, displacement, SQP) toward a 3 x 3 x 3 grid of
+# path, 8 coefficients with zero end velocities, displacement, the constrained interior point) toward a 3 x 3 x 3 grid of
 # 27 targets in front of and beside the body (cm, base frame at the torso centre: x forward,
 # y left (the right arm reaches toward -y), z up; the right shoulder is near (0, -18, 30)):
 #   x (forward)    20, 35, 50

@@ -76,6 +76,10 @@ RENAMED: dict[str, str] = {
     "solver.path_fit": "strategy.path_fit",
     "solver.objective_scales": "strategy.objective_scales",
 }
+#: The old ``solver.fallback`` values, and the solver plugins they name now.
+OLD_FALLBACKS: dict[str, str] = {"scipy": "scipy_slsqp", "nlopt": "nlopt_slsqp"}
+#: The solver names of the old spellings (``solver=sqp``, ``solver=penalty``), which report their new ones.
+OLD_SOLVERS = ("sqp", "penalty")
 #: Old fields with no one new spelling, and what to write instead.
 REMOVED: dict[str, str] = {
     "solver.library": "the algorithm is the solver now: e.g. solver=scipy_slsqp for solver=sqp solver.library=scipy",
@@ -139,7 +143,8 @@ class StrategySettings:
             kind, _, key = old.rpartition(".")
             node = solver if kind == "solver" else config
             if isinstance(node, Mapping) and key in node and (kind != "solver" or node.get("name") not in OLD_SOLVERS):
-                raise UserError(f"{old} was renamed {new}: write {new}={_plain(node[key])}; see docs/solvers.md")
+                value = OLD_FALLBACKS.get(node[key], node[key]) if key == "fallback" else node[key]
+                raise UserError(f"{old} was renamed {new}: write {new}={_plain(value)}; see docs/solvers.md")
         node = config.get(NODE) or {}
         if not isinstance(node, Mapping):
             raise UserError(f"{NODE} must be a mapping of its fields; got {node!r}")
@@ -150,10 +155,6 @@ class StrategySettings:
                 f"{NODE}: unknown field(s) {', '.join(map(repr, unknown))}; accepted: {', '.join(accepted)}"
             )
         return cls(**node)
-
-
-#: The solver names of the old spellings (``solver=sqp``, ``solver=penalty``), which report their new ones.
-OLD_SOLVERS = ("sqp", "penalty")
 
 
 class SolveStrategy:

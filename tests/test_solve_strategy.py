@@ -230,6 +230,10 @@ def test_settings_a_solver_cannot_use_are_refused() -> None:
             "solver.fallback was renamed strategy.fallback: write strategy.fallback=none; see docs/solvers.md",
         ),
         (
+            {"solver": {"name": "interior_point", "fallback": "scipy"}},
+            "solver.fallback was renamed strategy.fallback: write strategy.fallback=scipy_slsqp; see docs/solvers.md",
+        ),
+        (
             {"solver": {"name": "interior_point", "objective_scales": [1.0, 0.3]}},
             "solver.objective_scales was renamed strategy.objective_scales: write "
             "strategy.objective_scales=[1.0,0.3]; see docs/solvers.md",
