@@ -158,7 +158,10 @@ solver continuation  (motionpred-example-plugin)
         "    fields:  weight: float = 1.0\n"
         "    config:  objective=[..., joint_velocity]  (motionpred-example-plugin): sets weight=1.0\n"
     ) in completed.stdout
-    assert "solver sqp  (motionpred)\n    Minimize the objectives subject to the path constraints" in completed.stdout
+    assert (
+        "solver interior_point  (motionpred)\n    Minimize the objectives subject to the path constraints"
+        in completed.stdout
+    )
     assert "\nmodel " not in completed.stdout  # only the kinds asked for
 
 
