@@ -27,7 +27,7 @@ BASE = (
     "path=free",
     "initial_posture=rest",
     "posture_weights={torso:200,clavicle:5}",
-    "solver=penalty",
+    "solver=levenberg_marquardt",
     "plots=false",
 )
 JOINT_JERK = ("objective=[jerk]", "objective.jerk.part_weights={torso:200,clavicle:5}")

@@ -13,7 +13,7 @@ defaults:
   - override /path: minimum_jerk
   - override /trajectory: bspline
   - override /objective: [torque]
-  - override /solver: sqp
+  - override /solver: interior_point
 
 initial_posture: zeros
 plots: false

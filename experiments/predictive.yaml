@@ -18,7 +18,7 @@
 defaults:
   - override /path: free
   - override /trajectory: poly6
-  - override /solver: penalty
+  - override /solver: levenberg_marquardt
   - override /objective: [jerk]
 
 initial_posture: rest

@@ -86,7 +86,7 @@ def test_route_2_the_optuna_sampler_prefix(sentinel: Path, tmp_path: Path, capsy
         "defaults:\n  - override /hydra/sweeper: optuna\n  - override /hydra/sweeper/sampler: cmaes\n"
         "hydra:\n  mode: MULTIRUN\n  sweeper:\n    sampler:\n      independent_sampler:\n"
         f"        _target_: optuna.samplers._cmaes.np.load\n        file: {tmp_path / 'notes.pkl'}\n"
-        "        allow_pickle: true\n    params:\n      restarts: 0,1\n",
+        "        allow_pickle: true\n    params:\n      eps: 1.0e-4,2.0e-4\n",
     )
     line = refused([f"--config-dir={folder}", *JOB, "+experiment=outside"], tmp_path, capsys)
     assert line.startswith(
@@ -210,16 +210,16 @@ def test_what_a_file_may_set_passes(tmp_path: Path) -> None:
     folder = experiment(
         tmp_path,
         "defaults:\n  - override /hydra/sweeper: optuna\n  - override /hydra/launcher: joblib\n"
-        "restarts: 1\nobjective:\n  displacement:\n    weight: 2.0\n"
+        "n_time: 21\nobjective:\n  displacement:\n    weight: 2.0\n"
         "hydra:\n  mode: MULTIRUN\n  launcher:\n    n_jobs: 2\n  sweeper:\n    n_trials: 4\n    direction: minimize\n"
-        "    sampler:\n      seed: 7\n    params:\n      restart_scale: interval(1e-5, 1e-3)\n"
+        "    sampler:\n      seed: 7\n    params:\n      eps: interval(1e-5, 1e-3)\n"
         "      objective.displacement.weight: 1,2\n",
     )
     preflight(app, [f"--config-dir={folder}", *JOB, "+experiment=outside"])  # no refusal
 
 
 def test_a_sweep_from_a_file_may_choose_experiments(tmp_path: Path) -> None:
-    folder = experiment(tmp_path, "restarts: 1\n", "first")
+    folder = experiment(tmp_path, "n_time: 21\n", "first")
     experiment(
         tmp_path, "hydra:\n  mode: MULTIRUN\n  sweeper:\n    params:\n      experiment: first,seed_poly6\n", "both"
     )
@@ -232,9 +232,9 @@ def test_a_sweep_from_a_file_may_choose_experiments(tmp_path: Path) -> None:
 def test_a_sweep_value_must_resolve_to_plain_data(tmp_path: Path) -> None:
     folder = experiment(
         tmp_path,
-        "hydra:\n  mode: MULTIRUN\n  sweeper:\n    params:\n      restarts: ${payload}\n",
+        "hydra:\n  mode: MULTIRUN\n  sweeper:\n    params:\n      n_time: ${payload}\n",
     )
-    with pytest.raises(UserError, match=r"^hydra\.sweeper\.params\.restarts: its value from a config file does not"):
+    with pytest.raises(UserError, match=r"^hydra\.sweeper\.params\.n_time: its value from a config file does not"):
         preflight(app, [f"--config-dir={folder}", *JOB, "+experiment=outside"])
 
 

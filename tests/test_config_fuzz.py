@@ -56,7 +56,7 @@ def code_nodes(folder: str) -> st.SearchStrategy:
 def hydra_entries(folder: str) -> st.SearchStrategy:
     """``(dotted hydra key, value)`` pairs, harmless and not."""
     code = code_nodes(folder)
-    sweep_keys = st.sampled_from(["restarts", "restart_scale", "allow_targets", "notes", "hydra.job.chdir"])
+    sweep_keys = st.sampled_from(["n_time", "eps", "allow_targets", "notes", "hydra.job.chdir"])
     return st.one_of(
         st.tuples(st.just("mode"), st.sampled_from(["MULTIRUN", "RUN"])),
         st.tuples(st.just("callbacks.x"), code),
@@ -82,7 +82,7 @@ def top_entries(folder: str) -> st.SearchStrategy:
     return st.one_of(
         st.tuples(st.just("payload"), code),
         st.tuples(st.just("notes"), st.sampled_from([1, "text"])),
-        st.tuples(st.just("restarts"), st.sampled_from([0, 1, "${payload}"])),
+        st.tuples(st.just("n_time"), st.sampled_from([15, 21, "${payload}"])),
         st.tuples(st.just("allow_targets"), st.booleans()),
         st.tuples(st.just("model"), code),
         st.tuples(st.just("solver"), st.sampled_from([{"max_iter": 1}, {"max_iter": 1, "callback": "${payload}"}])),
@@ -106,7 +106,7 @@ def choices() -> st.SearchStrategy:
 
 
 def nest(entries: list[tuple[str, object]]) -> dict:
-    """A mapping from dotted keys (``sweeper.params.restarts`` keeps ``restarts`` whole below ``params``)."""
+    """A mapping from dotted keys (``sweeper.params.n_time`` keeps ``n_time`` whole below ``params``)."""
     tree: dict = {}
     for key, value in entries:
         head, _, param = key.partition("sweeper.params.")

@@ -23,7 +23,7 @@ from motionpred.framework.testing import (
 FREE_REST = [
     "path=free",
     "initial_posture=rest",
-    "solver=penalty",
+    "solver=levenberg_marquardt",
     "objective=[jerk]",
     "objective.jerk.part_weights={torso:200,clavicle:5}",
     "posture_weights={torso:200,clavicle:5}",
@@ -94,7 +94,7 @@ def test_a_free_reach_from_rest_ends_at_rest_on_the_target_off_the_line(tmp_path
 @pytest.mark.parametrize(
     ("overrides", "message"),
     [
-        (["solver=sqp"], r"solver\.library 'interior_point' holds the hand to the path at every instant"),
+        (["solver=interior_point"], r"solver interior_point holds the hand to the path at every instant"),
         (["trajectory.zero_end_velocity=false"], r"a free path needs a trajectory that holds the joints still"),
     ],
 )
@@ -116,7 +116,7 @@ def test_a_via_point_is_constrained_at_its_instant_and_the_reference_passes_thro
 
 def test_a_reach_through_a_via_point_passes_it_within_eps() -> None:
     via = "path.via=[{t: 0.5, point: [30, -45, 30]}]"
-    solved = run(composed_config(["+experiment=predictive", "plots=false", via, "solver=sqp", "solver.library=scipy"]))
+    solved = run(composed_config(["+experiment=predictive", "plots=false", via, "solver=scipy_slsqp"]))
     samples = solved.problem.samples(solved.result.z)
     assert solved.result.success
     assert np.sum((samples.hand[21] - [30.0, -45.0, 30.0]) ** 2) <= solved.problem.eps * 1.01

@@ -7,8 +7,9 @@ import time
 
 import numpy as np
 from motionpred.framework.numerics import kernel_timing, numba_cache  # noqa: F401  (numba_cache starts the clock)
-from motionpred.framework.numerics.restarts import solve_with_restarts
-from motionpred.framework.solver import SolveResult
+from motionpred.framework.solve_strategy import SolveStrategy, StrategySettings
+from motionpred.framework.solver import Solver, SolveResult, SolveStatus
+from motionpred.framework.testing import small_problem
 from numba import njit
 
 
@@ -40,19 +41,19 @@ def test_a_compilation_is_timed_and_announced_once() -> None:
     assert numba_cache.cache_folder().name in lines[0]
 
 
-class CompilingSolver:
+class CompilingSolver(Solver):
     """A solver whose solve compiles a kernel and reports its whole wall time."""
 
     plugin_name = "compiling"
 
-    def solve(self, problem, z0=None) -> SolveResult:
+    def solve(self, problem, z0=None, callback=None) -> SolveResult:
         began = time.perf_counter()
         fresh_kernel()(np.ones(2))
         self.wall = time.perf_counter() - began
         return SolveResult(
             z=np.zeros(1),
             q=np.zeros((1, 1)),
-            status="OK",
+            status=SolveStatus.CONVERGED,
             success=True,
             message="",
             iterations=1,
@@ -63,18 +64,10 @@ class CompilingSolver:
         )
 
 
-class FakeMaps:
-    z0 = np.zeros(1)
-
-
-class FakeProblem:
-    maps = FakeMaps()
-
-
 def test_solve_times_leave_out_kernel_compilation() -> None:
     solver = CompilingSolver()
     before = kernel_timing.kernel_seconds()
-    result = solve_with_restarts(solver, FakeProblem())
+    result = SolveStrategy(solver, StrategySettings(retries=0, fallback="none", path_fit=False)).solve(small_problem())
     compiled = kernel_timing.kernel_seconds() - before
     assert compiled > 0.0
     assert result.solve_seconds == solver.wall - compiled

@@ -10,11 +10,12 @@ from motionpred.framework.config.loading import CONF_DIR
 from motionpred.framework.config.settings import FIELDS, Settings
 from motionpred.framework.dynamics.load import load_from_config
 from motionpred.framework.errors import UserError
+from motionpred.framework.solve_strategy import StrategySettings
 
 
 def test_the_schema_is_the_top_level_of_config_yaml() -> None:
     written = yaml.safe_load((CONF_DIR / "config.yaml").read_text(encoding="utf-8"))
-    top = {key: value for key, value in written.items() if key not in ("defaults", "hydra")}
+    top = {key: value for key, value in written.items() if key not in ("defaults", "hydra", "strategy")}
     assert list(top) == list(FIELDS)
     defaults = {field.name: field.default for field in dataclasses.fields(Settings)}
     written_values = {**top, "target": tuple(top["target"]), "export": tuple(top["export"])}
@@ -23,21 +24,18 @@ def test_the_schema_is_the_top_level_of_config_yaml() -> None:
 
 
 def test_parsed_values_are_typed() -> None:
-    settings = Settings.parse({"target": [1, 2, 3], "start": [0, 0, 1], "restarts": 3, "eps": 1})
+    settings = Settings.parse({"target": [1, 2, 3], "start": [0, 0, 1], "threads": 3, "eps": 1})
     assert settings.target == (1.0, 2.0, 3.0) and settings.start == (0.0, 0.0, 1.0)
-    assert settings.restarts == 3 and settings.eps == 1.0 and isinstance(settings.eps, float)
+    assert settings.threads == 3 and settings.eps == 1.0 and isinstance(settings.eps, float)
     with pytest.raises(dataclasses.FrozenInstanceError):
-        settings.restarts = 4  # type: ignore[misc]
+        settings.threads = 4  # type: ignore[misc]
 
 
 @pytest.mark.parametrize(
     "config, message",
     [
-        (
-            {"restarts": 10**9},
-            "restarts must be at most 1000 (motionpred.framework.config.limits.MAX_RESTARTS); got 1000000000",
-        ),
-        ({"restarts": -1}, "restarts must be an integer >= 0; got -1"),
+        ({"export": ["fbx"]}, "export: unknown format 'fbx'; accepted: osim, trc, bvh, c3d or all"),
+        ({"load": {"mass_kg": -1.0}}, "load.mass_kg must lie in [0, 50] kg; got -1.0"),
         ({"threads": 0}, "threads must be an integer >= 1; got 0"),
         (
             {"threads": 10**6},
@@ -58,4 +56,24 @@ def test_parsed_values_are_typed() -> None:
 def test_bad_values_name_the_field(config: dict, message: str) -> None:
     with pytest.raises(UserError) as error:
         Settings.parse(config)
+    assert str(error.value) == message
+
+
+@pytest.mark.parametrize(
+    "node, message",
+    [
+        (
+            {"restarts": 10**9},
+            "strategy.restarts must be at most 1000 (motionpred.framework.config.limits.MAX_RESTARTS); got 1000000000",
+        ),
+        ({"restarts": -1}, "strategy.restarts must be an integer >= 0; got -1"),
+        (
+            {"retries": 10**9},
+            "strategy.retries must be at most 100 (motionpred.framework.config.limits.MAX_RETRIES); got 1000000000",
+        ),
+    ],
+)
+def test_the_strategy_is_bounded(node: dict, message: str) -> None:
+    with pytest.raises(UserError) as error:
+        StrategySettings.from_config({"strategy": node})
     assert str(error.value) == message

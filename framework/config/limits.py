@@ -46,6 +46,8 @@ MAX_CONFIG_FILES = 2000
 #: ``restarts``, extra solves from perturbed starts. The studies here use up to 8; each restart keeps
 #: its result until the best is chosen, so 1e9 of them grew to gigabytes before failing.
 MAX_RESTARTS = 1000
+#: The most retries of a failed attempt (``strategy.retries``), each a whole solve.
+MAX_RETRIES = 100
 #: ``threads``, BLAS and OpenMP threads per process. The largest workstations have a few hundred cores.
 MAX_THREADS = 1024
 #: Levels of nesting of a YAML document (a config is about 6 deep, a model table 4). Python's YAML

@@ -5,7 +5,9 @@ single source of those defaults in the code (a test keeps ``conf/config.yaml`` e
 checks: :meth:`Settings.parse` validates a composed config and returns the settings every module reads.
 The plugin groups (``model``, ``objective``, ...) are not fields here: each plugin declares its own fields
 by its constructor (:mod:`motionpred.framework.config.plugin_fields`), and the groups are the registry's
-kinds (:data:`motionpred.framework.registry.KINDS`), so a new plugin or group needs no edit of this module.
+kinds (:data:`motionpred.framework.registry.KINDS`), so a new plugin or group needs no edit of this module;
+the ``strategy`` node has its own schema
+(:class:`motionpred.framework.solve_strategy.StrategySettings`).
 
 To add a top-level field: add it to ``conf/config.yaml`` (with its comment, which ``motionpred --help`` shows),
 add the field with the same default to :class:`Settings`, and check its value in :meth:`Settings.parse`;
@@ -19,8 +21,8 @@ from dataclasses import dataclass
 from typing import Any, Mapping
 
 import numpy as np
-from motionpred.framework.checks import non_negative_integer, one_of, positive, positive_integer, vector3
-from motionpred.framework.config.limits import MAX_N_TIME, MAX_POSITION_CM, MAX_RESTARTS, MAX_THREADS
+from motionpred.framework.checks import one_of, positive, positive_integer, vector3
+from motionpred.framework.config.limits import MAX_N_TIME, MAX_POSITION_CM, MAX_THREADS
 from motionpred.framework.dynamics.load import Load, load_from_config
 from motionpred.framework.errors import UserError
 from motionpred.framework.export.writers import checked_formats
@@ -51,10 +53,6 @@ class Settings:
         Instants on the path, 2 to :data:`~motionpred.framework.config.limits.MAX_N_TIME`.
     eps : float
         cm^2: the hand's squared distance to the path allowed at every instant.
-    restarts : int
-        Perturbed extra starts, 0 to :data:`~motionpred.framework.config.limits.MAX_RESTARTS`.
-    restart_scale : float
-        rad: standard deviation of those perturbations.
     duration : float
         s: the movement's duration.
     reversal_threshold : float
@@ -79,8 +77,6 @@ class Settings:
     posture_weights: Any = None
     n_time: int = 43
     eps: float = 1.0e-4
-    restarts: int = 0
-    restart_scale: float = 1.0e-4
     duration: float = 1.0
     reversal_threshold: float = 2.0
     limit_margin: float = 0.05
@@ -122,8 +118,6 @@ class Settings:
             posture_weights=values["posture_weights"],
             n_time=n_time(values["n_time"]),
             eps=positive("eps", values["eps"]),
-            restarts=at_most("restarts", non_negative_integer("restarts", values["restarts"]), MAX_RESTARTS),
-            restart_scale=positive("restart_scale", values["restart_scale"]),
             duration=positive("duration", values["duration"]),
             reversal_threshold=positive("reversal_threshold", values["reversal_threshold"]),
             limit_margin=margin,

@@ -4,7 +4,7 @@ numba loads or compiles a kernel on its first call with new argument types,
 holding its global compiler lock; a listener on the lock's events
 (``numba:compiler_lock``) adds up the time it is held, outermost holds only.
 The solve and posture times a run reports leave it out
-(:func:`motionpred.framework.numerics.restarts.solve_with_restarts`,
+(:class:`motionpred.framework.solve_strategy.SolveStrategy`,
 :func:`motionpred.framework.run.pipeline.run`), which report it apart, so that a
 first solve in a fresh process reports the solve's own time.
 :func:`announce_compiles` prints one line when numba compiles (a first run, or

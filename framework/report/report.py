@@ -42,6 +42,7 @@ from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormat
 from motionpred.framework.errors import UserError
 from motionpred.framework.model import BODY_PARTS, KinematicModel
 from motionpred.framework.registry import REGISTRY
+from motionpred.framework.report.convergence_plot import sweep_convergence_figure
 from motionpred.framework.report.drawing import (
     PATH_COLOR,
     TARGET_MARKER,
@@ -164,6 +165,7 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame, pdf: bool = False) -> P
         ("report_snapshots.png", lambda: snapshots_figure(sweep_dir, finished)),
         ("report_reach.png", lambda: reach_figure(finished)),
         ("report_targets.png", lambda: target_map(summary)),
+        ("report_convergence.png", lambda: sweep_convergence_figure(sweep_dir, finished)),
     ]
     for name, make in makers:
         made = make()

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Mapping
 
 import numpy as np
@@ -17,7 +17,6 @@ from motionpred.framework.dynamics.inverse import InverseDynamics
 from motionpred.framework.errors import UserError
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.numerics.kernel_timing import kernel_seconds
-from motionpred.framework.numerics.restarts import solve_with_restarts
 from motionpred.framework.objective import MotionContext, Objective
 from motionpred.framework.part_weights import checked_part_weights, weights_by_part
 from motionpred.framework.path import Path
@@ -26,6 +25,7 @@ from motionpred.framework.registry import REGISTRY
 from motionpred.framework.run.end_velocity import check_end_velocities
 from motionpred.framework.run.posture import predict_posture
 from motionpred.framework.run.threads import limited_threads
+from motionpred.framework.solve_strategy import SolveStrategy
 from motionpred.framework.solver import Solver, SolveResult
 from motionpred.framework.trajectory import Trajectory
 
@@ -216,10 +216,14 @@ def run(config: Mapping[str, Any], settings: Settings | None = None) -> Run:
     config = plain(config)
     settings = Settings.parse(config) if settings is None else settings
     plugins = build_plugins(config)
+    strategy = SolveStrategy.from_config(config, plugins.solver)
     with limited_threads(settings.threads):
         problem, target, posture_seconds = build_problem(config, plugins, settings)
-        result = solve_with_restarts(plugins.solver, problem, settings.restarts, settings.restart_scale)
-    result.posture_seconds = posture_seconds
-    result.kernel_seconds = kernel_seconds() - kernels
-    result.total_seconds = time.perf_counter() - began
+        result = strategy.solve(problem)
+    result = replace(
+        result,
+        posture_seconds=posture_seconds,
+        kernel_seconds=kernel_seconds() - kernels,
+        total_seconds=time.perf_counter() - began,
+    )
     return Run(plugins=plugins, problem=problem, result=result, target=target)
