@@ -9,6 +9,7 @@ references are the best of several configurations.
 
 from __future__ import annotations
 
+import importlib.util
 from pathlib import Path
 
 import pytest
@@ -50,16 +51,24 @@ def test_seed_15dof_penalty_fast_path_matches_lbfgsb(tmp_path: Path) -> None:
     assert fast["metrics"]["max_distance_cm"] == pytest.approx(plain["metrics"]["max_distance_cm"], rel=1e-2)
 
 
+#: Independent constrained solvers, each alone (no retries, fallback or path fit), whose best feasible optimum is the
+#: reference: scipy's and nlopt's SLSQP and IPOPT itself on the lifted problem (where cyipopt is installed).
+REFERENCES = ("scipy_slsqp", "nlopt_slsqp", *(("ipopt",) if importlib.util.find_spec("cyipopt") else ()))
+ALONE = ["strategy.retries=0", "strategy.fallback=none", "strategy.path_fit=false"]
+
+
 @pytest.mark.parametrize("target", [(20, -65, 0), (20, -65, 25), (35, -65, 0)])
-def test_fast_path_is_within_1_percent_of_slsqp_on_other_targets(target: tuple[int, int, int]) -> None:
-    """Targets of ``+experiment=sweep_targets`` where scipy's SLSQP ends feasible (5 of its 27; which ones moves
-    with round-off, as SLSQP's LSQ subproblem fails on the others).
+def test_fast_path_is_within_1_percent_of_the_reference_solvers_on_other_targets(target: tuple[int, int, int]) -> None:
+    """Targets of ``+experiment=sweep_targets``: at most 1 % above the best optimum the reference solvers reach
+    feasibly (which of them end feasible moves with round-off and the library's version: SLSQP's LSQ subproblem
+    fails on many targets, so at least one of them must).
 
     The fast path solves from the initial guess and 4 perturbed starts (the problems have close local minima).
     """
     sweep = ["+experiment=sweep_targets", *(f"grid.{axis}={value}" for axis, value in zip("xyz", target))]
-    plain = run(composed_config([*sweep, "solver=scipy_slsqp"])).result
-    assert plain.success, plain.message
+    references = [run(composed_config([*sweep, f"solver={solver}", *ALONE])).result for solver in REFERENCES]
+    feasible = [result.objective for result in references if result.success]
+    assert feasible, "; ".join(result.message for result in references)
     fast = run(composed_config([*sweep, f"strategy.restarts={RESTARTS}"])).result
     assert fast.success, fast.message
-    assert fast.objective <= ABOVE * plain.objective
+    assert fast.objective <= ABOVE * min(feasible)
