@@ -14,9 +14,6 @@ markdown_extensions:
       permalink: true
   - admonition
   - pymdownx.superfences
-# Pages listed here that do not exist (yet) are left out of the navigation by the hook.
-hooks:
-  - tools/mkdocs_existing_pages.py
 nav:
   - Home: index.md
   - Configuration: configuration.md
@@ -24,6 +21,8 @@ nav:
   - Reach studies: batch.md
   - Solvers: solvers.md
   - Dynamics: dynamics.md
+  - Predicted hand paths: predictive.md
+  - Initial postures: initial_postures.md
   - Safety of configs: safety.md
   - Viewer: viewer.md
   - Export: export.md
