@@ -32,7 +32,10 @@ def test_argparse_help_is_plain_text(module, capsys: pytest.CaptureFixture[str])
 
 def test_motionpred_help_is_plain_text() -> None:
     text = launch.help_text()
-    assert text.startswith("usage: motionpred ") and "solver      penalty, sqp" in text
+    assert text.startswith("usage: motionpred ")
+    solvers = next(line.split(None, 1)[1] for line in text.splitlines() if line.startswith("  solver ")).split(", ")
+    assert solvers[:3] == ["gauss_newton_sqp", "interior_point", "ipopt"]
+    assert "sqp" not in solvers and "penalty" not in solvers  # the old names only name the new ones
     assert not [mark for mark in _MARKUP if mark in text]
 
 
@@ -70,6 +73,12 @@ def test_a_run_prints_a_unit_beside_every_value(tmp_path) -> None:
         "evaluations": 115,
         "solve_seconds": 0.0211,
         "posture_seconds": 0.0022,
+        "kernel_seconds": 0.4,
+        "criteria_met": 5,
+        "criteria_checked": 8,
+        "hand_path_straightness": 0.1234,
+        "hand_speed_peak_ratio": 1.876,
+        "hand_speed_peak_fraction": 0.5,
     }
     lines = summary_lines({"success": True, "message": "converged", "metrics": metrics}, tmp_path)
     assert lines[1] == "  hand-to-path distance: max 0.1000 mm at the 43 instants, max 0.1240 mm on the 10x grid"
@@ -77,4 +86,8 @@ def test_a_run_prints_a_unit_beside_every_value(tmp_path) -> None:
         "  displacement 110.5614 rad^2 (weighted)  reversals >= 2 deg 22 (arm 7)  wasted motion 50 %  "
         "trunk range 13.8 deg"
     )
-    assert lines[3].endswith("solve 21.1 ms, posture prediction 2.2 ms")
+    assert lines[3] == (
+        "  literature criteria met 5 of 8 (docs/realism.md): straightness 0.123, hand speed peak/mean 1.88 at 0.50 "
+        "of the movement"
+    )
+    assert lines[4].endswith("solve 21.1 ms, posture prediction 2.2 ms, kernel loading 400 ms")

@@ -157,7 +157,7 @@ def test_natural_formulation_settings() -> None:
 def test_predictive_reaches_on_a_free_path_from_rest_by_joint_jerk() -> None:
     config, _ = composed(["+experiment=predictive"])
     assert config["path"]["name"] == "free" and config["initial_posture"] == "rest"
-    assert config["trajectory"]["name"] == "poly6" and config["solver"]["name"] == "penalty"
+    assert config["trajectory"]["name"] == "poly6" and config["solver"]["name"] == "levenberg_marquardt"
     assert list(config["objective"]) == ["jerk"]
     problem, _, _ = build_problem(config, build_plugins(config))
     assert problem.n_design == 21

@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 #: The config groups a user chooses options of, in the order they are listed.
-GROUPS = ("model", "path", "trajectory", "objective", "solver", "experiment")
+GROUPS = ("model", "path", "trajectory", "objective", "solver", "subject", "experiment")
 USAGE = """\
 usage: motionpred [GROUP=OPTION ...] [FIELD=VALUE ...] [+experiment=NAME] [-m] [--cfg job] [--config-dir DIR]
 
@@ -24,12 +24,20 @@ without running it; --config-dir DIR adds a folder of your own config files; --h
 """
 
 
+#: How the config of an old option name begins (``solver=sqp``): it only names the new spelling, and is not listed.
+OLD_NAME = "# Old name:"
+
+
 def group_options(folders: list[Path]) -> dict[str, list[str]]:
-    """The option names of each group in :data:`GROUPS` found in ``folders`` (each laid out like ``conf/``)."""
+    """The option names of each group in :data:`GROUPS` found in ``folders`` (each laid out like ``conf/``),
+    without the old names (:data:`OLD_NAME`)."""
     options: dict[str, list[str]] = {group: [] for group in GROUPS}
     for folder in folders:
         for group in GROUPS:
-            options[group].extend(sorted(path.stem for path in (folder / group).glob("*.yaml")))
+            paths = sorted((folder / group).glob("*.yaml"))
+            options[group].extend(
+                path.stem for path in paths if not path.read_text(encoding="utf-8").startswith(OLD_NAME)
+            )
     return options
 
 
