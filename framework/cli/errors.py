@@ -18,6 +18,7 @@ mistakes included.
 
 from __future__ import annotations
 
+import argparse
 import os
 import sys
 from pathlib import Path
@@ -123,6 +124,28 @@ def renamed_field_line(key: str, text: str) -> str | None:
     if key in REMOVED:
         return f"{key} was removed: {REMOVED[key]}; see docs/solvers.md"
     return None
+
+
+def run_command(
+    prog: str,
+    parser: argparse.ArgumentParser,
+    argv: Sequence[str] | None,
+    command: Callable[[argparse.Namespace], int],
+) -> int:
+    """Parse ``argv`` with ``parser`` and return ``command(args)``: the exit status of a console script.
+
+    argparse's own usage errors keep their status (2); a :class:`UserError` or an ``OSError`` in the command
+    ends it with one line on stderr (``PROG: error: ...``) and status 2.
+    """
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as stop:  # argparse has printed its usage line and message
+        return int(stop.code or 0)
+    try:
+        return command(args)
+    except (UserError, OSError) as error:
+        print(f"{prog}: error: {os_error_line(error) if isinstance(error, OSError) else error}", file=sys.stderr)
+        return 2
 
 
 def os_error_line(error: OSError) -> str:

@@ -19,8 +19,7 @@ import time
 from pathlib import Path
 from typing import Sequence
 
-from motionpred.framework.cli.errors import os_error_line
-from motionpred.framework.errors import UserError
+from motionpred.framework.cli.errors import run_command
 
 PROG = "motionpred-export"
 
@@ -45,15 +44,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``motionpred-export``; returns the exit status (0, or 2 on a user error)."""
-    try:
-        args = build_parser().parse_args(argv)
-    except SystemExit as stop:  # argparse has printed its usage line and message
-        return int(stop.code or 0)
-    try:
-        return _run(args.run, [name.strip() for value in (args.format or ["all"]) for name in value.split(",")])
-    except (UserError, OSError) as error:
-        print(f"{PROG}: error: {os_error_line(error) if isinstance(error, OSError) else error}", file=sys.stderr)
-        return 2
+    return run_command(
+        PROG,
+        build_parser(),
+        argv,
+        lambda args: _run(args.run, [name.strip() for value in (args.format or ["all"]) for name in value.split(",")]),
+    )
 
 
 def _run(folder: Path, names: list[str]) -> int:

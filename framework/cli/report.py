@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Sequence
 
-from motionpred.framework.cli.errors import os_error_line
+from motionpred.framework.cli.errors import run_command
 from motionpred.framework.errors import UserError
 
 if TYPE_CHECKING:
@@ -47,15 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``motionpred-report``; returns the exit status (0, or 2 on a user error)."""
-    try:
-        args = build_parser().parse_args(argv)
-    except SystemExit as stop:  # argparse has printed its usage line and message
-        return int(stop.code or 0)
-    try:
-        return _run(args.sweep_dir, args.pdf)
-    except (UserError, OSError) as error:
-        print(f"{PROG}: error: {os_error_line(error) if isinstance(error, OSError) else error}", file=sys.stderr)
-        return 2
+    return run_command(PROG, build_parser(), argv, lambda args: _run(args.sweep_dir, args.pdf))
 
 
 def _run(sweep_dir: Path, pdf: bool = False) -> int:

@@ -19,7 +19,7 @@ import webbrowser
 from pathlib import Path
 from typing import Sequence
 
-from motionpred.framework.cli.errors import os_error_line
+from motionpred.framework.cli.errors import run_command
 from motionpred.framework.errors import UserError
 
 PROG = "motionpred-view"
@@ -40,15 +40,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``motionpred-view``; returns the exit status (0, or 2 on a user error)."""
-    try:
-        args = build_parser().parse_args(argv)
-    except SystemExit as stop:  # argparse has printed its usage line and message
-        return int(stop.code or 0)
-    try:
-        page = viewer_page(args.folder)
-    except (UserError, OSError) as error:
-        print(f"{PROG}: error: {os_error_line(error) if isinstance(error, OSError) else error}", file=sys.stderr)
-        return 2
+    return run_command(PROG, build_parser(), argv, _show)
+
+
+def _show(args: argparse.Namespace) -> int:
+    """Write (for a sweep) and open the page of ``args.folder``, printing its path."""
+    page = viewer_page(args.folder)
     print(f"{PROG}: {page}")
     shown = _jobs_left_out(args.folder)
     if shown:
