@@ -66,8 +66,9 @@ from motionpred.framework.model import KinematicModel  # noqa: E402
 from motionpred.framework.registry import REGISTRY  # noqa: E402
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory  # noqa: E402
 from motionpred.framework.run.batch import default_workers, grid_targets, run_batch  # noqa: E402
-from motionpred.framework.run.pipeline import END_POSTURE_TIGHTENING, Run, build_plugins, build_problem  # noqa: E402
+from motionpred.framework.run.pipeline import END_POSTURE_TIGHTENING, build_plugins, build_problem  # noqa: E402
 from motionpred.framework.run.posture import predict_posture  # noqa: E402
+from motionpred.framework.run_record import Run  # noqa: E402
 from motionpred.framework.solve_strategy import OLD_SOLVERS, SolveStrategy  # noqa: E402
 from motionpred.framework.testing import composed_config  # noqa: E402
 from scipy.optimize import minimize  # noqa: E402

@@ -44,7 +44,8 @@ from motionpred.framework.results.files import result_record  # noqa: E402
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings  # noqa: E402
 from motionpred.framework.run.batch import grid_targets, run_batch  # noqa: E402
 from motionpred.framework.run.batch_solve import target_row  # noqa: E402
-from motionpred.framework.run.pipeline import Plugins, Run, build_plugins, build_problem  # noqa: E402
+from motionpred.framework.run.pipeline import build_plugins, build_problem  # noqa: E402
+from motionpred.framework.run_record import Plugins, Run  # noqa: E402
 from motionpred.framework.solve_strategy import SolveStrategy  # noqa: E402
 from motionpred.framework.testing import composed_config  # noqa: E402
 

@@ -18,7 +18,8 @@ from motionpred.framework.errors import UserError
 from motionpred.framework.export.run_motion import load_run_motion
 from motionpred.framework.export.writers import checked_formats
 from motionpred.framework.results.files import problem_record, trajectory_table, write_csv, write_json
-from motionpred.framework.run.pipeline import Run, build_plugins, build_problem
+from motionpred.framework.run.pipeline import build_plugins, build_problem
+from motionpred.framework.run_record import Run
 from motionpred.framework.testing import composed_config
 from scipy.spatial.transform import Rotation
 

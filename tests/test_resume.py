@@ -12,7 +12,8 @@ from pathlib import Path
 
 import pytest
 from app_runner import run_app
-from motionpred.framework.run.resume import completed, config_digest
+from motionpred.framework.results.provenance import config_digest
+from motionpred.framework.run.resume import completed
 
 REPO = Path(__file__).resolve().parents[1]
 #: A quick job (the URDF example arm, well under a second) and six of them in a sweep.

@@ -80,11 +80,15 @@ from motionpred.framework.config.targets import SETTING, allowed_by_user  # noqa
 from motionpred.framework.errors import UserError  # noqa: E402
 from motionpred.framework.results.aggregate import CRASHED, MISSING, SUMMARY_FILE  # noqa: E402
 from motionpred.framework.results.files import write_json  # noqa: E402
-from motionpred.framework.results.provenance import git_commit, machine, package_versions  # noqa: E402
+from motionpred.framework.results.provenance import (  # noqa: E402
+    config_digest,  # noqa: E402
+    git_commit,
+    machine,
+    package_versions,
+)
 from motionpred.framework.run.batch import BATCH_INFO_FILE, batch_targets, default_workers, run_batch, write_batch  # noqa: E402
 from motionpred.framework.run.batch_executors import EXECUTORS  # noqa: E402
 from motionpred.framework.run.batch_resume import ROWS_FILE, finished_rows  # noqa: E402
-from motionpred.framework.run.resume import config_digest  # noqa: E402
 from motionpred.framework.run.run_lock import FolderRefused, held  # noqa: E402
 from omegaconf import OmegaConf, open_dict  # noqa: E402
 from omegaconf.errors import OmegaConfBaseException  # noqa: E402

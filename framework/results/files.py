@@ -10,8 +10,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from motionpred.framework.results.atomic import write_atomic
 from motionpred.framework.results.dynamics_outputs import motion_columns, peaks_by_joint
-from motionpred.framework.run.pipeline import Run
-from motionpred.framework.run.resume import config_digest
+from motionpred.framework.results.provenance import config_digest
+from motionpred.framework.run_record import Run
 
 if TYPE_CHECKING:
     import pandas as pd

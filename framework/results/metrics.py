@@ -12,7 +12,7 @@ from motionpred.framework.model import BODY_PARTS
 from motionpred.framework.results import realism
 from motionpred.framework.results.criteria import criteria_metrics
 from motionpred.framework.results.dynamics_outputs import dynamics_metrics
-from motionpred.framework.run.pipeline import Run
+from motionpred.framework.run_record import Run
 from motionpred.framework.trajectory import TrajectoryMaps
 
 #: Grid density for the between-instant checks, relative to the instants.

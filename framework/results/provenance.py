@@ -1,12 +1,27 @@
-"""Where numbers came from: the versions of the packages that made them, the git commit of the code and the machine."""
+"""Where numbers came from: the config (its digest), the versions of the packages that made them, the git commit of
+the code and the machine."""
 
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 import platform
 import subprocess
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
+from typing import Any, Mapping
+
+#: Config keys that do not change a run's files (left out of the digest).
+NOT_IN_DIGEST = ("resume", "score")
+
+
+def config_digest(config: Mapping[str, Any]) -> str:
+    """SHA-256 of the config (less :data:`NOT_IN_DIGEST`) as canonical JSON."""
+    kept = {key: value for key, value in config.items() if key not in NOT_IN_DIGEST}
+    text = json.dumps(kept, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
 
 #: The distributions whose versions a sweep records, when installed.
 PACKAGES: tuple[str, ...] = (

@@ -27,10 +27,11 @@ from multiprocessing.process import BaseProcess
 from typing import Any, Iterator, Mapping
 
 from motionpred.framework.errors import UserError
+from motionpred.framework.results.provenance import config_digest
 from motionpred.framework.run.batch_schedule import Schedule, Task
 from motionpred.framework.run.batch_solve import solve_task
-from motionpred.framework.run.pipeline import Plugins, build_plugins
-from motionpred.framework.run.resume import config_digest
+from motionpred.framework.run.pipeline import build_plugins
+from motionpred.framework.run_record import Plugins
 
 EXECUTORS = ("local", "ray")
 #: How often (s) an idle local worker checks that the batch's process still exists.

@@ -23,9 +23,10 @@ from motionpred.framework.results.aggregate import flatten_result
 from motionpred.framework.results.atomic import write_atomic
 from motionpred.framework.results.files import error_record, result_record, write_run
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings
-from motionpred.framework.run.pipeline import Plugins, Run, build_problem
+from motionpred.framework.run.pipeline import build_problem
 from motionpred.framework.run.threads import limited_threads
 from motionpred.framework.run.warm_start import COLD, COLD_AFTER_WARM, WARM, WarmStarts, with_start
+from motionpred.framework.run_record import Plugins, Run
 from motionpred.framework.solve_strategy import SolveStrategy
 from motionpred.framework.solver import SolveResult
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import Any, Mapping
 
 import numpy as np
@@ -17,43 +17,20 @@ from motionpred.framework.dynamics.inverse import InverseDynamics
 from motionpred.framework.errors import UserError
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.numerics.kernel_timing import kernel_seconds
-from motionpred.framework.objective import MotionContext, Objective
+from motionpred.framework.objective import MotionContext
 from motionpred.framework.part_weights import checked_part_weights, weights_by_part
-from motionpred.framework.path import Path
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import REGISTRY
 from motionpred.framework.run.end_velocity import check_end_velocities
 from motionpred.framework.run.posture import predict_posture
 from motionpred.framework.run.threads import limited_threads
+from motionpred.framework.run_record import Plugins, Run
 from motionpred.framework.solve_strategy import SolveStrategy
-from motionpred.framework.solver import Solver, SolveResult
-from motionpred.framework.trajectory import Trajectory
 
 INITIAL_POSTURES = ("zeros", "neutral", "predict")
 #: End postures are predicted this much tighter than the path tolerance, so the
 #: path constraints at t = 0 and t = 1 keep slack rather than sit on their bound.
 END_POSTURE_TIGHTENING = 1e-2
-
-
-@dataclass
-class Plugins:
-    """The plugins a config selects."""
-
-    model: KinematicModel
-    path: Path
-    trajectory: Trajectory
-    objectives: list[Objective]
-    solver: Solver
-
-
-@dataclass
-class Run:
-    """A solved run: the problem, the plugins and the solver's result."""
-
-    plugins: Plugins
-    problem: MotionProblem
-    result: SolveResult
-    target: np.ndarray
 
 
 def build_plugins(config: Mapping[str, Any]) -> Plugins:

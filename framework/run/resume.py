@@ -3,31 +3,23 @@
 A result counts as complete when ``result.json`` is valid JSON with status
 ``success`` or ``not_converged`` (a run that finished; ``error`` runs are
 tried again) and was made from the same config: result.json keeps a digest
-of the config (:func:`config_digest`), so a folder reused by a different
+of the config (:func:`~motionpred.framework.results.provenance.config_digest`), so a folder reused by a different
 sweep (job numbers are positions in the sweep, not configs) is run again
 rather than silently taken for the new job's result.
 """
 
 from __future__ import annotations
 
-import hashlib
 import json
 from pathlib import Path
 from typing import Any, Mapping
+
+from motionpred.framework.results.provenance import config_digest
 
 #: The statuses of a finished run.
 COMPLETE_STATUSES = ("success", "not_converged")
 #: The reason :func:`completed` gives for a folder without result.json.
 NO_RESULT = "no result.json yet"
-#: Config keys that do not change a run's files (left out of the digest).
-NOT_IN_DIGEST = ("resume", "score")
-
-
-def config_digest(config: Mapping[str, Any]) -> str:
-    """SHA-256 of the config (less :data:`NOT_IN_DIGEST`) as canonical JSON."""
-    kept = {key: value for key, value in config.items() if key not in NOT_IN_DIGEST}
-    text = json.dumps(kept, sort_keys=True, separators=(",", ":"), default=str)
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 def completed(result_file: Path, config: Mapping[str, Any]) -> tuple[dict[str, Any] | None, str]:

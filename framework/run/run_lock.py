@@ -38,7 +38,7 @@ from pathlib import Path
 from typing import Any, Iterator
 
 from hydra.experimental.callback import Callback
-from motionpred.framework.run.resume import NOT_IN_DIGEST
+from motionpred.framework.results.provenance import NOT_IN_DIGEST
 from omegaconf import DictConfig, OmegaConf
 
 LOCK_FILE = ".motionpred.lock"
