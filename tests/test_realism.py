@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from motionpred.framework.kinematics import geometry
 from motionpred.framework.results import realism
 from scipy.spatial.transform import Rotation
 
@@ -117,14 +118,14 @@ def test_rotation_angles_of_a_turning_frame():
     angles = np.radians([0.0, 10.0, 25.0, 12.0])
     rotations = Rotation.from_rotvec(np.outer(angles, [1.0, 2.0, 2.0]) / 3.0).as_matrix()
     rotations = Rotation.from_euler("z", 30, degrees=True).as_matrix() @ rotations
-    measured = realism.rotation_angles(rotations)
+    measured = geometry.rotation_angles(rotations)
     np.testing.assert_allclose(measured, angles, atol=1e-7)
     assert realism.trunk_range_and_net(measured) == pytest.approx((angles.max(), angles[-1]))
 
 
 def test_direction_angles():
     vectors = np.array([[0.0, 0.0, 30.0], [0.0, 30.0 * np.sin(0.2), 30.0 * np.cos(0.2)]])
-    np.testing.assert_allclose(realism.direction_angles(vectors), [0.0, 0.2], atol=1e-12)
+    np.testing.assert_allclose(geometry.direction_angles(vectors), [0.0, 0.2], atol=1e-12)
 
 
 def test_trunk_lean_toward_and_away_from_the_target():
@@ -140,7 +141,7 @@ def test_trunk_lean_toward_and_away_from_the_target():
 
 def test_reach_ratio_and_polyline_length():
     points = np.array([[0.0, 0.0, 0.0], [0.0, -30.0, 0.0], [0.0, -30.0, -40.0]])
-    assert realism.polyline_length(points) == pytest.approx(70.0)
+    assert geometry.polyline_length(points) == pytest.approx(70.0)
     assert realism.reach_ratio(np.array([30.0, -40.0, 0.0]), np.zeros(3), 70.0) == pytest.approx(50.0 / 70.0)
 
 

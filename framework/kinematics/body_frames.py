@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 from motionpred.framework.kinematics.dh import DHTable, frame_pose
+from motionpred.framework.kinematics.geometry import direction_angles, polyline_length, rotation_angles
 from motionpred.framework.model import KinematicModel
-from motionpred.framework.results.realism import direction_angles, polyline_length, rotation_angles
 
 
 def last_of_part(model: KinematicModel, part: str) -> int | None:

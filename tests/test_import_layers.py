@@ -1,0 +1,136 @@
+"""The framework's layers, read from its source with ``ast``.
+
+The rules:
+
+* ``results/`` never imports ``run/`` (the run flow uses the results, not the other way round);
+* ``kinematics/`` never imports ``results/`` (the metrics use the kinematics);
+* the interfaces at the framework's top (:data:`INTERFACES`: what a plugin implements or receives, and the
+  run's record) import at run time nothing of the project but one another; an import under
+  ``if TYPE_CHECKING:`` is for annotations only and is not counted.
+
+Every import counts, at the top of a module or inside a function, so a rule cannot be dodged by importing late.
+"""
+
+from __future__ import annotations
+
+import ast
+import importlib
+import pkgutil
+from pathlib import Path
+
+import motionpred.framework
+import pytest
+
+FRAMEWORK = Path(motionpred.framework.__file__).parent
+PREFIX = "motionpred.framework."
+#: The interfaces at the framework's top, as module names below ``motionpred.framework``.
+INTERFACES = frozenset(
+    {
+        "checks",
+        "errors",
+        "measures",
+        "model",
+        "objective",
+        "part_weights",
+        "path",
+        "problem",
+        "run_record",
+        "solver",
+        "trajectory",
+    }
+)
+
+
+def module_name(path: Path) -> str:
+    """The dotted name below ``motionpred.framework`` of the module at ``path`` (``results.metrics``)."""
+    parts = path.relative_to(FRAMEWORK).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def resolved(node: ast.ImportFrom, module: str, is_package: bool) -> str:
+    """The absolute module name of a ``from ... import`` (relative ones resolved against ``module``)."""
+    if node.level == 0:
+        return node.module or ""
+    base = ("motionpred.framework." + module).split(".")
+    base = base if is_package else base[:-1]
+    base = base[: len(base) - (node.level - 1)]
+    return ".".join(base + ([node.module] if node.module else []))
+
+
+def type_checking_nodes(tree: ast.Module) -> set[int]:
+    """The ids of the import nodes under an ``if TYPE_CHECKING:``."""
+    ids: set[int] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            ids.update(id(inner) for statement in node.body for inner in ast.walk(statement))
+    return ids
+
+
+def project_imports(path: Path, run_time_only: bool = False) -> set[str]:
+    """The modules below ``motionpred.framework`` the file at ``path`` imports (dotted names below it)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    skipped = type_checking_nodes(tree) if run_time_only else set()
+    module, is_package = module_name(path), path.name == "__init__.py"
+    names: set[str] = set()
+    for node in ast.walk(tree):
+        if id(node) in skipped:
+            continue
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = resolved(node, module, is_package)
+            names.add(base)
+            names.update(f"{base}.{alias.name}" for alias in node.names)
+    return {name[len(PREFIX) :] for name in names if name.startswith(PREFIX)}
+
+
+def sources(folder: str) -> list[Path]:
+    """The Python files of the framework's subpackage ``folder``."""
+    return sorted((FRAMEWORK / folder).rglob("*.py"))
+
+
+def offenders(folder: str, forbidden: str) -> list[str]:
+    """``file -> module`` for each import of ``forbidden`` (a subpackage) by a file of ``folder``."""
+    return [
+        f"{path.relative_to(FRAMEWORK)} -> {name}"
+        for path in sources(folder)
+        for name in sorted(project_imports(path))
+        if name == forbidden or name.startswith(forbidden + ".")
+    ]
+
+
+def test_the_reader_finds_the_imports_it_is_asked_about() -> None:
+    """The rules below read real imports: run/ imports results/, the metrics import the kinematics."""
+    assert offenders("run", "results"), "run/ is known to import results/"
+    assert offenders("results", "kinematics"), "results/ is known to import kinematics/"
+
+
+@pytest.mark.parametrize("folder", sorted(info.name for info in pkgutil.iter_modules([str(FRAMEWORK)]) if info.ispkg))
+def test_every_subpackage_imports(folder: str) -> None:
+    """Each subpackage of the framework imports on its own (no import cycle breaks it)."""
+    module = importlib.import_module(PREFIX + folder)
+    assert module.__name__ == PREFIX + folder
+
+
+def test_results_never_import_run() -> None:
+    """results/ never imports run/."""
+    assert offenders("results", "run") == []
+
+
+def test_kinematics_never_imports_results() -> None:
+    """kinematics/ never imports results/."""
+    assert offenders("kinematics", "results") == []
+
+
+@pytest.mark.parametrize("interface", sorted(INTERFACES))
+def test_interfaces_import_only_one_another(interface: str) -> None:
+    """An interface at the framework's top imports, at run time, only other interfaces."""
+    imported = project_imports(FRAMEWORK / f"{interface}.py", run_time_only=True)
+    outside = sorted(name for name in imported if name.split(".")[0] not in INTERFACES)
+    assert outside == []
+
+
+def test_the_run_record_imports_nothing_at_run_time() -> None:
+    """framework/run_record.py has no dependencies of its own: its imports are for annotations only."""
+    assert project_imports(FRAMEWORK / "run_record.py", run_time_only=True) == set()
+    assert "problem" in project_imports(FRAMEWORK / "run_record.py")
