@@ -18,7 +18,7 @@ from motionpred.framework.config.targets import ENVIRONMENT
 from motionpred.framework.errors import UserError
 from motionpred.framework.results.aggregate import SUMMARY_FILE
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory
-from motionpred.framework.run import batch, batch_solve
+from motionpred.framework.run import batch, pipeline
 from motionpred.framework.run.pipeline import run
 from motionpred.framework.run.run_lock import LOCK_FILE
 from motionpred.framework.testing import composed_config
@@ -102,7 +102,7 @@ def test_one_worker_solves_in_process_with_the_same_results(config, grid_summary
 
 def test_an_unexpected_failure_is_reported_not_lost(config, monkeypatch):
     calls = []
-    original = batch_solve.build_problem
+    original = pipeline.build_problem
 
     def failing(job, plugins, settings):
         calls.append(job["target"])
@@ -110,7 +110,7 @@ def test_an_unexpected_failure_is_reported_not_lost(config, monkeypatch):
             raise RuntimeError("boom")
         return original(job, plugins, settings)
 
-    monkeypatch.setattr(batch_solve, "build_problem", failing)
+    monkeypatch.setattr(pipeline, "build_problem", failing)
     summary = batch.run_batch(config, np.array([[35.0, -45.0, 20.0], [36.0, -45.0, 20.0]]), workers=1)
     assert summary["status"].tolist() == ["success", "error"]
     assert summary["message"].iloc[1] == "internal error: RuntimeError: boom"

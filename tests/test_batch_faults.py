@@ -16,7 +16,7 @@ import pytest
 from motionpred.framework.cli.batch import main as batch_main
 from motionpred.framework.errors import UserError
 from motionpred.framework.results.aggregate import SUMMARY_FILE
-from motionpred.framework.run import batch, batch_solve
+from motionpred.framework.run import batch, pipeline
 from motionpred.framework.run.batch_resume import ROWS_FILE, finished_rows
 from motionpred.framework.run.batch_schedule import Schedule
 from motionpred.framework.testing import composed_config
@@ -37,7 +37,7 @@ def config():
 @pytest.mark.slow
 def test_a_killed_worker_costs_only_its_target_retried_once(config, tmp_path, monkeypatch):
     marker = tmp_path / "killed once"
-    original = batch_solve.build_problem
+    original = pipeline.build_problem
 
     def killing(job, plugins, settings):  # runs in the forked worker processes
         if job["target"] == ONCE_KILLED and not marker.exists():
@@ -47,7 +47,7 @@ def test_a_killed_worker_costs_only_its_target_retried_once(config, tmp_path, mo
             os.kill(os.getpid(), signal.SIGKILL)
         return original(job, plugins, settings)
 
-    monkeypatch.setattr(batch_solve, "build_problem", killing)
+    monkeypatch.setattr(pipeline, "build_problem", killing)
     targets = batch.grid_targets(*GRID)
     summary = batch.run_batch(config, targets, workers=2, chunk=3, directory=tmp_path / "out")
     assert summary["job"].tolist() == list(range(12))
@@ -148,13 +148,13 @@ def test_resume_solves_only_the_targets_not_finished(tmp_path, monkeypatch, caps
     edited.update(status="missing", success=False)
     (out / ROWS_FILE).write_text("\n".join([lines[0], json.dumps(edited), lines[2]]) + "\n")
     solved = []
-    original = batch_solve.build_problem
+    original = pipeline.build_problem
 
     def counting(job, plugins, settings):
         solved.append(job["target"])
         return original(job, plugins, settings)
 
-    monkeypatch.setattr(batch_solve, "build_problem", counting)
+    monkeypatch.setattr(pipeline, "build_problem", counting)
     with pytest.raises(SystemExit) as again:
         batch_main(arguments)
     assert again.value.code == 2

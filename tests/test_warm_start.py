@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from motionpred.framework.run import batch
-from motionpred.framework.run.batch_solve import _solve_warm
+from motionpred.framework.run.batch_solve import WarmSolve
 from motionpred.framework.run.pipeline import build_plugins, build_problem
 from motionpred.framework.run.warm_start import COLD, COLD_AFTER_WARM, WARM, WarmStarts
 from motionpred.framework.solve_strategy import SolveStrategy, StrategySettings
@@ -79,7 +79,9 @@ def test_a_failed_warm_start_falls_back_to_the_cold_start(problem):
     starts = WarmStarts()
     starts.add(np.array([35.0, -45.0, 25.0]), problem.maps, problem.maps.z0 + 0.01)
     solver = _Scripted(problem.maps.z0)
-    solved, result, start, discarded = _solve_warm(alone(solver), problem, starts, [35.0, -45.0, 20.0])
+    attempt = WarmSolve(starts, [35.0, -45.0, 20.0])
+    solved, result = attempt(alone(solver), problem)
+    start, discarded = attempt.start, attempt.discarded
     expected_warm = np.clip(problem.maps.z0 + 0.01, problem.maps.lower, problem.maps.upper)
     np.testing.assert_array_equal(solver.starts[0], expected_warm)
     np.testing.assert_array_equal(solver.starts[1], problem.maps.z0)
@@ -92,7 +94,9 @@ def test_a_warm_start_that_succeeds_is_kept_and_its_problem_starts_there(problem
     starts = WarmStarts()
     starts.add(np.array([35.0, -45.0, 25.0]), problem.maps, problem.maps.z0 + 0.01)
     solver = _Scripted(problem.maps.z0, always=True)
-    solved, result, start, discarded = _solve_warm(alone(solver), problem, starts, [35.0, -45.0, 20.0])
+    attempt = WarmSolve(starts, [35.0, -45.0, 20.0])
+    solved, result = attempt(alone(solver), problem)
+    start, discarded = attempt.start, attempt.discarded
     assert (start, discarded, result.iterations, len(solver.starts)) == (WARM, 0, 7, 1)
     np.testing.assert_array_equal(solved.maps.z0, solver.starts[0])
     np.testing.assert_array_equal(problem.maps.z0, solver.cold_z0)  # the cold problem is left as it was

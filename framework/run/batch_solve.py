@@ -2,14 +2,13 @@
 
 This is what runs in a batch's workers (worker processes, Ray tasks, or the
 batch's own process): the plugins are built once per worker, each target's
-problem is assembled and solved in turn with the same
-:func:`motionpred.framework.run.pipeline.build_problem` and solver as ``motionpred``.
+problem is assembled, solved and timed in turn by the same
+:func:`motionpred.framework.run.pipeline.solve_config` as ``motionpred``.
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import replace
 from pathlib import Path
 from typing import Any, Iterator, Mapping, Sequence
 
@@ -23,10 +22,10 @@ from motionpred.framework.results.aggregate import flatten_result
 from motionpred.framework.results.atomic import write_atomic
 from motionpred.framework.results.files import error_record, result_record, write_run
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings
-from motionpred.framework.run.pipeline import build_problem
+from motionpred.framework.run.pipeline import solve_config
 from motionpred.framework.run.threads import limited_threads
 from motionpred.framework.run.warm_start import COLD, COLD_AFTER_WARM, WARM, WarmStarts, with_start
-from motionpred.framework.run_record import Plugins, Run
+from motionpred.framework.run_record import Plugins
 from motionpred.framework.solve_strategy import SolveStrategy
 from motionpred.framework.solver import SolveResult
 
@@ -48,8 +47,9 @@ def solve_target(
     The record is what ``motionpred`` writes (:func:`motionpred.framework.results.files.result_record`),
     plus ``target``; a :class:`UserError` (e.g. an unreachable target) gives an ``error`` record with
     its message, and so does any other exception (``internal error: ...``), so that no target
-    is lost. ``total_seconds`` counts this target's problem assembly, solve and metrics (the
-    plugins are built once per worker). With ``folder``, the run's files are written there.
+    is lost. The problem is built, solved and timed by
+    :func:`~motionpred.framework.run.pipeline.solve_config`, as a run's; ``total_seconds`` counts this
+    target's problem assembly and solve (the plugins are built once per worker). With ``folder``, the run's files are written there.
 
     With ``warm``, the solve starts from the nearest target solved before it
     (:class:`~motionpred.framework.run.warm_start.WarmStarts`), and again from the cold start where
@@ -61,19 +61,13 @@ def solve_target(
     job = {**config, "target": [float(value) for value in target]}
     try:
         settings = Settings.parse(job)
-        strategy = SolveStrategy.from_config(job, plugins.solver)
-        problem, final, posture_seconds = build_problem(job, plugins, settings)
         if warm is None:
-            result = strategy.solve(problem)
-            start, discarded = None, 0
+            solved, start, discarded = solve_config(job, plugins, settings, began, loaded), None, 0
         else:
-            problem, result, start, discarded = _solve_warm(strategy, problem, warm, job["target"])
-        result = replace(result, posture_seconds=posture_seconds, kernel_seconds=kernel_seconds() - loaded)
-        solved = Run(plugins=plugins, problem=problem, result=result, target=final)
+            attempt = WarmSolve(warm, job["target"])
+            solved = solve_config(job, plugins, settings, began, loaded, attempt)
+            start, discarded = attempt.start, attempt.discarded
         metrics = compute_metrics(solved, dense_trajectory(solved), realism_settings(settings))
-        result = replace(result, total_seconds=time.perf_counter() - began)
-        solved = Run(plugins=plugins, problem=problem, result=result, target=final)
-        metrics["total_seconds"] = result.total_seconds
         if start is not None:
             metrics["discarded_iterations"] = discarded
         record = result_record(solved, metrics, job)
@@ -90,22 +84,35 @@ def solve_target(
     return record
 
 
-def _solve_warm(
-    strategy: SolveStrategy, problem: MotionProblem, warm: WarmStarts, target: list[float]
-) -> tuple[MotionProblem, SolveResult, str, int]:
-    """The warm solve, and the cold one where it fails (:meth:`SolveStrategy.solve_warm`): (problem solved, result
-    kept, its start, iterations of the attempt not kept)."""
-    z_warm = warm.start(np.asarray(target), problem.maps)
-    cold_problem = problem
-    if z_warm is None:
-        result, start, discarded = strategy.solve(problem), COLD, 0
-    else:
-        warm_problem = with_start(problem, z_warm)
-        result, from_warm, discarded = strategy.solve_warm(problem, warm_problem)
-        problem, start = (warm_problem, WARM) if from_warm else (problem, COLD_AFTER_WARM)
-    if result.success:
-        warm.add(np.asarray(target), cold_problem.maps, result.z)
-    return problem, result, start, discarded
+class WarmSolve:
+    """A batch target's :data:`~motionpred.framework.run.pipeline.Solve` with a warm start.
+
+    The solve starts from the nearest target solved before it in ``warm``, and again from the cold start
+    where that fails (:meth:`SolveStrategy.solve_warm`); afterwards :attr:`start` says which start the
+    result kept came from and :attr:`discarded` the iterations of the attempt not kept. A success is
+    added to ``warm``.
+    """
+
+    def __init__(self, warm: WarmStarts, target: Sequence[float]) -> None:
+        self.warm = warm
+        self.target = np.asarray(target, dtype=float)
+        self.start = COLD
+        self.discarded = 0
+
+    def __call__(self, strategy: SolveStrategy, problem: MotionProblem) -> tuple[MotionProblem, SolveResult]:
+        """Solve ``problem`` from the warm start (if any), else from its own; returns the problem solved and
+        the result kept."""
+        z_warm = self.warm.start(self.target, problem.maps)
+        cold_problem = problem
+        if z_warm is None:
+            result = strategy.solve(problem)
+        else:
+            warm_problem = with_start(problem, z_warm)
+            result, from_warm, self.discarded = strategy.solve_warm(problem, warm_problem)
+            problem, self.start = (warm_problem, WARM) if from_warm else (problem, COLD_AFTER_WARM)
+        if result.success:
+            self.warm.add(self.target, cold_problem.maps, result.z)
+        return problem, result
 
 
 def write_job_config(folder: Path, config: Mapping[str, Any]) -> None:

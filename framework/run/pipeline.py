@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import replace
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
 import numpy as np
 from motionpred.framework.config.limits import MAX_DESIGN_VARIABLES
@@ -26,6 +26,7 @@ from motionpred.framework.run.posture import predict_posture
 from motionpred.framework.run.threads import limited_threads
 from motionpred.framework.run_record import Plugins, Run
 from motionpred.framework.solve_strategy import SolveStrategy
+from motionpred.framework.solver import SolveResult
 
 INITIAL_POSTURES = ("zeros", "neutral", "predict")
 #: End postures are predicted this much tighter than the path tolerance, so the
@@ -182,9 +183,62 @@ def problem_dynamics(config: Mapping[str, Any], plugins: Plugins, settings: Sett
     return body_dynamics(plugins.model, subject, load, settings.duration)
 
 
+#: How a run's problem is solved: (strategy, problem) -> (the problem solved, its result); the problem
+#: solved may be another start of the same problem (a batch's warm start).
+Solve = Callable[[SolveStrategy, MotionProblem], tuple[MotionProblem, SolveResult]]
+
+
+def strategy_solve(strategy: SolveStrategy, problem: MotionProblem) -> tuple[MotionProblem, SolveResult]:
+    """The plain :data:`Solve`: ``strategy`` solves ``problem`` from its own start."""
+    return problem, strategy.solve(problem)
+
+
+def solve_config(
+    config: Mapping[str, Any],
+    plugins: Plugins,
+    settings: Settings,
+    began: float,
+    kernels: float,
+    solve: Solve = strategy_solve,
+) -> Run:
+    """Build the motion problem of ``config`` with ``plugins``, solve it and time it: the one run flow.
+
+    Used by :func:`run` and by each target of a batch
+    (:func:`motionpred.framework.run.batch_solve.solve_target`). The result's ``posture_seconds`` is
+    the end postures' prediction, ``kernel_seconds`` the loading and compiling of compiled kernels
+    (:func:`kernel_seconds`) since ``kernels``, and ``total_seconds`` the wall time since ``began``
+    (:func:`time.perf_counter`), both read where the caller's run began. The caller limits the BLAS and
+    OpenMP threads (:func:`~motionpred.framework.run.threads.limited_threads`): a run around its one
+    solve, a batch task around all its targets.
+
+    Parameters
+    ----------
+    config : mapping
+        The run's config (plain containers).
+    plugins : Plugins
+        Built from ``config``.
+    settings : Settings
+        The config's top-level fields.
+    began, kernels : float
+        :func:`time.perf_counter` and :func:`kernel_seconds` where the run began (s).
+    solve : Solve
+        How the strategy solves the problem (:func:`strategy_solve`: from the problem's own start).
+    """
+    strategy = SolveStrategy.from_config(config, plugins.solver)
+    problem, target, posture_seconds = build_problem(config, plugins, settings)
+    problem, result = solve(strategy, problem)
+    result = replace(
+        result,
+        posture_seconds=posture_seconds,
+        kernel_seconds=kernel_seconds() - kernels,
+        total_seconds=time.perf_counter() - began,
+    )
+    return Run(plugins=plugins, problem=problem, result=result, target=target)
+
+
 def run(config: Mapping[str, Any], settings: Settings | None = None) -> Run:
     """Build and solve the motion problem a (composed) config describes (``settings``: its top-level fields,
-    parsed from ``config`` where not given).
+    parsed from ``config`` where not given), with :func:`solve_config`.
 
     The solve and posture times exclude the loading and compiling of compiled kernels, reported apart as
     ``kernel_seconds`` (:func:`kernel_seconds`).
@@ -193,14 +247,5 @@ def run(config: Mapping[str, Any], settings: Settings | None = None) -> Run:
     config = plain(config)
     settings = Settings.parse(config) if settings is None else settings
     plugins = build_plugins(config)
-    strategy = SolveStrategy.from_config(config, plugins.solver)
     with limited_threads(settings.threads):
-        problem, target, posture_seconds = build_problem(config, plugins, settings)
-        result = strategy.solve(problem)
-    result = replace(
-        result,
-        posture_seconds=posture_seconds,
-        kernel_seconds=kernel_seconds() - kernels,
-        total_seconds=time.perf_counter() - began,
-    )
-    return Run(plugins=plugins, problem=problem, result=result, target=target)
+        return solve_config(config, plugins, settings, began, kernels)
