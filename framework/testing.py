@@ -51,6 +51,24 @@ from motionpred.framework.run.posture import predict_posture
 from motionpred.framework.solver import FEASIBILITY_SLACK, SolveResult, SolveStatus
 from motionpred.framework.trajectory import ORDERS, Trajectory, TrajectoryMaps
 
+#: What a plugin author imports: the contract checks, the small problem they run on and its pieces.
+__all__ = [
+    "NeutralDistance",
+    "PlanarArm",
+    "SmallSpline",
+    "check_constraint_jacobian",
+    "check_model",
+    "check_objective_gradient",
+    "check_path",
+    "check_solver_result",
+    "check_trajectory_maps",
+    "composed_config",
+    "finite_difference",
+    "random_design",
+    "small_model",
+    "small_problem",
+]
+
 #: Link lengths of the small planar arm, cm.
 ARM_LINKS = (30.0, 25.0, 10.0)
 #: Joint limits of the small arm, deg.
