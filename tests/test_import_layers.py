@@ -6,14 +6,17 @@ The rules:
 * ``kinematics/`` never imports ``results/`` (the metrics use the kinematics);
 * the interfaces at the framework's top (:data:`INTERFACES`: what a plugin implements or receives, and the
   run's record) import at run time nothing of the project but one another; an import under
-  ``if TYPE_CHECKING:`` is for annotations only and is not counted.
+  ``if TYPE_CHECKING:`` is for annotations only and is not counted;
+* no module of the framework imports, at its top, a module that imports it back (directly or through others).
 
-Every import counts, at the top of a module or inside a function, so a rule cannot be dodged by importing late.
+For the first three rules every import counts, at the top of a module or inside a function, so that a rule cannot
+be dodged by importing late.
 """
 
 from __future__ import annotations
 
 import ast
+import graphlib
 import importlib
 import pkgutil
 from pathlib import Path
@@ -23,6 +26,7 @@ import pytest
 
 FRAMEWORK = Path(motionpred.framework.__file__).parent
 PREFIX = "motionpred.framework."
+FUNCTIONS = (ast.FunctionDef, ast.AsyncFunctionDef)
 #: The interfaces at the framework's top, as module names below ``motionpred.framework``.
 INTERFACES = frozenset(
     {
@@ -66,10 +70,15 @@ def type_checking_nodes(tree: ast.Module) -> set[int]:
     return ids
 
 
-def project_imports(path: Path, run_time_only: bool = False) -> set[str]:
-    """The modules below ``motionpred.framework`` the file at ``path`` imports (dotted names below it)."""
+def project_imports(path: Path, run_time_only: bool = False, top_only: bool = False) -> set[str]:
+    """The modules below ``motionpred.framework`` the file at ``path`` imports (dotted names below it).
+
+    ``run_time_only`` leaves out the imports under ``if TYPE_CHECKING:``, ``top_only`` those inside functions.
+    """
     tree = ast.parse(path.read_text(encoding="utf-8"))
     skipped = type_checking_nodes(tree) if run_time_only else set()
+    if top_only:
+        skipped |= {id(inner) for node in ast.walk(tree) if isinstance(node, FUNCTIONS) for inner in ast.walk(node)}
     module, is_package = module_name(path), path.name == "__init__.py"
     names: set[str] = set()
     for node in ast.walk(tree):
@@ -134,3 +143,16 @@ def test_the_run_record_imports_nothing_at_run_time() -> None:
     """framework/run_record.py has no dependencies of its own: its imports are for annotations only."""
     assert project_imports(FRAMEWORK / "run_record.py", run_time_only=True) == set()
     assert "problem" in project_imports(FRAMEWORK / "run_record.py")
+
+
+def test_no_module_imports_itself_back_at_its_top() -> None:
+    """The graph of the framework's top-of-module imports has no cycle (graphlib names one where it has)."""
+    modules = {module_name(path): path for path in FRAMEWORK.rglob("*.py")}
+    graph = {
+        module: {name for name in project_imports(path, run_time_only=True, top_only=True) if name in modules}
+        - {module}
+        for module, path in modules.items()
+    }
+    assert "run.pipeline" in graph["run.batch_solve"] and "run_record" in graph["results.metrics"]
+    order = list(graphlib.TopologicalSorter(graph).static_order())
+    assert len(order) == len(modules)
