@@ -3,8 +3,8 @@
 A Hydra multirun starts a job (config composition, plugin instantiation, output
 folder, several files) per target; for a reach study of hundreds of targets
 that overhead dominates. Here the plugins are built once per worker, each
-target's problem is assembled and solved in turn (the same
-:func:`motionpred.framework.run.pipeline.build_problem` and solver as ``motionpred``;
+target's problem is assembled, solved and timed in turn (the same
+:func:`motionpred.framework.run.pipeline.solve_config` as ``motionpred``;
 :mod:`motionpred.framework.run.batch_solve`), and every target becomes one row of
 ``summary.csv``: the columns of a sweep's summary
 (:func:`motionpred.framework.results.aggregate.flatten_result`: status, plugins,
