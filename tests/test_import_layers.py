@@ -121,9 +121,10 @@ def test_every_subpackage_imports(folder: str) -> None:
     assert module.__name__ == PREFIX + folder
 
 
-def test_results_never_import_run() -> None:
-    """results/ never imports run/."""
-    assert offenders("results", "run") == []
+@pytest.mark.parametrize("folder", ["results", "report", "export"])
+def test_results_reports_and_exports_never_import_run(folder: str) -> None:
+    """results/, report/ and export/ never import run/: data goes one way."""
+    assert offenders(folder, "run") == []
 
 
 def test_kinematics_never_imports_results() -> None:

@@ -10,7 +10,7 @@ from motionpred.framework.report.drawing import new_figure, save_figure
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
-    from motionpred.framework.run.pipeline import Run
+    from motionpred.framework.run_record import Run
 
 #: The file the figure is written to, beside result.json.
 TORQUE_FILE = "torques.png"
