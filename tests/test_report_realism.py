@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pytest
+from motionpred.framework.report import report
 from motionpred.framework.report.report import distinct_colors, joints_figure, key_table, reach_figure
 
 TIMES = np.linspace(0.0, 1.0, 11)
@@ -103,3 +105,45 @@ def test_key_table_shows_the_realism_metrics_in_display_units() -> None:
     table = key_table(summary)
     assert table["wasted motion (%)"].tolist() == [25.0]
     assert table["trunk range (deg)"].tolist() == [3.5] and table["trunk leans"].tolist() == ["away"]
+
+
+def test_a_batch_overlays_its_targets_one_row_per_body_part(tmp_path: Path) -> None:
+    (tmp_path / "batch_info.json").write_text("{}")  # a batch: one configuration, many targets
+    folders = [
+        job_folder(
+            tmp_path,
+            str(job),
+            {"lumbar_flexion_deg": (job + 1) * TIMES, "shoulder_flexion_deg": 10 * (job + 1) * TIMES},
+            ["torso", "shoulder"],
+        )
+        for job in range(3)
+    ]
+    summary = pd.DataFrame(
+        {"job": [0, 1, 2], "label": "batch", "status": "success", "folder": folders, "duration_s": 2.0}
+    )
+    fig, caption = joints_figure(tmp_path, summary)
+    torso, shoulder = fig.axes  # one panel per body part, not one span per job
+    assert [ax.get_ylabel() for ax in fig.axes] == ["torso (deg)", "shoulder (deg)"]
+    # One line per target, every one over the same 0-2 s span.
+    assert len(torso.lines) == len(shoulder.lines) == 3
+    for job, line in enumerate(shoulder.lines):
+        np.testing.assert_allclose(line.get_xdata(), 2.0 * TIMES)
+        np.testing.assert_allclose(line.get_ydata(), 10 * (job + 1) * TIMES)
+    assert len({line.get_color() for line in shoulder.lines}) == 1  # the joint's colour for every target
+    assert not torso.patches  # no gaps between spans
+    assert "one line per target" in caption
+
+
+def test_a_batch_snapshots_few_targets_spread_over_it(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    (tmp_path / "batch_info.json").write_text("{}")
+    folders = [job_folder(tmp_path, str(job), {"lumbar_flexion_deg": TIMES}, ["torso"]) for job in range(10)]
+    finished = pd.DataFrame({"job": range(10), "status": "success", "folder": folders})
+    asked: list[int] = []
+    monkeypatch.setattr(report, "_model", lambda folder, cache: asked.append(int(folder.name)))
+    assert report.snapshots_figure(tmp_path, finished) is None  # no model built here: no figure
+    # MAX_BATCH_SNAPSHOTS = 4 of the 10 targets, the first and the last among them: round(linspace(0, 9, 4)).
+    assert asked == [0, 3, 6, 9]
+    (tmp_path / "batch_info.json").unlink()  # a sweep: its first MAX_PANELS = 8 jobs
+    asked.clear()
+    report.snapshots_figure(tmp_path, finished)
+    assert asked == list(range(8))

@@ -16,7 +16,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
-from motionpred.framework.report.drawing import new_figure
+from motionpred.framework.report.drawing import fixed_margins, new_figure
 from motionpred.framework.results.files import RESULT_FILE
 
 #: Traces drawn at most (the first jobs in the summary's order).
@@ -63,7 +63,7 @@ def convergence_figure(traces: Sequence[tuple[str, Sequence[Mapping[str, Any]]]]
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
     fig.suptitle("Convergence of the attempt kept")
-    fig.tight_layout()
+    fixed_margins(fig, left=0.8, right=0.2, top=0.5, bottom=0.6, wspace=0.35)
     return fig
 
 

@@ -421,6 +421,21 @@ def overlay_figure(
     return fig
 
 
+def fixed_margins(
+    fig: Figure, left: float, right: float, top: float, bottom: float, hspace: float = 0.2, wspace: float = 0.2
+) -> None:
+    """Margins in inches (``tight_layout`` measures every label first, most of a small figure's cost)."""
+    width, height = fig.get_figwidth(), fig.get_figheight()
+    fig.subplots_adjust(
+        left=left / width,
+        right=1.0 - right / width,
+        top=1.0 - top / height,
+        bottom=bottom / height,
+        hspace=hspace,
+        wspace=wspace,
+    )
+
+
 def save_figure(fig: Figure, path: str | Path, dpi: int = DPI) -> Path:
     """Write ``fig`` as a PNG atomically (parent folders made) and close it; returns the path."""
     path = Path(path)

@@ -48,6 +48,7 @@ from motionpred.framework.report.drawing import (
     TARGET_MARKER,
     add_3d_axes,
     draw_postures,
+    fixed_margins,
     new_figure,
     part_legend_handles,
     posture_points,
@@ -70,6 +71,10 @@ from motionpred.framework.results.provenance import machine, machine_text, versi
 REPORT_FILE = "report.html"
 #: Configurations drawn side by side in the joint and snapshot figures.
 MAX_PANELS = 8
+#: A batch's targets overlaid in its joint figure (one configuration: one span, a line per target and joint).
+MAX_OVERLAID = 40
+#: A batch's targets drawn in its snapshot figure, spread over the batch's order.
+MAX_BATCH_SNAPSHOTS = 4
 #: Past this many finished jobs the metric bars become histograms.
 MAX_BARS = 40
 #: Metrics of the bar figure: column, axis label, factor from the column's unit to the label's.
@@ -269,7 +274,7 @@ def metric_bars(finished: pd.DataFrame) -> tuple[Figure, str] | None:
             frameon=False,
         )
     fig.suptitle("Metrics per configuration" if not histogram else f"Metrics over {count} jobs")
-    _fixed_margins(
+    fixed_margins(
         fig, left=1.3, right=0.3, top=0.6, bottom=1.0 if not histogram else 0.6, hspace=0.3 if not histogram else 0.6
     )
     caption = (
@@ -307,7 +312,7 @@ def solve_time_figure(finished: pd.DataFrame) -> tuple[Figure, str] | None:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title("Solve time against problem size")
-    _fixed_margins(fig, left=0.8, right=0.2, top=0.5, bottom=0.6)
+    fixed_margins(fig, left=0.8, right=0.2, top=0.5, bottom=0.6)
     return fig, "Solve time against the number of design variables (o: success, x: not converged)"
 
 
@@ -335,8 +340,13 @@ def joints_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, str]
     beside the row. A job without joints of a row's part leaves its span empty, with a note.
     (One axes per row rather than per job and row: a figure of 8 jobs draws about 6 axes, not 48,
     most of the report's drawing time.)
+
+    A batch (:func:`is_batch`: one configuration, many targets) has no configurations to set side
+    by side: its first :data:`MAX_OVERLAID` targets share one time span, one line per target and
+    joint in the joint's colour, so a row shows how a joint's course spreads over the targets.
     """
-    jobs = _jobs_with_files(sweep_dir, finished)
+    overlaid = is_batch(sweep_dir)
+    jobs = _jobs_with_files(sweep_dir, finished, MAX_OVERLAID if overlaid else MAX_PANELS)
     if not jobs:
         return None
     tables = [pd.read_csv(folder / TRAJECTORY_FILE) for _, folder in jobs]
@@ -349,11 +359,12 @@ def joints_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, str]
     durations = [_duration(row) for row, _ in jobs]
     span = max(durations)
     gap = 0.12 * span
-    starts = [index * (span + gap) for index in range(len(jobs))]
+    starts = [0.0 if overlaid else index * (span + gap) for index in range(len(jobs))]
+    spans = 1 if overlaid else len(jobs)
     legend_columns = {part: 2 if len(names[part]) > 6 else 1 for part in rows}
     panel_w, row_h, left, top, bottom = 2.6, 1.55, 0.9, 0.95, 0.55
     right = 0.6 + 1.9 * max(legend_columns.values())  # room for the legends beside the rows
-    width, height = left + panel_w * len(jobs) + right, top + row_h * len(rows) + bottom
+    width, height = left + (2 * panel_w if overlaid else panel_w * spans) + right, top + row_h * len(rows) + bottom
     fig = new_figure(width, height)
     grid = fig.add_gridspec(
         len(rows), 1, left=left / width, right=1.0 - right / width, top=1.0 - top / height, bottom=bottom / height
@@ -386,7 +397,14 @@ def joints_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, str]
             for unit in units[part]:
                 for name in grouped.get((part, unit), []):
                     style = "-" if unit == units[part][0] else "--"
-                    axes[unit].plot(seconds, table[name], color=colors[part][_joint_name(name)], lw=1.1, ls=style)
+                    axes[unit].plot(
+                        seconds,
+                        table[name],
+                        color=colors[part][_joint_name(name)],
+                        lw=0.8 if overlaid else 1.1,
+                        ls=style,
+                        alpha=0.7 if overlaid else 1.0,
+                    )
         for unit in units[part]:
             style = "-" if unit == units[part][0] else "--"
             suffix = f" ({unit}, right)" if unit != units[part][0] else ""
@@ -394,7 +412,7 @@ def joints_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, str]
                 Line2D([], [], color=colors[part][joint], lw=1.5, ls=style, label=joint + suffix)
                 for joint in _joint_names(groups, (part, unit))
             ]
-        for start in starts[1:]:
+        for start in [] if overlaid else starts[1:]:
             ax.axvspan(start - gap, start, color="0.92", lw=0)
         ax.set_ylabel(f"{part} ({units[part][0]})", fontsize=8)
         ax.tick_params(labelsize=6, labelbottom=line == len(rows) - 1)
@@ -409,6 +427,13 @@ def joints_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, str]
             ncol=legend_columns[part],
             title=part,
             title_fontsize=7,
+        )
+    if overlaid:
+        first.set_xlim(-0.02 * span, 1.02 * span)
+        fig.axes[-1].set_xlabel("time (s)", fontsize=8)
+        fig.suptitle(f"Joint trajectories of {len(jobs)} targets (one line per target and joint)", fontsize=10)
+        return fig, "Joint trajectories, one line per target and joint, one row per body part" + _first_of(
+            len(jobs), finished
         )
     ticks = [start + fraction * duration for start, duration in zip(starts, durations) for fraction in (0.0, 0.5, 1.0)]
     first.set_xticks(ticks)
@@ -493,13 +518,20 @@ def reach_figure(finished: pd.DataFrame) -> tuple[Figure, str] | None:
         "growing beyond; Kaminski et al. 1995)",
         fontsize=9,
     )
-    _fixed_margins(fig, left=0.7, right=0.2, top=0.55, bottom=0.6, wspace=0.25)
+    fixed_margins(fig, left=0.7, right=0.2, top=0.55, bottom=0.6, wspace=0.25)
     return fig, "Trunk range and net change against the reach ratio, per target direction from the shoulder"
 
 
 def snapshots_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, str] | None:
-    """Posture overlays at :data:`~motionpred.framework.report.motion_plots.SNAPSHOT_TIMES` of the first finished jobs side by side."""
-    jobs = _jobs_with_files(sweep_dir, finished)
+    """Posture overlays at :data:`~motionpred.framework.report.motion_plots.SNAPSHOT_TIMES` of the first finished jobs side by side.
+
+    A sweep's first :data:`MAX_PANELS` finished jobs; a batch's (:func:`is_batch`) :data:`MAX_BATCH_SNAPSHOTS`
+    targets spread evenly over its finished jobs (the first and the last among them): its jobs share
+    one configuration, and each 3-D panel is a large part of the report's drawing time.
+    """
+    jobs = _jobs_with_files(sweep_dir, finished, len(finished) if is_batch(sweep_dir) else MAX_PANELS)
+    if is_batch(sweep_dir) and len(jobs) > MAX_BATCH_SNAPSHOTS:
+        jobs = [jobs[index] for index in np.linspace(0, len(jobs) - 1, MAX_BATCH_SNAPSHOTS).round().astype(int)]
     drawn = []
     models: dict[str, KinematicModel] = {}
     for row, folder in jobs:
@@ -541,6 +573,8 @@ def snapshots_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, s
     times = ", ".join(f"{t * panels[0][4]:g}" for t in SNAPSHOT_TIMES)
     fig.suptitle(f"Postures at t = {times} s (later ones darker; every panel on the same axes)")
     fig.subplots_adjust(left=0.02, right=0.98, bottom=0.1, top=0.88, wspace=0.1, hspace=0.25)
+    if is_batch(sweep_dir):
+        return fig, f"Posture snapshots of {len(drawn)} of the {len(finished)} finished targets, spread over the batch"
     return fig, "Posture snapshots per configuration" + _first_of(len(drawn), finished)
 
 
@@ -815,8 +849,8 @@ def _optuna_html(sweep_dir: Path) -> list[str]:
     ]
 
 
-def _jobs_with_files(sweep_dir: Path, finished: pd.DataFrame) -> list[tuple[pd.Series, Path]]:
-    """The first :data:`MAX_PANELS` finished rows whose folder holds trajectory.csv, with that folder."""
+def _jobs_with_files(sweep_dir: Path, finished: pd.DataFrame, limit: int = MAX_PANELS) -> list[tuple[pd.Series, Path]]:
+    """The first ``limit`` finished rows whose folder holds trajectory.csv, with that folder."""
     if "folder" not in finished.columns:
         return []
     jobs = []
@@ -824,9 +858,14 @@ def _jobs_with_files(sweep_dir: Path, finished: pd.DataFrame) -> list[tuple[pd.S
         folder = sweep_dir / str(row["folder"])
         if (folder / TRAJECTORY_FILE).is_file():
             jobs.append((row, folder))
-        if len(jobs) == MAX_PANELS:
+        if len(jobs) == limit:
             break
     return jobs
+
+
+def is_batch(sweep_dir: Path) -> bool:
+    """Whether ``sweep_dir`` is a batch (it has batch_info.json): one configuration, many targets."""
+    return (Path(sweep_dir) / BATCH_INFO_FILE).is_file()
 
 
 def _joint_groups(table: pd.DataFrame, parts: list[str]) -> dict[tuple[str, str], list[str]]:
@@ -901,21 +940,6 @@ def _model(folder: Path, cache: dict[str, KinematicModel]) -> KinematicModel | N
         except UserError:
             return None
     return cache[key]
-
-
-def _fixed_margins(
-    fig: Figure, left: float, right: float, top: float, bottom: float, hspace: float = 0.2, wspace: float = 0.2
-) -> None:
-    """Margins in inches (``tight_layout`` measures every label first, most of a small figure's cost)."""
-    width, height = fig.get_figwidth(), fig.get_figheight()
-    fig.subplots_adjust(
-        left=left / width,
-        right=1.0 - right / width,
-        top=1.0 - top / height,
-        bottom=bottom / height,
-        hspace=hspace,
-        wspace=wspace,
-    )
 
 
 def _panel_grid(count: int, width: float, height: float, three_d: bool) -> tuple[Figure, list[Any]]:
