@@ -3,7 +3,7 @@
     python benchmarks/bench_report.py BATCH_OR_SWEEP_DIR [--pdf]
 
 Prints the seconds each figure takes to draw and to save as PNG, the page, the PDF where asked,
-and the total, beside the batch's own solving time (``solve_wall_seconds`` of batch_info.json) or
+and the total (wall and this process's CPU seconds, the steadier figure on a loaded machine), beside the batch's own solving time (``solve_wall_seconds`` of batch_info.json) or
 the sum of the jobs' ``total_seconds`` for a sweep. The folder's report is rewritten.
 """
 
@@ -36,7 +36,15 @@ def main() -> None:
         return written
 
     report.save_figure = timed_save
-    for name in ("metric_bars", "solve_time_figure", "joints_figure", "snapshots_figure", "reach_figure", "target_map"):
+    for name in (
+        "metric_bars",
+        "solve_time_figure",
+        "joints_figure",
+        "snapshots_figure",
+        "reach_figure",
+        "target_map",
+        "sweep_convergence_figure",
+    ):
         made = getattr(report, name)
 
         def timed(*arguments, _made=made, _name=name):
@@ -46,13 +54,15 @@ def main() -> None:
             return result
 
         setattr(report, name, timed)
-    began = time.perf_counter()
+    began, cpu = time.perf_counter(), time.process_time()
     report.write_report(args.folder, summary, pdf=args.pdf)
-    total = time.perf_counter() - began
+    total, cpu = time.perf_counter() - began, time.process_time() - cpu
     print(f"machine: {machine_text(machine())}; OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}")
     for name, seconds in timings:
         print(f"  {name:32s} {seconds:7.2f} s")
-    print(f"report total{' (with PDF)' if args.pdf else ''}: {total:.2f} s for {len(summary)} jobs")
+    print(
+        f"report total{' (with PDF)' if args.pdf else ''}: {total:.2f} s wall, {cpu:.2f} s CPU for {len(summary)} jobs"
+    )
     info = args.folder / "batch_info.json"
     if info.is_file():
         print(f"the batch's solving: {json.loads(info.read_text())['solve_wall_seconds']:.2f} s wall")

@@ -32,6 +32,18 @@ def test_each_panel_draws_its_quantity_per_iteration() -> None:
     assert convergence_figure([("empty", [])]) is None
 
 
+def test_log_panels_label_their_decades_in_plain_numbers() -> None:
+    fig = convergence_figure([("run a", TRACE)])
+    infeasibility = fig.axes[1]
+    fig.canvas.draw()
+    ticks = infeasibility.yaxis.get_majorticklocs()
+    shown = [t for t in ticks if infeasibility.get_ylim()[0] <= t <= infeasibility.get_ylim()[1]]
+    np.testing.assert_allclose(shown, [1e-2, 1e-1, 1.0])  # the trace's 1e-2 .. 1 spans these decades
+    labels = [infeasibility.yaxis.get_major_formatter()(t, 0) for t in shown]
+    assert labels == ["0.01", "0.1", "1"]  # no mathtext
+    assert list(infeasibility.yaxis.get_minorticklocs()) == []
+
+
 def test_the_default_run_writes_a_trace_and_a_sweep_draws_it(tmp_path: Path) -> None:
     config = composed_config(["plots=false", "n_time=15"])
     outcome = predict(config, tmp_path / "job0")

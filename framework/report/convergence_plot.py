@@ -16,6 +16,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter, LogLocator, NullLocator
 from motionpred.framework.report.drawing import fixed_margins, new_figure
 from motionpred.framework.results.files import RESULT_FILE
 
@@ -58,6 +59,11 @@ def convergence_figure(traces: Sequence[tuple[str, Sequence[Mapping[str, Any]]]]
             ax.plot(iterations, values, color=f"C{index % 10}", linewidth=1.2, label=name)
         if positive:
             ax.set_yscale("log")
+            # Decades only, labelled 1e-08 rather than in mathtext: a trace falls through ten or more
+            # decades, and their minor ticks and mathtext labels were most of the figure's drawing time.
+            ax.yaxis.set_major_locator(LogLocator(base=10.0, numticks=8))
+            ax.yaxis.set_minor_locator(NullLocator())
+            ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
         ax.set_xlabel("iteration")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)

@@ -68,6 +68,8 @@ SEGMENT_COLORS: dict[str, str] = {
 #: the low elevation keeps a point near the camera from looking lower than it is.
 VIEW = (12.0, -60.0)
 DPI = 110
+#: zlib level of the PNGs written (1 fastest, 9 smallest).
+PNG_COMPRESS_LEVEL = 1
 JOINT_COLOR = "#333333"
 TARGET_COLOR = "black"
 #: The target's marker: an open black circle (on the figure and in its legend, in their own sizes).
@@ -437,9 +439,14 @@ def fixed_margins(
 
 
 def save_figure(fig: Figure, path: str | Path, dpi: int = DPI) -> Path:
-    """Write ``fig`` as a PNG atomically (parent folders made) and close it; returns the path."""
+    """Write ``fig`` as a PNG atomically (parent folders made) and close it; returns the path.
+
+    zlib level :data:`PNG_COMPRESS_LEVEL`, not PIL's 6: a report's figures encode in about half
+    the time for files about a tenth larger.
+    """
     path = Path(path)
-    write_atomic(path, lambda stream: fig.savefig(stream, dpi=dpi, format="png"), mode="wb")
+    options = {"compress_level": PNG_COMPRESS_LEVEL}
+    write_atomic(path, lambda stream: fig.savefig(stream, dpi=dpi, format="png", pil_kwargs=options), mode="wb")
     if "matplotlib.pyplot" in sys.modules:
         sys.modules["matplotlib.pyplot"].close(fig)
     return path
