@@ -12,7 +12,9 @@ where the table has a ``folder`` column, from each job's own files in that folde
 * solve time against the number of design variables;
 * joint trajectories of the configurations side by side on a common scale (one row per
   body part, the same y-limits across the configurations) and posture snapshot overlays
-  (the first :data:`MAX_PANELS` finished jobs);
+  (the first :data:`MAX_PANELS` finished jobs; a batch, one configuration for many targets,
+  overlays its targets' joint trajectories on one span and snapshots :data:`MAX_BATCH_SNAPSHOTS`
+  of them);
 * trunk range and trunk net change against the reach ratio, where the jobs' targets lie
   at several reach ratios (:func:`reach_figure`);
 * a map of the targets coloured by outcome and solve time, where the table has the
