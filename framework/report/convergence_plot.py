@@ -16,7 +16,8 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
-from motionpred.framework.report.drawing import new_figure
+from matplotlib.ticker import FuncFormatter, LogLocator, NullLocator
+from motionpred.framework.report.drawing import fixed_margins, new_figure
 from motionpred.framework.results.files import RESULT_FILE
 
 #: Traces drawn at most (the first jobs in the summary's order).
@@ -58,12 +59,17 @@ def convergence_figure(traces: Sequence[tuple[str, Sequence[Mapping[str, Any]]]]
             ax.plot(iterations, values, color=f"C{index % 10}", linewidth=1.2, label=name)
         if positive:
             ax.set_yscale("log")
+            # Decades only, labelled 1e-08 rather than in mathtext: a trace falls through ten or more
+            # decades, and their minor ticks and mathtext labels were most of the figure's drawing time.
+            ax.yaxis.set_major_locator(LogLocator(base=10.0, numticks=8))
+            ax.yaxis.set_minor_locator(NullLocator())
+            ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
         ax.set_xlabel("iteration")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
     fig.suptitle("Convergence of the attempt kept")
-    fig.tight_layout()
+    fixed_margins(fig, left=0.8, right=0.2, top=0.5, bottom=0.6, wspace=0.35)
     return fig
 
 
