@@ -41,3 +41,22 @@ def test_a_malformed_result_is_no_result(tmp_path: Path, text: str) -> None:
         "result.json cannot be read as a result (not JSON, nested too deeply, or malformed fields)"
     )
     assert summary["max_distance_cm"].tolist()[0] == 0.01
+
+
+def test_a_trajectory_without_hand_columns_is_one_line(tmp_path: Path) -> None:
+    """The report reads a job's trajectory.csv; one without the hand's columns is named in one line."""
+    from motionpred.framework.errors import UserError
+    from motionpred.framework.report.report import read_trajectory
+
+    (tmp_path / "trajectory.csv").write_text("t,elbow_flexion_deg\n0,1\n1,2\n", encoding="utf-8")
+    with pytest.raises(UserError) as error:
+        read_trajectory(tmp_path)
+    assert str(error.value) == (
+        f"{tmp_path / 'trajectory.csv'}: not a trajectory.csv of motionpred: it needs the columns t (first), the "
+        "joints, then hand_x_cm, hand_y_cm, hand_z_cm; missing: hand_x_cm, hand_y_cm, hand_z_cm"
+    )
+    (tmp_path / "trajectory.csv").write_text(
+        "t,elbow_flexion_deg,hand_x_cm,hand_y_cm,hand_z_cm,path_x_cm,path_y_cm,path_z_cm\n0,1,2,3,4,5,6,7\n",
+        encoding="utf-8",
+    )
+    assert read_trajectory(tmp_path, ("path_x_cm",))["elbow_flexion_deg"].tolist() == [1]

@@ -351,7 +351,7 @@ def joints_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, str]
     jobs = _jobs_with_files(sweep_dir, finished, MAX_OVERLAID if overlaid else MAX_PANELS)
     if not jobs:
         return None
-    tables = [pd.read_csv(folder / TRAJECTORY_FILE) for _, folder in jobs]
+    tables = [read_trajectory(folder) for _, folder in jobs]
     groups = [_joint_groups(table, _parts(folder)) for table, (_, folder) in zip(tables, jobs)]
     keys = _part_order(groups)
     rows = list(dict.fromkeys(part for part, _ in keys))  # one row per part; a second unit on a right axis
@@ -546,7 +546,7 @@ def snapshots_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, s
     alphas = np.linspace(0.2, 1.0, len(SNAPSHOT_TIMES))
     panels = []
     for row, folder, model in drawn:
-        table = pd.read_csv(folder / TRAJECTORY_FILE)
+        table = read_trajectory(folder, PATH_COLUMNS)
         columns = _joint_columns(table)
         seconds = table["t"].to_numpy(dtype=float) * _duration(row)
         values = np.stack([np.interp(SNAPSHOT_TIMES, table["t"], table[c]) for c in columns], axis=1)
@@ -916,6 +916,30 @@ def _job_title(row: pd.Series) -> str:
         if where not in label:
             label = f"{label}, target {where}" if label else f"target {where}"
     return label
+
+
+#: The columns of a trajectory.csv besides the joints that the figures read: the time (first), then after the
+#: joints the hand; the snapshots also draw the path.
+HAND_COLUMNS = ("hand_x_cm", "hand_y_cm", "hand_z_cm")
+PATH_COLUMNS = ("path_x_cm", "path_y_cm", "path_z_cm")
+
+
+def read_trajectory(folder: Path, also: tuple[str, ...] = ()) -> pd.DataFrame:
+    """A job's trajectory.csv, one row per instant, with ``t`` first, the hand's columns and the columns ``also``;
+    a file that is not one raises a UserError naming it."""
+    path = folder / TRAJECTORY_FILE
+    try:
+        table = pd.read_csv(path)
+    except (ValueError, UnicodeDecodeError) as error:
+        raise UserError(f"{path}: not a trajectory.csv of motionpred (not CSV text: {type(error).__name__})") from None
+    needed = (*HAND_COLUMNS, *also)
+    missing = [column for column in needed if column not in table.columns]
+    if missing or table.columns[0] != "t":
+        raise UserError(
+            f"{path}: not a trajectory.csv of motionpred: it needs the columns t (first), the joints, then "
+            f"{', '.join(needed)}; missing: {', '.join(missing) or 't first'}"
+        )
+    return table
 
 
 def _joint_columns(table: pd.DataFrame) -> list[str]:
