@@ -41,6 +41,15 @@ def test_a_compilation_is_timed_and_announced_once() -> None:
     assert numba_cache.cache_folder().name in lines[0]
 
 
+def test_a_compilation_skips_the_streams_of_runs_that_ended() -> None:
+    ended, live = io.StringIO(), io.StringIO()
+    kernel_timing.announce_compiles(ended)
+    ended.close()  # a run's captured stderr, closed when the run ended
+    kernel_timing.announce_compiles(live)
+    fresh_kernel()(np.ones(2))
+    assert live.getvalue().startswith("motionpred: compiling the numerical kernels")
+
+
 class CompilingSolver(Solver):
     """A solver whose solve compiles a kernel and reports its whole wall time."""
 

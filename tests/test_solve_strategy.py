@@ -195,7 +195,10 @@ def test_a_failed_warm_solve_is_followed_by_the_cold_one_with_both_times() -> No
         ({"retry_scale": 0.0}, r"^strategy\.retry_scale must be a number > 0; got 0\.0$"),
         ({"path_fit": "yes"}, r"^strategy\.path_fit must be true, false or null; got 'yes'$"),
         ({"objective_scales": []}, r"^strategy\.objective_scales must be a non-empty list"),
-        ({"fallback": "cplex"}, r"^strategy\.fallback 'cplex' is not a solver; accepted: none, gauss_newton_sqp, "),
+        (
+            {"fallback": "cplex"},
+            r"^strategy\.fallback 'cplex' is not a solver; accepted: none, (\w+, )*gauss_newton_sqp, ",
+        ),
         ({"fallback": "sqp"}, r"^strategy\.fallback 'sqp' is not a solver; accepted: none, "),
         ({"fallback": "scipy_lbfgsb"}, r"^strategy\.fallback: scipy_lbfgsb solves the penalty formulation, solver "),
         ({"retires": 2}, r"^strategy: unknown field\(s\) 'retires'; accepted: restarts, restart_scale, retries, "),

@@ -262,7 +262,7 @@ def test_compare_seed_study_numbers(tmp_path: Path) -> None:
     assert len(distance) == 43 and (distance**2 <= 1e-4 * 1.01).all()
     assert sqp["max_start_velocity"] < 1e-9 and sqp["max_end_velocity"] < 1e-9
     dot = summary.loc["seed_15dof_dot"]
-    assert dot["n_design_vars"] == 165 and dot["solver"] == "penalty"
+    assert dot["n_design_vars"] == 165 and dot["solver"] == "levenberg_marquardt"
     # The seed's finding: the penalty formulation leaves the path constraint violated.
     assert dot["max_violation"] > 0 and not bool(dot["eps_met_at_instants"])
     assert dot["trunk_range_deg"] > 0 and dot["arm_length_cm"] == pytest.approx(68.3, abs=0.05)

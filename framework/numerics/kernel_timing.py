@@ -63,10 +63,13 @@ def start_clock() -> None:
     class CompileNotice(event.Listener):  # numba_cache has set NUMBA_CACHE_DIR before it starts the clock
         def on_start(self, event_) -> None:
             while _STREAMS:
+                stream = _STREAMS.pop()
+                if stream.closed:  # asked for by a run that has ended (its captured stderr, in tests)
+                    continue
                 print(
                     "motionpred: compiling the numerical kernels (first run only, several seconds; cached in "
                     f"{os.environ['NUMBA_CACHE_DIR']})",
-                    file=_STREAMS.pop(),
+                    file=stream,
                     flush=True,
                 )
 
