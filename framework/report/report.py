@@ -100,6 +100,7 @@ TABLE_COLUMNS: tuple[tuple[str, str, float], ...] = (
     ("solver", "solver", 1.0),
     ("n_design_vars", "design variables", 1.0),
     ("max_distance_cm", "max distance (mm)", 10.0),
+    ("max_violation", "max violation (cm^2)", 1.0),
     ("displacement", "displacement (rad^2)", 1.0),
     ("reversals_arm", "arm reversals", 1.0),
     ("wasted_motion_fraction", "wasted motion (%)", 100.0),
