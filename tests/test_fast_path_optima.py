@@ -57,6 +57,7 @@ REFERENCES = ("scipy_slsqp", "nlopt_slsqp", *(("ipopt",) if importlib.util.find_
 ALONE = ["strategy.retries=0", "strategy.fallback=none", "strategy.path_fit=false"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("target", [(20, -65, 0), (20, -65, 25), (35, -65, 0)])
 def test_fast_path_is_within_1_percent_of_the_reference_solvers_on_other_targets(target: tuple[int, int, int]) -> None:
     """Targets of ``+experiment=sweep_targets``: at most 1 % above the best optimum the reference solvers reach

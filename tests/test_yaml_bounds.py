@@ -45,6 +45,7 @@ def test_deep_nesting_is_one_line(levels: int, message: str, tmp_path: Path, cap
     check_yaml_text("fine", nested(90))
 
 
+@pytest.mark.slow  # about a minute: a run that reads a 10,000-row model
 def test_a_long_model_without_aliases_is_refused_for_its_joints(tmp_path: Path, capsys) -> None:
     rows = [{"name": f"q{index}", "a": 1.0, "lower": -90.0, "upper": 90.0} for index in range(10_000)]
     (tmp_path / "model").mkdir()
