@@ -176,6 +176,9 @@ def test_the_trace_of_the_attempt_kept_is_in_the_result() -> None:
 def test_a_failed_warm_solve_is_followed_by_the_cold_one_with_both_times() -> None:
     problem = infeasible_problem()
     alone = strategy({"name": "scipy_slsqp"}, retries=0, fallback="none", path_fit=False)
+    solve = alone.solver.solve
+    # Each solve reports 1 s (a stand-in clock), so that the times the strategy adds up are known exactly.
+    alone.solver.solve = lambda *args, **kwargs: replace(solve(*args, **kwargs), solve_seconds=1.0)
     warm = replace(problem, maps=replace(problem.maps, z0=problem.maps.z0 + 1e-3))
     cold = alone.solve(problem)
     result, from_warm, discarded = alone.solve_warm(problem, warm)
@@ -184,7 +187,7 @@ def test_a_failed_warm_solve_is_followed_by_the_cold_one_with_both_times() -> No
     kept, other = (warm_result, cold) if from_warm else (cold, warm_result)
     np.testing.assert_array_equal(result.z, kept.z)
     assert discarded == other.iterations
-    assert result.solve_seconds >= kept.solve_seconds
+    assert result.solve_seconds == pytest.approx(2.0, abs=0.05)  # both solves (less any kernel loading)
 
 
 @pytest.mark.parametrize(
