@@ -36,16 +36,16 @@ MISSING = {
 }
 
 
-def make_run(folder: Path, model: str) -> Path:
+def make_run(folder: Path, model: str, overrides: tuple[str, ...] = ()) -> Path:
     """A run folder as the app writes it (problem.json, trajectory.csv, .hydra/config.yaml), for a motion
     that moves every joint (the initial guess plus a seeded perturbation), without a solve."""
-    config = composed_config([f"model={model}", "n_time=21", f"duration={DURATION}"])
+    config = composed_config([f"model={model}", "n_time=21", f"duration={DURATION}", *overrides])
     plugins = build_plugins(config)
     problem, target, _ = build_problem(config, plugins)
     z = problem.maps.z0 + np.random.default_rng(7).normal(0.0, 0.3, problem.maps.z0.shape)
     run = Run(plugins=plugins, problem=problem, result=SimpleNamespace(z=z), target=target)
     folder.mkdir(parents=True)
-    write_csv(folder / "trajectory.csv", trajectory_table(run))
+    write_csv(folder / "trajectory.csv", trajectory_table(run, DURATION))
     write_json(folder / "problem.json", problem_record(run, config))
     (folder / ".hydra").mkdir()
     (folder / ".hydra" / "config.yaml").write_text(yaml.safe_dump({"duration": DURATION}))
@@ -328,3 +328,40 @@ def test_the_models_link_cylinders_join_each_body_to_its_parent(exported):
         np.testing.assert_allclose(ends, origins, rtol=0, atol=1e-12)
         drawn += 1
     assert drawn >= 6  # lumbar to thorax, spine to shoulder, upper arm, forearm, hand, ...
+
+
+@pytest.mark.parametrize("model", ["santos21", "santos15"])
+def test_opensim_inverse_dynamics_of_the_exported_body_gives_the_runs_torques(model, tmp_path):
+    """With a subject and a load, the .osim bodies carry the run's segments: OpenSim's own inverse dynamics
+    (Simbody) at the exported motion's positions, speeds and accelerations equals trajectory.csv's torques
+    (Pinocchio's RNEA) to 1e-7 of the largest torque."""
+    osim = opensim_module()
+    pytest.importorskip("pinocchio", reason="the optional extra 'dynamics' (pin) is not installed")
+    folder = make_run(tmp_path / "run", model, ("subject=female_p05", "load.mass_kg=4"))
+    assert export_main([str(folder), "--format", "osim"]) == 0
+    motion = load_run_motion(folder)
+    assert sum(body[0] for body in motion.bodies if body is not None) > 4.0  # the arm's segments and the load, kg
+    table = trajectory(folder)
+    opensim_model = osim.Model(str(folder / "model.osim"))
+    state = opensim_model.initSystem()
+    solver = osim.InverseDynamicsSolver(opensim_model)
+    to_si = np.where(motion.prismatic, 0.01, np.pi / 180.0)  # cm -> m, deg -> rad
+    units = np.where(motion.prismatic, "cm", "deg")
+    for index in INSTANTS:
+        position = np.array([table[f"{n}_{u}"][index] for n, u in zip(motion.joint_names, units)]) * to_si
+        speed = np.array([table[f"{n}_vel_{u}_s"][index] for n, u in zip(motion.joint_names, units)]) * to_si
+        accel = np.array([table[f"{n}_acc_{u}_s2"][index] for n, u in zip(motion.joint_names, units)]) * to_si
+        expected = np.array(
+            [
+                table[f"{n}_torque_{'N' if slides else 'Nm'}"][index]
+                for n, slides in zip(motion.joint_names, motion.prismatic)
+            ]
+        )
+        coordinates = opensim_model.getCoordinateSet()
+        for name, value, rate in zip(motion.joint_names, position, speed):
+            coordinates.get(name).setValue(state, float(value), False)
+            coordinates.get(name).setSpeedValue(state, float(rate))
+        opensim_model.realizeVelocity(state)
+        torques = solver.solve(state, osim.Vector(accel.tolist()))
+        got = np.array([torques.get(i) for i in range(torques.size())])
+        assert np.abs(got - expected).max() < 1e-7 * np.abs(expected).max()

@@ -72,7 +72,9 @@ def predict(config: dict[str, Any], directory: Path, settings: Settings | None =
         from motionpred.framework.export.writers import write_exports
         from motionpred.framework.results.files import problem_record, trajectory_table
 
-        motion = run_motion(problem_record(solved, config), trajectory_table(solved), settings.duration)
+        motion = run_motion(
+            problem_record(solved, config), trajectory_table(solved, settings.duration), settings.duration
+        )
         write_exports(directory, motion, list(settings.export))
     write_run(directory, solved, metrics, config)
     return {"success": solved.result.success, "message": solved.result.message, "metrics": metrics}

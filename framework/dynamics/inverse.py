@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from motionpred.framework.dynamics.anthropometry import Subject
 from motionpred.framework.dynamics.load import Load
-from motionpred.framework.dynamics.segments import CM, PlacedSegment
+from motionpred.framework.dynamics.segments import CM, PlacedSegment, lumped
 from motionpred.framework.model import KinematicModel
 
 
@@ -121,6 +121,22 @@ class InverseDynamics:
     @property
     def _has_force(self) -> bool:
         return self.load.force_n is not None and bool(np.any(self.load.force_n))
+
+    def frame_bodies(self) -> list[tuple[float, np.ndarray, np.ndarray] | None]:
+        """The rigid body each DH frame 0..n carries: its segments lumped, and the load as a point mass at the
+        hand's centre of mass (the grip, as the torques hold it).
+
+        Returns
+        -------
+        list of n + 1 (mass kg, centre of mass (3,) m, inertia about it (3, 3) kg m^2, in the frame's axes), or
+        None for a frame that carries nothing; empty for a URDF model (its own inertials).
+        """
+        parts: list[list[tuple[float, np.ndarray, np.ndarray]]] = [[] for _ in range(self.model.dof + 1)]
+        for segment in self.segments:
+            parts[segment.body].append((segment.mass_kg, segment.com, segment.inertia))
+            if segment.name == "hand" and self.load.mass_kg > 0:
+                parts[segment.body].append((self.load.mass_kg, segment.com, np.zeros((3, 3))))
+        return [lumped(frame) if frame else None for frame in parts] if self.segments else []
 
     def masses(self) -> list[tuple[str, float, str]]:
         """The segments with their masses (kg) and the joint whose body carries them ("base" for none)."""

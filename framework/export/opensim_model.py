@@ -8,10 +8,13 @@ in the child the inverse of ``Trans_x(a_i) Rot_x(alpha_i)``; a revolute joint is
 turn onto the DH z axis). Each joint's coordinate is named after the model's joint, with its limits.
 A weld joint places ``frame_0`` in the ground: OpenSim's ground is Y up (X forward, Z to the right),
 the project's base frame z up (:data:`~motionpred.framework.export.axes.Y_UP`). Lengths are in
-metres. The bodies carry a nominal mass and inertia (:data:`NOMINAL_MASS`, :data:`NOMINAL_INERTIA`;
-OpenSim refuses a chain of massless bodies): the model is for kinematics (visualizing, inverse
-kinematics on the markers), not for OpenSim's dynamics tools. A sphere marks each DH frame and a cylinder each link (its
-length at q = 0 for a prismatic joint). The virtual markers of
+metres. Where the run carried the body's dynamics (a subject, a load or a torque objective), each body
+has the mass, centre of mass and inertia of the segments its frame carries, the load included, and the
+model the run's gravity, so OpenSim's inverse dynamics gives the run's joint torques; otherwise every
+body carries a nominal mass and inertia (:data:`NOMINAL_MASS`, :data:`NOMINAL_INERTIA`; OpenSim refuses
+a chain of massless bodies) and the model is for kinematics only (visualizing, inverse kinematics on
+the markers). A sphere marks each DH frame and a cylinder each link (its length at q = 0 for a prismatic
+joint). The virtual markers of
 :func:`~motionpred.framework.export.markers.marker_frames` sit on their bodies.
 """
 
@@ -31,6 +34,10 @@ _X_ONTO_Z = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
 #: The mass of every body, kg, and its principal moments of inertia about its origin, kg m^2: nominal values.
 NOMINAL_MASS = 1e-3
 NOMINAL_INERTIA = 1e-6
+#: Where the bodies carry the run's segments, the mass (kg) and principal moments (kg m^2) of a frame that carries
+#: none: OpenSim refuses massless bodies; these change the torques by about 1e-8 of their size.
+EMPTY_MASS = 1e-9
+EMPTY_INERTIA = 1e-12
 #: Radius of the sphere drawn at each DH frame and of the cylinder drawn along each link, m.
 _SPHERE_RADIUS = 0.01
 _SEGMENT_RADIUS = 0.006
@@ -56,7 +63,13 @@ def build_model(motion: RunMotion):
     table = motion.table
     model = osim.Model()
     model.setName(motion.label)
-    bodies = [_body(osim, frame_name(index)) for index in range(table.dof + 1)] + [_body(osim, HAND)]
+    empty = (EMPTY_MASS, np.zeros(3), EMPTY_INERTIA * np.eye(3))
+    inertials = [empty if body is None else body for body in motion.bodies] + [empty] if motion.bodies else []
+    inertials = inertials or [None] * (table.dof + 2)
+    names = [frame_name(index) for index in range(table.dof + 1)] + [HAND]
+    bodies = [_body(osim, name, inertial) for name, inertial in zip(names, inertials)]
+    if motion.bodies:
+        model.setGravity(osim.Vec3(0.0, -motion.gravity, 0.0))
     for body in bodies:
         model.addBody(body)
     base = np.eye(4)
@@ -106,8 +119,14 @@ def write_osim(path: Path, motion: RunMotion) -> None:
         temporary.unlink(missing_ok=True)
 
 
-def _body(osim, name: str):
-    body = osim.Body(name, NOMINAL_MASS, osim.Vec3(0.0), osim.Inertia(NOMINAL_INERTIA))
+def _body(osim, name: str, inertial: tuple[float, np.ndarray, np.ndarray] | None):
+    """A body with ``inertial`` (mass kg, centre of mass m, inertia about it kg m^2), or the nominal one where None."""
+    if inertial is None:
+        body = osim.Body(name, NOMINAL_MASS, osim.Vec3(0.0), osim.Inertia(NOMINAL_INERTIA))
+    else:
+        mass, com, inertia = inertial
+        moments = [inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2]]
+        body = osim.Body(name, mass, osim.Vec3(*com), osim.Inertia(*(float(value) for value in moments)))
     body.attachGeometry(osim.Sphere(_SPHERE_RADIUS))
     return body
 

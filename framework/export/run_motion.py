@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping
 
 import numpy as np
+from motionpred.framework.dynamics.pin_models import GRAVITY
 from motionpred.framework.errors import UserError
 from motionpred.framework.kinematics.dh import PRISMATIC, DHTable
 
@@ -49,6 +50,12 @@ class RunMotion:
         Joint values at the instants, rad for revolute and cm for prismatic joints.
     hand : ndarray, shape (T, 3)
         The project's hand point at the instants, cm, base frame (x forward, y left, z up).
+    bodies : tuple of n + 1 (mass kg, centre of mass (3,) m, inertia (3, 3) kg m^2) or None
+        The rigid body each DH frame carries (the subject's segments and the load, problem.json's
+        ``bodies``; centre of mass in the frame, inertia about it in the frame's axes), None for a frame
+        without; empty where the run had no body dynamics.
+    gravity : float
+        m/s^2, along -z of the base frame (the run's dynamics).
     """
 
     label: str
@@ -60,6 +67,8 @@ class RunMotion:
     times: np.ndarray
     q: np.ndarray
     hand: np.ndarray
+    bodies: tuple[tuple[float, np.ndarray, np.ndarray] | None, ...] = ()
+    gravity: float = GRAVITY
 
     @property
     def prismatic(self) -> np.ndarray:
@@ -129,6 +138,7 @@ def run_motion(problem: Mapping[str, Any], trajectory: pd.DataFrame, duration: f
         raise UserError(f"export: trajectory.csv has no column {missing[0]}; it does not belong to this problem.json")
     q = trajectory[columns].to_numpy(dtype=float)
     q = np.where(prismatic, q, np.radians(q))
+    bodies = problem.get("bodies") or {}
     return RunMotion(
         label=label,
         table=table,
@@ -139,6 +149,19 @@ def run_motion(problem: Mapping[str, Any], trajectory: pd.DataFrame, duration: f
         times=float(duration) * trajectory["t"].to_numpy(dtype=float),
         q=q,
         hand=trajectory[hand_columns].to_numpy(dtype=float),
+        bodies=tuple(_body(frame) for frame in bodies.get("frames", [])),
+        gravity=float(bodies.get("gravity_m_s2", GRAVITY)),
+    )
+
+
+def _body(frame: Mapping[str, Any] | None) -> tuple[float, np.ndarray, np.ndarray] | None:
+    """One frame of problem.json's ``bodies``: (mass kg, centre of mass (3,) m, inertia (3, 3) kg m^2), or None."""
+    if frame is None:
+        return None
+    return (
+        float(frame["mass_kg"]),
+        np.asarray(frame["com_m"], dtype=float).reshape(3),
+        np.asarray(frame["inertia_kg_m2"], dtype=float).reshape(3, 3),
     )
 
 

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from motionpred.framework.dynamics.pin_models import GRAVITY
 from motionpred.framework.results.atomic import write_atomic
 from motionpred.framework.results.dynamics_outputs import motion_columns, peaks_by_joint
 from motionpred.framework.results.provenance import config_digest
@@ -100,6 +101,26 @@ def problem_record(run: Run, config: dict[str, Any]) -> dict[str, Any]:
         ),
         "constraint": "||x_hand(q(t_j)) - path_j||^2 <= eps for every constrained instant j (constrained_instants: "
         "every instant unless the path is free); lower <= q(t) <= upper",
+        **_bodies_record(run),
+    }
+
+
+def _bodies_record(run: Run) -> dict[str, Any]:
+    """``{"bodies": ...}``: the rigid body of each DH frame (the subject's segments and the load) and gravity,
+    where the run carries the body's dynamics on a DH chain; else nothing."""
+    dynamics = run.problem.context.dynamics
+    frames = [] if dynamics is None else dynamics.frame_bodies()
+    if not frames:
+        return {}
+    return {
+        "bodies": {
+            "units": "mass kg; centre of mass m in the DH frame; inertia kg m^2 about the centre of mass, frame axes",
+            "gravity_m_s2": GRAVITY,
+            "frames": [
+                None if body is None else {"mass_kg": body[0], "com_m": body[1], "inertia_kg_m2": body[2]}
+                for body in frames
+            ],
+        }
     }
 
 
