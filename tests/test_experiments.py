@@ -34,6 +34,7 @@ def test_the_experiments_are_the_studies_of_the_issue() -> None:
         "compare_natural",
         "compare_seed",
         "load_effect",
+        "motor_models",
         "natural",
         "predictive",
         "reach_distance",
@@ -162,6 +163,36 @@ def test_predictive_reaches_on_a_free_path_from_rest_by_joint_jerk() -> None:
     problem, _, _ = build_problem(config, build_plugins(config))
     assert problem.n_design == 21
     assert problem.context.constrained.tolist() == [True] + [False] * 41 + [True]
+
+
+MOTOR_MODELS = {  # model: path, trajectory, solver, objective terms and weights
+    "hand_jerk": ("free", "poly6", "levenberg_marquardt", {"hand_jerk": 1.0}),
+    "jerk": ("free", "poly6", "levenberg_marquardt", {"jerk": 1.0}),
+    "torque_change": ("free", "poly6", "levenberg_marquardt", {"torque_change": 1.0}),
+    "effort": ("free", "poly6", "levenberg_marquardt", {"effort": 1.0}),
+    "composite": ("free", "poly6", "levenberg_marquardt", {"jerk": 1.0, "effort": 5000.0}),
+    "straight": ("minimum_jerk", "bspline", "interior_point", {"jerk": 1.0e-3, "inconsistency": 1000.0}),
+}
+
+
+def test_motor_models_crosses_six_models_with_eight_targets_from_rest() -> None:
+    _, hydra = composed(["+experiment=motor_models"])
+    assert hydra["sweeper"]["params"]["motor_model"].split(",") == list(MOTOR_MODELS)
+    assert planned_jobs(hydra_config(["+experiment=motor_models"])) == 48
+    for model, (path, trajectory, solver, weights) in MOTOR_MODELS.items():
+        config, _ = composed(["+experiment=motor_models", f"motor_model={model}", "reach=up30_070"])
+        assert (config["path"]["name"], config["trajectory"]["name"], config["solver"]["name"]) == (
+            path,
+            trajectory,
+            solver,
+        )
+        assert {term: node["weight"] for term, node in config["objective"].items()} == weights
+        assert config["initial_posture"] == "rest" and config["target"] == [44.9, -17.2, 58.3]
+        assert config["posture_weights"] == {"torso": 200, "clavicle": 5}
+        assert len(build_plugins(config).objectives) == len(weights)
+    straight, _ = composed(["+experiment=motor_models", "motor_model=straight"])
+    natural, _ = composed(["+experiment=natural"])
+    assert straight["objective"] == natural["objective"] and straight["trajectory"] == natural["trajectory"]
 
 
 def test_compare_natural_adds_natural_to_the_seed_cases() -> None:

@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 #: The config groups a user chooses options of, in the order they are listed.
-GROUPS = ("model", "path", "trajectory", "objective", "solver", "subject", "experiment")
+GROUPS = ("model", "path", "trajectory", "objective", "solver", "subject", "motor_model", "experiment")
 USAGE = """\
 usage: motionpred [GROUP=OPTION ...] [FIELD=VALUE ...] [+experiment=NAME] [-m] [--cfg job] [--config-dir DIR]
 

@@ -19,6 +19,9 @@ where the table has a ``folder`` column, from each job's own files in that folde
   at several reach ratios (:func:`reach_figure`);
 * a map of the targets coloured by outcome and solve time, where the table has the
   columns ``target_x``, ``target_y``, ``target_z`` (cm).
+* where the jobs cross configurations with targets (``motor_model=jerk reach=ahead_070``), the
+  configurations ranked by the literature criteria met over the targets, and their hand-speed and
+  arm joint-velocity profiles side by side (:mod:`motionpred.framework.report.model_ranking`).
 
 Figures are drawn on Agg canvases (no screen) through :mod:`motionpred.framework.report.drawing`.
 """
@@ -56,6 +59,7 @@ from motionpred.framework.report.drawing import (
     posture_points,
     save_figure,
 )
+from motionpred.framework.report.model_ranking import profiles_figure, ranking_html
 from motionpred.framework.report.motion_plots import SNAPSHOT_TIMES
 from motionpred.framework.report.viewer import sweep_viewer_jobs, viewer_link, write_sweep_viewer
 from motionpred.framework.results.aggregate import (
@@ -174,6 +178,7 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame, pdf: bool = False) -> P
         ("report_reach.png", lambda: reach_figure(finished)),
         ("report_targets.png", lambda: target_map(summary)),
         ("report_convergence.png", lambda: sweep_convergence_figure(sweep_dir, finished)),
+        ("report_ranking_profiles.png", lambda: profiles_figure(sweep_dir, summary)),
     ]
     for name, make in makers:
         made = make()
@@ -709,6 +714,7 @@ def report_html(
                 )
                 + "</ul>"
             )
+    parts += ranking_html(summary)
     parts += [
         "<h2>Key metrics per configuration</h2>",
         key_table(summary).to_html(index=False, na_rep="", float_format=_number),
