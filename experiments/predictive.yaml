@@ -14,6 +14,9 @@
 #   meets fewer criteria in all; joint jerk alone meets all but straightness on most targets;
 # * the penalty solver: with the path free only the ends are constraints, and the end postures
 #   hold them; Levenberg-Marquardt solves the quadratic objective in 0.02-0.5 s.
+# * experiments/motor_models.yaml ranks it first of six motor-control models on eight targets
+#   across the workspace (53 of 60 criteria met; the composite of jerk and effort 52, the
+#   constrained straight path 44, minimum torque change 30, hand jerk 25, minimum effort 23).
 #   motionpred +experiment=predictive
 defaults:
   - override /path: free

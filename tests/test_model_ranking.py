@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pytest
 import yaml
 from motionpred.framework.registry import REGISTRY
 from motionpred.framework.report.model_ranking import (
@@ -18,6 +21,7 @@ from motionpred.framework.report.model_ranking import (
 from motionpred.framework.results.criteria import CRITERIA
 from motionpred.framework.testing import composed_config
 
+REPO = Path(__file__).resolve().parents[1]
 CHECKED = ("straightness", "shoulder_elbow_sync", "trunk_still")
 
 
@@ -146,3 +150,36 @@ def test_profiles_draw_the_hand_speed_of_the_joint_motion(tmp_path: Path) -> Non
     np.testing.assert_allclose(joints["elbow flexion"], np.degrees(times))
     np.testing.assert_allclose(joints["shoulder flexion"], np.degrees(0.25) * np.ones_like(times))
     assert "near" in caption
+
+
+@pytest.mark.slow
+def test_motor_models_sweep_report_ranks_the_models(tmp_path: Path) -> None:
+    """Two models at two targets, end to end: the report's ranking is the table of its summary.csv."""
+    completed = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "motionpred.framework",
+            "-m",
+            "+experiment=motor_models",
+            "motor_model=jerk,straight",
+            "reach=ahead_070,down30_070",
+            f"hydra.sweep.dir={tmp_path}",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=300,
+    )
+    assert completed.returncode == 0, completed.stderr[-3000:]
+    summary = pd.read_csv(tmp_path / "summary.csv")
+    assert sorted(summary["label"]) == sorted(
+        f"motor_model={model} reach={reach}" for model in ("jerk", "straight") for reach in ("ahead_070", "down30_070")
+    )
+    table = ranking_table(summary)
+    assert sorted(table["configuration"]) == ["motor_model=jerk", "motor_model=straight"]
+    assert table["criteria checked"].tolist() == [16, 16]  # 8 criteria at each of two targets within reach
+    page = (tmp_path / "report.html").read_text()
+    assert ranking_html(summary)[2] in page  # the ranking table, as computed from summary.csv
+    assert 'src="report_ranking_profiles.png"' in page
+    assert (tmp_path / "report_ranking_profiles.png").stat().st_size > 10_000
