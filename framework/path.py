@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from motionpred.framework.kinematics.hand_orientation import HandOrientation
 
 
 class Path(ABC):
@@ -13,6 +17,8 @@ class Path(ABC):
     plugin_name: str
     #: False for paths that ignore the start and target they are given (e.g. read from a file).
     uses_endpoints: bool = True
+    #: The hand's orientation at the end (the final posture's prediction holds it), or None: free.
+    orientation: "HandOrientation | None" = None
 
     @abstractmethod
     def points(self, start: np.ndarray, target: np.ndarray, times: np.ndarray) -> np.ndarray:

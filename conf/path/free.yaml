@@ -4,3 +4,5 @@
 # (solver=levenberg_marquardt) or solver=scipy_slsqp or nlopt_slsqp.
 name: free
 via: []                  # e.g. [{t: 0.5, point: [35, -40, 30]}]: the hand within eps of the point (cm) at that instant
+orientation: null        # e.g. {axis: palm, direction: [0, 0, -1], tolerance_deg: 10}: at the end the palm normal
+                         # (or fingers, grasp) within 10 deg of straight down (base frame); docs/predictive.md

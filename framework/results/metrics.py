@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from motionpred.framework.config.settings import Settings
 from motionpred.framework.kinematics.body_frames import arm_length, shoulder_centre, trunk_motion
+from motionpred.framework.kinematics.hand_orientation import orientation_error_deg
 from motionpred.framework.measures import discomfort, displacement, inconsistency
 from motionpred.framework.model import BODY_PARTS
 from motionpred.framework.results import realism
@@ -107,6 +108,15 @@ def compute_metrics(
     dense_gap = np.linalg.norm(dense.hand[dense_rows] - dense.path[dense_rows], axis=1)
     end_speed = np.abs(samples.q[1][[0, -1]])
     human_likeness = realism_metrics(run, dense, settings or RealismSettings())
+    orientation = run.plugins.path.orientation
+    oriented = (
+        {}
+        if orientation is None
+        else {
+            "end_orientation_error_deg": orientation_error_deg(problem.model, dense.q[0][-1], orientation),
+            "end_orientation_tolerance_deg": orientation.tolerance_deg,
+        }
+    )
     return {
         "max_distance_cm": float(gap.max()),
         "mean_distance_cm": float(gap.mean()),
@@ -122,6 +132,7 @@ def compute_metrics(
         "integrated_sq_jerk": float(np.trapezoid(np.sum(dense.q[3] ** 2, axis=1), dense.times)),
         "max_start_velocity": float(end_speed[0].max()),
         "max_end_velocity": float(end_speed[1].max()),
+        **oriented,
         "objective": result.objective,
         "max_violation": result.max_violation,
         "n_design_vars": problem.n_design,

@@ -142,6 +142,7 @@ def build_problem(
         weights=weights,
         aim=END_POSTURE_TIGHTENING,
         reference=q_init if settings.final_posture_reference == "initial" else None,
+        orientation=plugins.path.orientation,
     ).q
     posture_seconds = time.perf_counter() - began - (kernel_seconds() - loaded)
     maps = plugins.trajectory.maps(q_init, q_final, times, model.lower, model.upper)

@@ -4,9 +4,15 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 from motionpred.framework.errors import UserError
+from motionpred.framework.kinematics.hand_orientation import (
+    HandOrientation,
+    orientation_constraint,
+    orientation_error_deg,
+)
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.numerics.optimizers import nlopt_minimize
 from motionpred.framework.numerics.posture_newton import newton_posture
@@ -49,6 +55,7 @@ def predict_posture(
     max_evaluations: int = 1000,
     aim: float = 1.0,
     reference: np.ndarray | None = None,
+    orientation: HandOrientation | None = None,
 ) -> PostureResult:
     """The posture of least weighted displacement from ``reference`` with the hand within ``eps`` of ``target``.
 
@@ -81,6 +88,11 @@ def predict_posture(
         ``qR``, the posture displacement counts from: the model's neutral posture by
         default (the seed's posture prediction); the initial posture predicts the
         final posture that moves the (weighted) joints least.
+    orientation : HandOrientation, optional
+        Also a hand axis within a tolerance of a direction
+        (:mod:`motionpred.framework.kinematics.hand_orientation`). Where the posture without it
+        misses the tolerance, nlopt's LD_SLSQP solves with both constraints, from that posture
+        and then from the starts above.
 
     Returns
     -------
@@ -89,7 +101,8 @@ def predict_posture(
     Raises
     ------
     UserError
-        When no attempt reaches the target; the message gives the closest distance reached.
+        When no attempt reaches the target (the message gives the closest distance reached), or none
+        meets ``orientation`` there (it gives the smallest angle found).
     """
     began = time.perf_counter()
     target = np.asarray(target, dtype=float)
@@ -127,6 +140,9 @@ def predict_posture(
         evaluations += used
         if _squared_distance(model, best, target) > eps:
             best = closest
+    if orientation is not None and not _oriented(model, best, orientation):
+        best, used = _oriented_posture(model, target, tight, [best, *starts], w, max_evaluations, origin, orientation)
+        evaluations += used
     return PostureResult(
         q=best,
         distance=float(np.sqrt(_squared_distance(model, best, target))),
@@ -187,6 +203,51 @@ def _slsqp_attempts(
     return best, evaluations
 
 
+def _oriented(model: KinematicModel, q: np.ndarray, orientation: HandOrientation) -> bool:
+    """Whether the hand axis at ``q`` is within the tolerance (to 1e-9 in cosine)."""
+    return float(orientation_constraint(model, q, orientation)[0][0]) <= 1e-9
+
+
+def _oriented_posture(
+    model: KinematicModel,
+    target: np.ndarray,
+    eps: float,
+    starts: list[np.ndarray],
+    w: np.ndarray,
+    limit: int,
+    reference: np.ndarray,
+    orientation: HandOrientation,
+) -> tuple[np.ndarray, int]:
+    """SLSQP with the hand within ``eps`` of ``target`` and the hand axis within the tolerance, from each start
+    in turn: the first posture that meets both.
+
+    Raises
+    ------
+    UserError
+        Where no start gives one; the message gives the smallest angle reached within eps.
+    """
+    evaluations, closest = 0, np.inf
+
+    def aligned(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return orientation_constraint(model, q, orientation)
+
+    for guess in starts:
+        q, used = _least_displacement(
+            model, target, eps, np.clip(guess, model.lower, model.upper), w, limit, reference, [(aligned, 1e-10)]
+        )
+        evaluations += used
+        if _squared_distance(model, q, target) <= eps:
+            if _oriented(model, q, orientation):
+                return q, evaluations
+            closest = min(closest, orientation_error_deg(model, q, orientation))
+    raise UserError(
+        f"path.orientation: no posture within the joint limits of model {model.label} puts the hand on target "
+        f"{target.round(3).tolist()} cm with its {orientation.axis} axis within {orientation.tolerance_deg:g} deg of "
+        f"{orientation.direction.round(3).tolist()} (the closest found: {closest:.3g} deg); widen tolerance_deg "
+        f"or change direction"
+    )
+
+
 def _weighted(q: np.ndarray, reference: np.ndarray, w: np.ndarray) -> float:
     """The weighted displacement sum_i w_i (q_i - qR_i)^2."""
     return float(np.sum(w * (q - reference) ** 2))
@@ -204,8 +265,10 @@ def _least_displacement(
     w: np.ndarray,
     limit: int,
     reference: np.ndarray,
+    also: list[tuple[Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]], float]] | None = None,
 ) -> tuple[np.ndarray, int]:
-    """nlopt's LD_SLSQP on ``min sum_i w_i (q_i - reference_i)^2`` with the hand within ``eps`` of ``target``."""
+    """nlopt's LD_SLSQP on ``min sum_i w_i (q_i - reference_i)^2`` with the hand within ``eps`` of ``target``
+    (and the inequalities ``also``, each ``c(q) -> (values, jacobian)`` with its tolerance)."""
 
     def objective(q: np.ndarray) -> tuple[float, np.ndarray]:
         diff = q - reference
@@ -224,7 +287,7 @@ def _least_displacement(
         start,
         model.lower,
         model.upper,
-        [(reach, 0.01 * eps)],
+        [(reach, 0.01 * eps), *(also or [])],
         ftol_rel=1e-12,
         xtol_rel=1e-10,
         max_evaluations=limit,

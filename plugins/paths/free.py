@@ -7,6 +7,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 from motionpred.framework.checks import vector3
 from motionpred.framework.errors import UserError
+from motionpred.framework.kinematics.hand_orientation import parse_orientation
 from motionpred.framework.registry import register
 from motionpred.plugins.paths.minimum_jerk import MinimumJerkPath
 
@@ -32,10 +33,15 @@ class FreePath(MinimumJerkPath):
     via : sequence of mappings, optional
         Via points, each ``{t: time in (0, 1), point: [x, y, z]}`` (cm), in increasing time;
         each time must be one of the instants (``k / (n_time - 1)``).
+    orientation : mapping, optional
+        ``{axis: fingers|palm|grasp, direction: [x, y, z], tolerance_deg: d}``: at the end the hand
+        axis lies within d deg of the direction (base frame), a constraint of the final posture's
+        prediction (:mod:`motionpred.framework.kinematics.hand_orientation`); null: free.
     """
 
-    def __init__(self, via: Sequence[Mapping[str, Any]] = ()) -> None:
+    def __init__(self, via: Sequence[Mapping[str, Any]] = (), orientation: Mapping[str, Any] | None = None) -> None:
         self.via_times, self.via_points = _parse_via(via)
+        self.orientation = parse_orientation(orientation)
 
     def constrained(self, times: np.ndarray) -> np.ndarray:
         times = np.asarray(times, dtype=float)
