@@ -194,18 +194,47 @@ def test_motionpred_view_refuses_a_folder_without_viewer_in_one_line(make, tmp_p
     assert len(err) == 1 and err[0].startswith("motionpred-view: error: ") and str(folder) in err[0]
 
 
-def test_sweep_report_links_a_viewer_of_its_jobs(arm, tmp_path) -> None:
+def test_sweep_report_embeds_a_viewer_of_its_jobs(arm, tmp_path) -> None:
     import pandas as pd
     from motionpred.framework.report.report import write_report
 
     write_sweep(arm, tmp_path)
     summary = pd.DataFrame({"job": [0, 1], "status": ["success", "success"], "folder": ["0", "1"]})
     report = write_report(tmp_path, summary).read_text()
-    assert viewer.viewer_link("viewer.html") in report
+    assert viewer.viewer_embed("viewer.html") in report
+    assert re.search(r'<iframe id="viewer" src="viewer.html"', report)
     assert [job["name"] for job in viewer.read_jobs(tmp_path / "viewer.html")] == [
         "0: target=[1,2,3]",
         "1: target=[4,5,6]",
     ]
+
+
+def test_a_sweep_page_keeps_every_third_frame_and_every_other_sample_of_a_job(arm) -> None:
+    seconds, q, dq = arm_motion(arm)  # 201 samples in 2 s: the run's page keeps every other one as a frame (101)
+    job = viewer.viewer_job(arm, seconds, q, dq, arm.fk(q), [1.0, 2.0, 3.0])
+    assert len(job["frame_seconds"]) == 101
+    thin = viewer.thinned(job, frames=41, samples=101)
+    # 101 frames to at most about 41: every third (0, 3, ..., 99) and the last (100), at their own times
+    kept = list(range(0, 100, 3)) + [100]
+    assert thin["frame_seconds"] == [round(2.0 * k / 100, 4) for k in kept]
+    hand = thin["points"][-1][thin["hand"]]
+    # the hand after the 90 deg swing, to the 0.1 cm the page keeps: (0, 30 + 25 + 10, 0) cm
+    np.testing.assert_allclose(hand, [0.0, 65.0, 0.0], atol=0.05)
+    # 201 samples to 101: every other one, the last among them; the peak refined on all 201 stays
+    assert thin["seconds"] == [round(seconds[k], 4) for k in range(0, 201, 2)]
+    assert thin["hand_speed"] == job["hand_speed"][::2] and thin["hand_speed_peak"] == job["hand_speed_peak"]
+    np.testing.assert_allclose(
+        thin["joints"][0]["values"], np.degrees(q[::2, 0]), atol=0.0056
+    )  # 0.01 deg, of 0.001 deg
+    assert len(thin["path"]) == 101 and thin["path"][-1] == job["path"][-1]
+
+
+def test_a_sweep_page_holds_a_quarter_of_each_job(arm, tmp_path) -> None:
+    write_sweep(arm, tmp_path)
+    sweep_page = viewer.write_sweep_viewer(tmp_path).stat().st_size
+    one = (tmp_path / "0" / "viewer.html").stat().st_size
+    template = len(viewer.page([]))
+    assert (sweep_page - template) < 0.5 * 2 * (one - template)
 
 
 def test_sweep_page_holds_at_most_max_sweep_jobs(arm, tmp_path, monkeypatch, capsys) -> None:

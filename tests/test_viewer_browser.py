@@ -6,6 +6,7 @@ Skips where the ``playwright`` package or a ``chromium`` executable is missing (
 
 from __future__ import annotations
 
+import io
 import os
 import shutil
 from pathlib import Path
@@ -125,4 +126,57 @@ def test_sweep_viewer_switches_between_jobs(browser, tmp_path) -> None:
     page.locator("#job").select_option("1")
     assert page.locator("#title").inner_text() == "santos21 reach (1: target=b)"
     assert ImageChops.difference(first, view_image(page, tmp_path / "job1.png")).getbbox() is not None
+    assert outside == [] and errors == []
+
+
+def colour_pixels(image: Image.Image, hex_colour: str) -> int:
+    """How many pixels of ``image`` have exactly the colour ``hex_colour`` (#rrggbb)."""
+    wanted = tuple(int(hex_colour[k : k + 2], 16) for k in (1, 3, 5))
+    return sum(count for count, colour in image.getcolors(1 << 20) if colour == wanted)
+
+
+def test_sweep_viewer_overlays_jobs_in_their_own_colours(browser, tmp_path) -> None:
+    jobs = [{**santos21_job(), "name": "0: target=a"}, {**santos21_job(40.0), "name": "1: target=b"}]
+    page, outside, errors = open_page(browser, viewer.write_viewer(tmp_path / "viewer.html", jobs))
+    page.locator("#time").fill("1")
+    alone = view_image(page, tmp_path / "alone.png")
+    page.locator("#overlaybox summary").click()
+    page.locator('#overlays input[value="1"]').check()
+    assert page.locator("#overlaycount").inner_text() == "2 jobs drawn"
+    both = view_image(page, tmp_path / "overlay.png")
+    keep(tmp_path / "overlay.png")
+    # the selected job in the first job colour, the ticked one in the second; neither colour drawn for one job
+    for colour in ("#1f77b4", "#d62728"):
+        assert colour_pixels(alone, colour) == 0 and colour_pixels(both, colour) > 200
+    legend = page.locator("#legend").inner_text()
+    assert "0: target=a" in legend and "1: target=b" in legend
+    # the hand-speed chart draws both jobs' curves in their colours
+    assert colour_pixels(Image.open(io.BytesIO(page.locator("#speed").screenshot())).convert("RGB"), "#d62728") > 50
+    page.locator('#overlays input[value="1"]').uncheck()
+    assert ImageChops.difference(alone, view_image(page, tmp_path / "alone-again.png")).getbbox() is None
+    assert outside == [] and errors == []
+
+
+def test_sweep_report_embeds_the_viewer_and_switches_jobs_in_it(browser, tmp_path) -> None:
+    import pandas as pd
+    from motionpred.framework.report.report import write_report
+
+    for number, shift in enumerate((0.0, 40.0)):
+        folder = tmp_path / str(number)
+        (folder / ".hydra").mkdir(parents=True)
+        (folder / ".hydra" / "overrides.yaml").write_text(f"- experiment=reach_{number}\n")
+        viewer.write_viewer(folder / "viewer.html", [santos21_job(shift)])
+    summary = pd.DataFrame({"job": [0, 1], "status": ["success", "success"], "folder": ["0", "1"]})
+    page, outside, errors = open_page(browser, write_report(tmp_path, summary))
+    frame = page.frame_locator("#viewer")
+    assert frame.locator("#title").inner_text() == "santos21 reach (0: experiment=reach_0)"
+    frame.locator("#time").fill("1")
+    first = Image.open(io.BytesIO(frame.locator("#view").screenshot())).convert("RGB")
+    frame.locator("#job").select_option("1")
+    assert frame.locator("#title").inner_text() == "santos21 reach (1: experiment=reach_1)"
+    second = Image.open(io.BytesIO(frame.locator("#view").screenshot())).convert("RGB")
+    assert ImageChops.difference(first, second).getbbox() is not None
+    page.locator("#viewer").scroll_into_view_if_needed()
+    page.screenshot(path=str(tmp_path / "report-viewer.png"))
+    keep(tmp_path / "report-viewer.png")
     assert outside == [] and errors == []

@@ -57,7 +57,7 @@ from motionpred.framework.report.drawing import (
     save_figure,
 )
 from motionpred.framework.report.motion_plots import SNAPSHOT_TIMES
-from motionpred.framework.report.viewer import sweep_viewer_jobs, viewer_link, write_sweep_viewer
+from motionpred.framework.report.viewer import sweep_viewer_jobs, viewer_embed, write_sweep_viewer
 from motionpred.framework.results.aggregate import (
     CRASHED,
     MISSING,
@@ -186,7 +186,7 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame, pdf: bool = False) -> P
     setup = setup_table(sweep_dir, summary)
     page = report_html(sweep_dir, summary, figures, setup)
     if sweep_viewer_jobs(sweep_dir):
-        page = page.replace("</body>", f"{viewer_link(write_sweep_viewer(sweep_dir).name)}</body>")
+        page = page.replace("</body>", f"{viewer_embed(write_sweep_viewer(sweep_dir).name)}</body>")
     path = sweep_dir / REPORT_FILE
     write_atomic(path, lambda stream: stream.write(page))
     if pdf:

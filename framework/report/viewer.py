@@ -39,6 +39,9 @@ TEMPLATE = "viewer_page.html"
 MAX_FRAMES = 121
 #: Most jobs a sweep's page holds.
 MAX_SWEEP_JOBS = 60
+#: Most frames of the body, and most samples of each curve and of the path, a job keeps on a sweep's page.
+SWEEP_FRAMES = 41
+SWEEP_SAMPLES = 101
 _DATA = re.compile(r'<script type="application/json" id="motion-data">(.*?)</script>', re.S)
 
 
@@ -81,8 +84,7 @@ def viewer_job(
     """
     seconds = np.asarray(seconds, dtype=float)
     q = np.atleast_2d(np.asarray(q, dtype=float))
-    step = max(1, math.ceil((len(seconds) - 1) / (MAX_FRAMES - 1)))
-    frames = np.unique(np.append(np.arange(0, len(seconds), step), len(seconds) - 1))
+    frames = spread(len(seconds), MAX_FRAMES)
     body = body_shape(model, q[frames])
     speed = hand_speed(model, q, dq)
     speed_peak = peak(seconds, speed)
@@ -118,6 +120,34 @@ def viewer_job(
     }
 
 
+def spread(count: int, most: int) -> np.ndarray:
+    """At most about ``most`` indices into ``count`` samples, evenly spaced, the first and the last among them."""
+    step = max(1, math.ceil((count - 1) / (most - 1)))
+    return np.unique(np.append(np.arange(0, count, step), count - 1))
+
+
+def thinned(job: Mapping[str, Any], frames: int = SWEEP_FRAMES, samples: int = SWEEP_SAMPLES) -> dict[str, Any]:
+    """``job`` (from :func:`viewer_job`) with at most about ``frames`` body frames and ``samples`` curve samples.
+
+    A sweep's page holds many jobs; this keeps each to about a quarter of a run's page. The kept
+    frames and samples are the job's own (evenly spaced, the first and the last kept), the body's
+    points rounded to 0.1 cm and the joint values to 0.01; the hand speed's peak stays the one
+    refined on every sample.
+    """
+    kept_frames = spread(len(job["frame_seconds"]), frames)
+    kept = spread(len(job["seconds"]), samples)
+    kept_path = spread(len(job["path"]), samples)
+    return {
+        **job,
+        "frame_seconds": [job["frame_seconds"][k] for k in kept_frames],
+        "points": _rounded(np.asarray(job["points"])[kept_frames], 1),
+        "path": [job["path"][k] for k in kept_path],
+        "seconds": [job["seconds"][k] for k in kept],
+        "joints": [{**joint, "values": _rounded(np.asarray(joint["values"])[kept], 2)} for joint in job["joints"]],
+        "hand_speed": [job["hand_speed"][k] for k in kept],
+    }
+
+
 def page(jobs: Sequence[Mapping[str, Any]]) -> str:
     """The page holding ``jobs`` (each from :func:`viewer_job`, with a ``name`` for a sweep's menu)."""
     template = resources.files("motionpred.framework.report").joinpath(TEMPLATE).read_text(encoding="utf-8")
@@ -150,8 +180,8 @@ def sweep_viewer_jobs(sweep_dir: str | Path) -> list[Path]:
 def write_sweep_viewer(sweep_dir: str | Path) -> Path:
     """One page for a sweep folder that switches between its jobs' viewers; returns its path.
 
-    The jobs are those of :func:`sweep_viewer_jobs`, the first :data:`MAX_SWEEP_JOBS` of them
-    (the page would grow by about 170 kB a job); each is named by its folder and its overrides.
+    The jobs are those of :func:`sweep_viewer_jobs`, the first :data:`MAX_SWEEP_JOBS` of them, each
+    :func:`thinned` to :data:`SWEEP_FRAMES` frames and named by its folder and its overrides.
     """
     sweep_dir = Path(sweep_dir)
     folders = sweep_viewer_jobs(sweep_dir)
@@ -164,15 +194,18 @@ def write_sweep_viewer(sweep_dir: str | Path) -> Path:
     for folder in folders[:MAX_SWEEP_JOBS]:
         overrides = _overrides(folder)
         name = folder.name + (": " + " ".join(overrides) if overrides else "")
-        jobs.extend({**job, "name": name} for job in read_jobs(folder / VIEWER_FILE))
+        jobs.extend({**thinned(job), "name": name} for job in read_jobs(folder / VIEWER_FILE))
     return write_viewer(sweep_dir / VIEWER_FILE, jobs)
 
 
-def viewer_link(name: str) -> str:
-    """The HTML paragraph with which a sweep's report links its viewer page ``name``."""
+def viewer_embed(name: str) -> str:
+    """The HTML with which a sweep's report embeds its viewer page ``name`` (an iframe) and links it."""
+    source = html.escape(name)
     return (
-        f'<h2>Interactive viewer</h2><p><a href="{html.escape(name)}">{html.escape(name)}</a>: '
-        "every job's motion in 3-D (play, time slider, views), one job at a time.</p>"
+        f"<h2>Interactive viewer</h2><p>Every job's motion in 3-D (play, time slider, views): pick a job, or tick "
+        f'several under "Overlay" to draw them at once. <a href="{source}">Open {source} on its own page</a>.</p>'
+        f'<iframe id="viewer" src="{source}" title="interactive viewer of the jobs" '
+        'style="width:1280px;height:1000px;border:1px solid #ddd"></iframe>'
     )
 
 
