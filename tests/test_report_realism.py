@@ -23,6 +23,16 @@ def job_folder(root: Path, name: str, columns: dict[str, np.ndarray], parts: lis
     return name
 
 
+def curves(ax) -> list[tuple[np.ndarray, np.ndarray, tuple, str]]:
+    """Every curve of ``ax``'s line collections: (x, y, RGBA colour, line style), in the order drawn."""
+    found = []
+    for collection in ax.collections:
+        colour = tuple(np.round(collection.get_color()[0], 6))
+        style = "-" if collection.get_linestyle()[0][1] is None else "--"
+        found += [(segment[:, 0], segment[:, 1], colour, style) for segment in collection.get_segments()]
+    return found
+
+
 def test_joint_rows_share_their_scale_across_configurations(tmp_path: Path) -> None:
     small = job_folder(
         tmp_path, "0", {"lumbar_flexion_deg": 2 * TIMES, "shoulder_flexion_deg": 30 * TIMES}, ["torso", "shoulder"]
@@ -41,16 +51,16 @@ def test_joint_rows_share_their_scale_across_configurations(tmp_path: Path) -> N
     torso, clavicle, shoulder = fig.axes
     assert [ax.get_ylabel() for ax in fig.axes] == ["torso (deg)", "clavicle (cm)", "shoulder (deg)"]
     # Job 0 over 0-2 s, job 1 from 2 s plus the gap; each line in seconds from its job's start.
-    (small_line, large_line) = shoulder.lines
-    np.testing.assert_allclose(small_line.get_xdata(), 2.0 * TIMES)
-    start = large_line.get_xdata()[0]
+    (small_line, large_line) = curves(shoulder)
+    np.testing.assert_allclose(small_line[0], 2.0 * TIMES)
+    start = large_line[0][0]
     assert start > 2.0
-    np.testing.assert_allclose(large_line.get_xdata() - start, 2.0 * TIMES)
-    np.testing.assert_allclose(large_line.get_ydata(), 90 * TIMES)
+    np.testing.assert_allclose(large_line[0] - start, 2.0 * TIMES)
+    np.testing.assert_allclose(large_line[1], 90 * TIMES)
     assert shoulder.get_ylim()[1] >= 90.0 and torso.get_ylim()[1] >= 20.0
-    assert small_line.get_color() == large_line.get_color()  # a joint keeps its colour across the jobs
+    assert small_line[2] == large_line[2]  # a joint keeps its colour across the jobs
     assert any(text.get_text() == "no clavicle joints" for text in clavicle.texts)
-    assert len(clavicle.lines) == 1
+    assert len(curves(clavicle)) == 1
     legends = {
         ax.get_legend().get_title().get_text(): [t.get_text() for t in ax.get_legend().get_texts()] for ax in fig.axes
     }
@@ -70,9 +80,9 @@ def test_a_part_in_deg_and_cm_gets_a_right_axis(tmp_path: Path) -> None:
     fig, _ = joints_figure(tmp_path, summary)
     left, right = fig.axes
     assert left.get_ylabel() == "clavicle (deg)" and right.get_ylabel() == "clavicle (cm)"
-    np.testing.assert_allclose(left.lines[0].get_ydata(), 20 * TIMES)
-    np.testing.assert_allclose(right.lines[0].get_ydata(), 3 * TIMES)
-    assert right.lines[0].get_linestyle() == "--"
+    np.testing.assert_allclose(curves(left)[0][1], 20 * TIMES)
+    np.testing.assert_allclose(curves(right)[0][1], 3 * TIMES)
+    assert curves(left)[0][3] == "-" and curves(right)[0][3] == "--"
 
 
 def test_distinct_colors_never_repeat() -> None:
@@ -125,11 +135,11 @@ def test_a_batch_overlays_its_targets_one_row_per_body_part(tmp_path: Path) -> N
     torso, shoulder = fig.axes  # one panel per body part, not one span per job
     assert [ax.get_ylabel() for ax in fig.axes] == ["torso (deg)", "shoulder (deg)"]
     # One line per target, every one over the same 0-2 s span.
-    assert len(torso.lines) == len(shoulder.lines) == 3
-    for job, line in enumerate(shoulder.lines):
-        np.testing.assert_allclose(line.get_xdata(), 2.0 * TIMES)
-        np.testing.assert_allclose(line.get_ydata(), 10 * (job + 1) * TIMES)
-    assert len({line.get_color() for line in shoulder.lines}) == 1  # the joint's colour for every target
+    assert len(curves(torso)) == len(curves(shoulder)) == 3
+    for job, line in enumerate(curves(shoulder)):
+        np.testing.assert_allclose(line[0], 2.0 * TIMES)
+        np.testing.assert_allclose(line[1], 10 * (job + 1) * TIMES)
+    assert len({line[2] for line in curves(shoulder)}) == 1  # the joint's colour for every target
     assert not torso.patches  # no gaps between spans
     assert "one line per target" in caption
 

@@ -68,6 +68,8 @@ SEGMENT_COLORS: dict[str, str] = {
 #: the low elevation keeps a point near the camera from looking lower than it is.
 VIEW = (12.0, -60.0)
 DPI = 110
+#: Snapshot instants (normalized time) of the seed's Figs 4.6/4.7 and 4.11/4.12.
+SNAPSHOT_TIMES = (0.0, 0.25, 0.5, 0.75, 1.0)
 #: zlib level of the PNGs written (1 fastest, 9 smallest).
 PNG_COMPRESS_LEVEL = 1
 JOINT_COLOR = "#333333"
@@ -137,7 +139,7 @@ def posture_points(model: KinematicModel, postures: np.ndarray) -> np.ndarray:
     return np.concatenate([origins, hands[:, None, :]], axis=1)
 
 
-def set_equal_limits(ax, points: np.ndarray, margin: float = 0.08) -> None:
+def set_equal_limits(ax, points: np.ndarray, margin: float = 0.08, zoom: float = BOX_ZOOM) -> None:
     """Fit ``ax`` to all ``points`` (shape (..., 3)) with a margin, at equal scale on x, y and z.
 
     The box takes the shape of the points' extent (its aspect is the three ranges), so a flat
@@ -155,7 +157,7 @@ def set_equal_limits(ax, points: np.ndarray, margin: float = 0.08) -> None:
     ax.set_xlim(centre[0] - half[0], centre[0] + half[0])
     ax.set_ylim(centre[1] - half[1], centre[1] + half[1])
     ax.set_zlim(centre[2] - half[2], centre[2] + half[2])
-    ax.set_box_aspect(tuple(half), zoom=BOX_ZOOM)
+    ax.set_box_aspect(tuple(half), zoom=zoom)
 
 
 def draw_postures(
@@ -170,6 +172,7 @@ def draw_postures(
     linewidth: float = 3.0,
     show_joints: bool = True,
     shadow: bool = True,
+    zoom: float = BOX_ZOOM,
 ) -> list:
     """Draw postures of ``model`` as stick figures on a 3-D axes.
 
@@ -200,6 +203,8 @@ def draw_postures(
     shadow : bool
         Draw each chain (and the path) projected on the floor of the box in
         light grey, and a dotted drop line from the target, as depth cues.
+    zoom : float
+        The 3-D box's size in its square (matplotlib's ``set_box_aspect`` zoom).
 
     Returns
     -------
@@ -229,7 +234,7 @@ def draw_postures(
         extent += [] if path is None else [path]
         extent += [] if point is None else [point[None, :]]
         extent = np.concatenate(extent)
-    set_equal_limits(ax, extent)
+    set_equal_limits(ax, extent, zoom=zoom)
     floor = ax.get_zlim()[0]
     lines = []
     for k in range(count):

@@ -18,14 +18,17 @@ import numpy as np  # noqa: E402
 from matplotlib import colormaps  # noqa: E402
 from motionpred.framework.model import BODY_PARTS, KinematicModel  # noqa: E402
 from motionpred.framework.report.animation import FRAMES, write_animation  # noqa: E402
-from motionpred.framework.report.drawing import overlay_figure, posture_figure, save_png_and_svg  # noqa: E402
+from motionpred.framework.report.drawing import (  # noqa: E402
+    SNAPSHOT_TIMES,
+    overlay_figure,
+    posture_figure,
+    save_png_and_svg,
+)
 from motionpred.framework.report.profiles import hand_speed, joint_velocities, peak  # noqa: E402
 from motionpred.framework.report.viewer import VIEWER_FILE, viewer_job, write_viewer  # noqa: E402
 from motionpred.framework.results.metrics import DenseTrajectory  # noqa: E402
 from motionpred.framework.run_record import Run  # noqa: E402
 
-#: Snapshot instants (normalized time) of the seed's Figs 4.6/4.7 and 4.11/4.12.
-SNAPSHOT_TIMES = (0.0, 0.25, 0.5, 0.75, 1.0)
 ANIMATION_FILE = "motion.gif"
 #: The figures written as PNG and SVG, by file stem.
 FIGURES = ("joints", "velocities", "snapshots", "overlay", "path")

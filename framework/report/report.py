@@ -37,6 +37,7 @@ import pandas as pd
 import yaml
 from matplotlib import colormaps
 from matplotlib.cm import ScalarMappable
+from matplotlib.collections import LineCollection
 from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
@@ -47,6 +48,7 @@ from motionpred.framework.registry import REGISTRY
 from motionpred.framework.report.convergence_plot import sweep_convergence_figure
 from motionpred.framework.report.drawing import (
     PATH_COLOR,
+    SNAPSHOT_TIMES,
     TARGET_MARKER,
     add_3d_axes,
     draw_postures,
@@ -56,7 +58,7 @@ from motionpred.framework.report.drawing import (
     posture_points,
     save_figure,
 )
-from motionpred.framework.report.motion_plots import SNAPSHOT_TIMES
+from motionpred.framework.report.forked import in_two_processes
 from motionpred.framework.report.viewer import sweep_viewer_jobs, viewer_embed, write_sweep_viewer
 from motionpred.framework.results.aggregate import (
     CRASHED,
@@ -136,6 +138,8 @@ STATUS_COLORS = {
     MISSING: "#7f7f7f",
 }
 OPTUNA_RESULTS = "optimization_results.yaml"
+#: The figures drawn in a forked process while this one draws the others (about half of a report's drawing time).
+FORKED_FIGURES = ("report_joints.png", "report_snapshots.png", "report_targets.png")
 
 
 def write_report(sweep_dir: Path, summary: pd.DataFrame, pdf: bool = False) -> Path:
@@ -164,8 +168,6 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame, pdf: bool = False) -> P
     if "label" not in summary.columns:
         summary["label"] = [f"job {job}" for job in summary.get("job", pd.Series(range(len(summary))))]
     finished = summary[summary["status"].isin(FINISHED)] if "status" in summary.columns else summary
-    figures: list[tuple[str, str]] = []
-    drawn: list[Figure] = []
     makers: list[tuple[str, Callable[[], tuple[Figure, str] | None]]] = [
         ("report_metrics.png", lambda: metric_bars(finished)),
         ("report_solve_time.png", lambda: solve_time_figure(finished)),
@@ -175,14 +177,19 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame, pdf: bool = False) -> P
         ("report_targets.png", lambda: target_map(summary)),
         ("report_convergence.png", lambda: sweep_convergence_figure(sweep_dir, finished)),
     ]
-    for name, make in makers:
-        made = make()
-        if made is None:
-            (sweep_dir / name).unlink(missing_ok=True)  # an earlier report's figure that no longer applies
-            continue
-        save_figure(made[0], sweep_dir / name)
-        figures.append((name, made[1]))
-        drawn.append(made[0])
+    if is_batch(sweep_dir):
+        makers = [(name, (lambda: None) if batch_leaves_out(name, finished) else make) for name, make in makers]
+    if pdf:  # the PDF's pages are the figures themselves: all drawn here
+        outcomes = draw_figures(sweep_dir, makers, keep=True)
+    else:
+        forked = [maker for maker in makers if maker[0] in FORKED_FIGURES]
+        here = [maker for maker in makers if maker[0] not in FORKED_FIGURES]
+        theirs, mine = in_two_processes(
+            lambda: draw_figures(sweep_dir, forked, keep=False), lambda: draw_figures(sweep_dir, here, keep=False)
+        )
+        outcomes = {**theirs, **mine}
+    figures = [(name, outcomes[name][0]) for name, _ in makers if outcomes[name] is not None]
+    drawn = [outcomes[name][1] for name, _ in makers if outcomes[name] is not None]
     setup = setup_table(sweep_dir, summary)
     page = report_html(sweep_dir, summary, figures, setup)
     if sweep_viewer_jobs(sweep_dir):
@@ -192,6 +199,37 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame, pdf: bool = False) -> P
     if pdf:
         write_atomic(sweep_dir / PDF_FILE, lambda stream: write_pdf(stream, summary, setup, drawn), mode="wb")
     return path
+
+
+def batch_leaves_out(name: str, finished: pd.DataFrame) -> bool:
+    """Whether a batch's report leaves out the figure ``name`` (a file name) for these finished jobs.
+
+    A batch is one configuration with one problem size: its solve times against the number of design
+    variables are one column of points, and up to :data:`MAX_BARS` targets the metric bars repeat, a
+    bar per target, the compact table's rows (past that they are histograms, which the table is not).
+    """
+    return name == "report_solve_time.png" or (name == "report_metrics.png" and len(finished) <= MAX_BARS)
+
+
+def draw_figures(
+    sweep_dir: Path, makers: list[tuple[str, Callable[[], tuple[Figure, str] | None]]], keep: bool
+) -> dict[str, tuple[str, Figure | None] | None]:
+    """Draw and save each figure of ``makers`` (file name, maker) in ``sweep_dir``.
+
+    Returns, by file name, the caption and (where ``keep``) the figure, or None for a figure that
+    does not apply, whose file from an earlier report is removed. Without ``keep`` each figure is
+    closed once saved and the result pickles (:func:`~motionpred.framework.report.forked.in_two_processes`).
+    """
+    outcomes: dict[str, tuple[str, Figure | None] | None] = {}
+    for name, make in makers:
+        made = make()
+        if made is None:
+            (sweep_dir / name).unlink(missing_ok=True)  # an earlier report's figure that no longer applies
+            outcomes[name] = None
+            continue
+        save_figure(made[0], sweep_dir / name)
+        outcomes[name] = (made[1], made[0] if keep else None)
+    return outcomes
 
 
 def write_pdf(stream: Any, summary: pd.DataFrame, setup: list[tuple[str, str]], figures: list[Figure]) -> None:
@@ -262,11 +300,13 @@ def metric_bars(finished: pd.DataFrame) -> tuple[Figure, str] | None:
                 ax.axhline(10.0 * np.sqrt(float(eps[0])), color="r", ls="--", lw=1, label="sqrt(eps)")
                 ax.legend(fontsize=7, loc="upper left")
             ax.set_ylabel(label, fontsize=8)
-            ax.set_xticks(positions)
-            if index == len(metrics) - 1:  # the panels share the jobs: their names under the last one only
+            # The panels share the jobs: their names under the last one only, and no ticks above it (each
+            # tick is a few artists, and the ticks were a large part of this figure's drawing time).
+            if index == len(metrics) - 1:
+                ax.set_xticks(positions)
                 ax.set_xticklabels(_tick_labels(finished), fontsize=7)
             else:
-                ax.tick_params(labelbottom=False)
+                ax.set_xticks([])
         ax.grid(alpha=0.3, axis="y")
     if not histogram:
         fig.axes[-1].set_xlabel("job (configurations in the table)")
@@ -383,6 +423,9 @@ def joints_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, str]
             axes[units[part][1]].set_ylabel(f"{part} ({units[part][1]})", fontsize=8)
             axes[units[part][1]].tick_params(labelsize=6)
         handles = []
+        # One LineCollection per joint and unit, a segment per job: the line artists were a large part of
+        # this figure's drawing time (a batch of 8 targets drew 168 lines, now 21 collections).
+        curves: dict[tuple[str, str], list[np.ndarray]] = {}
         for (row, _), table, grouped, start, duration in zip(jobs, tables, groups, starts, durations):
             if not any((part, unit) in grouped for unit in units[part]):
                 ax.text(
@@ -399,15 +442,20 @@ def joints_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, str]
             seconds = start + table["t"].to_numpy(dtype=float) * duration
             for unit in units[part]:
                 for name in grouped.get((part, unit), []):
-                    style = "-" if unit == units[part][0] else "--"
-                    axes[unit].plot(
-                        seconds,
-                        table[name],
-                        color=colors[part][_joint_name(name)],
-                        lw=0.8 if overlaid else 1.1,
-                        ls=style,
-                        alpha=0.7 if overlaid else 1.0,
-                    )
+                    curve = np.column_stack([seconds, table[name].to_numpy(dtype=float)])
+                    curves.setdefault((unit, _joint_name(name)), []).append(curve)
+        for (unit, joint), segments in curves.items():
+            axes[unit].add_collection(
+                LineCollection(
+                    segments,
+                    colors=colors[part][joint],
+                    linewidths=0.8 if overlaid else 1.1,
+                    linestyles="-" if unit == units[part][0] else "--",
+                    alpha=0.7 if overlaid else 1.0,
+                )
+            )
+        for unit_axes in axes.values():
+            unit_axes.autoscale_view()
         for unit in units[part]:
             style = "-" if unit == units[part][0] else "--"
             suffix = f" ({unit}, right)" if unit != units[part][0] else ""
@@ -526,7 +574,7 @@ def reach_figure(finished: pd.DataFrame) -> tuple[Figure, str] | None:
 
 
 def snapshots_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, str] | None:
-    """Posture overlays at :data:`~motionpred.framework.report.motion_plots.SNAPSHOT_TIMES` of the first finished jobs side by side.
+    """Posture overlays at :data:`~motionpred.framework.report.drawing.SNAPSHOT_TIMES` of the first finished jobs side by side.
 
     A sweep's first :data:`MAX_PANELS` finished jobs; a batch's (:func:`is_batch`) :data:`MAX_BATCH_SNAPSHOTS`
     targets spread evenly over its finished jobs (the first and the last among them): its jobs share
