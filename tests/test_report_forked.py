@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import re
 
@@ -64,13 +65,20 @@ def test_the_report_has_every_figure_drawn_in_two_processes_or_one(fork, tmp_pat
     if fork and not forked.can_fork():
         pytest.skip("no fork here")
     monkeypatch.setattr(forked, "can_fork", lambda: fork)
-    page = report.write_report(tmp_path, target_summary()).read_text()
+    times = np.linspace(0.0, 1.0, 11)
+    summary = target_summary().iloc[:2].assign(folder=["0", "1"])
+    for folder in ("0", "1"):  # the joint figure (drawn by the forked process) reads each job's trajectory.csv
+        (tmp_path / folder).mkdir()
+        table = pd.DataFrame({"t": times, "shoulder_flexion_deg": 90 * times, "hand_x_cm": 0.0})
+        table.assign(hand_y_cm=0.0, hand_z_cm=0.0).to_csv(tmp_path / folder / "trajectory.csv", index=False)
+        (tmp_path / folder / "problem.json").write_text(json.dumps({"model": {"parts": ["shoulder"]}}))
+    page = report.write_report(tmp_path, summary).read_text()
     # the figures of both halves are on the page, in the report's order, each file written
-    names = ["report_metrics.png", "report_solve_time.png", "report_targets.png"]
+    names = ["report_metrics.png", "report_solve_time.png", "report_joints.png", "report_targets.png"]
     assert [page.index(f'src="{name}"') for name in names] == sorted(page.index(f'src="{name}"') for name in names)
     for name in names:
         assert (tmp_path / name).stat().st_size > 10_000
-    assert not (tmp_path / "report_joints.png").exists()
+    assert "Joint trajectories per configuration" in page
 
 
 def test_a_small_batch_report_leaves_out_solve_time_against_size_and_metric_bars(tmp_path) -> None:

@@ -59,7 +59,7 @@ def frame_tightly(fig: Figure, ax: Any, rounds: int = 2) -> float:
     for _ in range(rounds):
         _place(fig, width, view, centre)
         ax.set_box_aspect(ranges, zoom=zoom)
-        fig.canvas.draw()
+        fig.draw_without_rendering()  # lays out and projects everything, draws no pixel
         renderer = fig.canvas.get_renderer()
         axes = (ax.xaxis, ax.yaxis, ax.zaxis)
         drawn = Bbox.union(

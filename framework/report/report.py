@@ -138,8 +138,9 @@ STATUS_COLORS = {
     MISSING: "#7f7f7f",
 }
 OPTUNA_RESULTS = "optimization_results.yaml"
-#: The figures drawn in a forked process while this one draws the others (about half of a report's drawing time).
-FORKED_FIGURES = ("report_joints.png", "report_snapshots.png", "report_targets.png")
+#: The figures drawn in a forked process while this one draws the others: the two that read every job's trajectory
+#: (about half of a report's drawing time).
+FORKED_FIGURES = ("report_joints.png", "report_snapshots.png")
 
 
 def write_report(sweep_dir: Path, summary: pd.DataFrame, pdf: bool = False) -> Path:
