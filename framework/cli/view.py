@@ -7,7 +7,7 @@ Usage::
 For a run folder (one holding ``viewer.html``, written by a run with
 ``plots=true``) it opens that page. For a sweep folder (job folders below it
 holding their own ``viewer.html``) it first writes the sweep's ``viewer.html``,
-one page that switches between the jobs. A folder that is neither prints one
+one page that switches between the jobs or overlays several. A folder that is neither prints one
 line on stderr and exits with 2.
 """
 
@@ -29,7 +29,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog=PROG,
         description="Open the interactive 3-D viewer (viewer.html) of a run folder, or write and open one that "
-        "switches between the jobs of a sweep folder.",
+        "switches between the jobs of a sweep folder (or overlays several).",
     )
     parser.add_argument(
         "folder", type=Path, metavar="RUN_OR_SWEEP", help="a run folder (hydra.run.dir) or a multirun folder"

@@ -178,7 +178,7 @@ def sweep_viewer_jobs(sweep_dir: str | Path) -> list[Path]:
 
 
 def write_sweep_viewer(sweep_dir: str | Path) -> Path:
-    """One page for a sweep folder that switches between its jobs' viewers; returns its path.
+    """One page for a sweep folder that switches between its jobs, or overlays several; returns its path.
 
     The jobs are those of :func:`sweep_viewer_jobs`, the first :data:`MAX_SWEEP_JOBS` of them, each
     :func:`thinned` to :data:`SWEEP_FRAMES` frames and named by its folder and its overrides.
