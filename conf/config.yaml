@@ -9,6 +9,7 @@ defaults:
   - objective: [displacement]
   - solver: interior_point
   - subject: null             # the body for the dynamics: subject=female_p05 | male_p50 | male_p95 (conf/subject/)
+  - scene: null               # obstacles the arm avoids: scene=table | shelf (conf/scene/, docs/scene.md)
   - _self_
 
 target: [41.0, -55.0, 32.0]   # cm, base frame (x forward, y left, z up)

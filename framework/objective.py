@@ -18,6 +18,7 @@ from motionpred.framework.errors import UserError
 if TYPE_CHECKING:
     from motionpred.framework.dynamics.inverse import InverseDynamics
     from motionpred.framework.model import KinematicModel
+    from motionpred.framework.scene.clearance import ClearanceGeometry
 
 
 @dataclass(frozen=True)
@@ -40,6 +41,9 @@ class MotionContext:
     constrained : ndarray of bool, shape (T,), or None
         The instants at which the hand must stay within eps of its path point; None: every
         instant (a ``free`` path constrains its ends only).
+    clearance : ClearanceGeometry or None
+        The arm's collision shapes, the body's and the scene's obstacles, where a term needs them
+        (:attr:`Objective.needs_scene`); None otherwise.
     """
 
     times: np.ndarray
@@ -53,6 +57,7 @@ class MotionContext:
     parts: tuple[str, ...]
     dynamics: InverseDynamics | None = None
     constrained: np.ndarray | None = None
+    clearance: ClearanceGeometry | None = None
 
     @property
     def path_rows(self) -> np.ndarray | slice:
@@ -69,9 +74,11 @@ class MotionContext:
         q_final: np.ndarray,
         dynamics: InverseDynamics | None = None,
         constrained: np.ndarray | None = None,
+        clearance: ClearanceGeometry | None = None,
     ) -> MotionContext:
         """The context of a motion of ``model`` from ``q_init`` to ``q_final`` along ``path`` (T, 3) at ``times`` (T,),
-        the hand held to it at the ``constrained`` instants (T,) bool (None: at every instant)."""
+        the hand held to it at the ``constrained`` instants (T,) bool (None: at every instant), with the scene's
+        ``clearance`` geometry where a term needs it."""
         return cls(
             times=times,
             path=path,
@@ -84,6 +91,7 @@ class MotionContext:
             parts=tuple(model.parts),
             dynamics=dynamics,
             constrained=None if constrained is None or np.all(constrained) else np.asarray(constrained, dtype=bool),
+            clearance=clearance,
         )
 
 
@@ -169,6 +177,8 @@ class Objective(ABC):
     constant_hessian: bool = False
     #: True for a term of the joint torques: the problem's context then carries the body's dynamics.
     needs_dynamics: bool = False
+    #: True for a term of the arm's clearance: the problem's context then carries the scene's geometry.
+    needs_scene: bool = False
 
     def __init__(self, weight: float = 1.0) -> None:
         if not isinstance(weight, (int, float)) or not np.isfinite(weight) or weight < 0:

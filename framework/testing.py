@@ -48,6 +48,7 @@ from motionpred.framework.path import Path
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import REGISTRY
 from motionpred.framework.run.posture import predict_posture
+from motionpred.framework.scene.clearance import ClearanceGeometry
 from motionpred.framework.solver import FEASIBILITY_SLACK, SolveResult, SolveStatus
 from motionpred.framework.trajectory import ORDERS, Trajectory, TrajectoryMaps
 
@@ -79,6 +80,13 @@ ARM_Q_INIT_DEG = (0.0, 30.0, 30.0)
 ARM_PARTS = ("shoulder", "elbow", "wrist")
 #: Target of the small problem, cm (the hand starts at about (56.7, 21.2, 0)).
 ARM_TARGET = (30.0, 30.0, 0.0)
+#: The obstacles of the small problem where a term needs a scene: one of each kind, near the arm's way (cm).
+SMALL_SCENE = {
+    "spheres": [{"center": [45.0, 30.0, 0.0], "radius": 4.0}],
+    "capsules": [{"a": [40.0, 40.0, -10.0], "b": [40.0, 40.0, 10.0], "radius": 2.0}],
+    "boxes": [{"center": [20.0, 35.0, 0.0], "size": [6.0, 6.0, 6.0]}],
+    "half_spaces": [{"normal": [0.0, 0.0, 1.0], "offset": -4.0}],
+}
 #: Interior instants for finite differences in t, away from the knots of evenly spaced splines (k/d, d <= 20).
 FD_TIMES = np.array([0.0371, 0.1917, 0.3529, 0.5183, 0.6947, 0.8261, 0.9613])
 
@@ -198,7 +206,8 @@ def small_problem(
     reproducer of that weakness).
 
     The context carries the default subject's body dynamics on the arm (where Pinocchio is installed),
-    for the terms of the joint torques. The 3-link planar arm of :func:`small_model` moves from q = (0, 30, 30) deg
+    for the terms of the joint torques, and the arm's clearance geometry with the obstacles of
+    :data:`SMALL_SCENE`, for the terms of the scene. The 3-link planar arm of :func:`small_model` moves from q = (0, 30, 30) deg
     along a minimum-jerk straight path to the target (30, 30, 0) cm; the final
     posture comes from :func:`motionpred.framework.run.posture.predict_posture`. With 3 joints
     for 2 task coordinates the arm is redundant, so the objectives matter.
@@ -237,7 +246,10 @@ def small_problem(
     points = minimum_jerk_points(model.fk(q_init), np.array(ARM_TARGET), times)
     q_final = predict_posture(model, points[-1], eps).q
     maps = trajectory.maps(q_init, q_final, times, model.lower, model.upper)
-    context = MotionContext.of_model(model, times, points, q_init, q_final, dynamics=_default_dynamics(model))
+    clearance = ClearanceGeometry.of_model(model, SMALL_SCENE)
+    context = MotionContext.of_model(
+        model, times, points, q_init, q_final, dynamics=_default_dynamics(model), clearance=clearance
+    )
     return MotionProblem(model=model, maps=maps, context=context, objectives=terms, eps=eps)
 
 

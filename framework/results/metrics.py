@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from motionpred.framework.config.settings import Settings
+from motionpred.framework.errors import UserError
 from motionpred.framework.kinematics.body_frames import arm_length, shoulder_centre, trunk_motion
 from motionpred.framework.measures import discomfort, displacement, inconsistency
 from motionpred.framework.model import BODY_PARTS
@@ -13,6 +14,7 @@ from motionpred.framework.results import realism
 from motionpred.framework.results.criteria import criteria_metrics
 from motionpred.framework.results.dynamics_outputs import dynamics_metrics
 from motionpred.framework.run_record import Run
+from motionpred.framework.scene.clearance import ClearanceGeometry, collision_metrics
 from motionpred.framework.trajectory import TrajectoryMaps
 
 #: Grid density for the between-instant checks, relative to the instants.
@@ -96,7 +98,9 @@ def compute_metrics(
 
     Distances (to the path, at its constrained instants: a free path's ends) in cm; angles in rad (``_deg``
     keys in degrees); derivatives per unit normalized time unless the key names seconds; the realism metrics are those of
-    :func:`realism_metrics`.
+    :func:`realism_metrics`; the arm's smallest clearances to the scene and to the body on the dense grid (cm,
+    negative: they overlap) and ``collision_free`` those of
+    :func:`~motionpred.framework.scene.clearance.collision_metrics`.
     """
     problem, result = run.problem, run.result
     ctx = problem.context
@@ -135,8 +139,21 @@ def compute_metrics(
         "total_seconds": result.total_seconds,
         **human_likeness,
         **dynamics_metrics(problem, samples),
+        **collision_metrics(scene_geometry(run), dense.q[0]),
         **criteria_metrics(human_likeness),
     }
+
+
+def scene_geometry(run: Run) -> ClearanceGeometry | None:
+    """The run's collision shapes: its problem's (with the scene's obstacles) where a term used them, else the
+    body's alone; None for a model that gives none (not a DH model with shoulder, elbow and wrist joints)."""
+    geometry = run.problem.context.clearance
+    if geometry is not None:
+        return geometry
+    try:
+        return ClearanceGeometry.of_model(run.problem.model, None)
+    except UserError:
+        return None
 
 
 def realism_metrics(run: Run, dense: DenseTrajectory, settings: RealismSettings) -> dict[str, float | int | str]:

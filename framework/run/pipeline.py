@@ -21,14 +21,19 @@ from motionpred.framework.objective import MotionContext
 from motionpred.framework.part_weights import checked_part_weights, weights_by_part
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import REGISTRY
+from motionpred.framework.report.scene import checked_obstacles
 from motionpred.framework.run.end_velocity import check_end_velocities
 from motionpred.framework.run.posture import predict_posture
 from motionpred.framework.run.threads import limited_threads
 from motionpred.framework.run_record import Plugins, Run
+from motionpred.framework.scene.clear_posture import cleared_posture
+from motionpred.framework.scene.clearance import ClearanceGeometry
 from motionpred.framework.solve_strategy import SolveStrategy
 from motionpred.framework.solver import SolveResult
 
 INITIAL_POSTURES = ("zeros", "neutral", "predict")
+#: The objective term a run with obstacles gets, with its defaults, where none of its terms is one of the scene.
+SCENE_TERM = "clearance"
 #: End postures are predicted this much tighter than the path tolerance, so the
 #: path constraints at t = 0 and t = 1 keep slack rather than sit on their bound.
 END_POSTURE_TIGHTENING = 1e-2
@@ -49,11 +54,14 @@ def build_plugins(config: Mapping[str, Any]) -> Plugins:
     model = REGISTRY.create("model", config.get("model"), allow_target=allow)
     if config.get("subject") is not None:  # a DH model's link lengths follow the subject's stature
         model = scaled_to_stature(model, subject_from_config(config["subject"]))
+    terms = [REGISTRY.create("objective", term, allow_target=allow) for term in objectives.values()]
+    if any(checked_obstacles(config.get("obstacles")).values()) and not any(term.needs_scene for term in terms):
+        terms.append(REGISTRY.create("objective", {"name": SCENE_TERM}))
     return Plugins(
         model=model,
         path=REGISTRY.create("path", config.get("path"), allow_target=allow),
         trajectory=REGISTRY.create("trajectory", config.get("trajectory"), allow_target=allow),
-        objectives=[REGISTRY.create("objective", term, allow_target=allow) for term in objectives.values()],
+        objectives=terms,
         solver=REGISTRY.create("solver", config.get("solver"), allow_target=allow),
     )
 
@@ -143,6 +151,13 @@ def build_problem(
         aim=END_POSTURE_TIGHTENING,
         reference=q_init if settings.final_posture_reference == "initial" else None,
     ).q
+    needs_scene = any(term.needs_scene for term in plugins.objectives)
+    geometry = ClearanceGeometry.of_model(model, config.get("obstacles")) if needs_scene else None
+    if geometry is not None:
+        reference = q_init if settings.final_posture_reference == "initial" else model.neutral
+        q_final = cleared_posture(
+            model, geometry, q_final, points[-1], END_POSTURE_TIGHTENING * eps, weights, reference
+        )
     posture_seconds = time.perf_counter() - began - (kernel_seconds() - loaded)
     maps = plugins.trajectory.maps(q_init, q_final, times, model.lower, model.upper)
     if maps.n_design > MAX_DESIGN_VARIABLES:
@@ -165,6 +180,7 @@ def build_problem(
         q_final,
         dynamics=problem_dynamics(config, plugins, settings),
         constrained=constrained,
+        clearance=geometry,
     )
     problem = MotionProblem(model=model, maps=maps, context=context, objectives=plugins.objectives, eps=eps)
     return problem, points[-1], posture_seconds

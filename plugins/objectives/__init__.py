@@ -1,6 +1,7 @@
 """Objective plugins."""
 
 from motionpred.plugins.objectives import (  # noqa: F401
+    clearance,
     derivative_energy,
     discomfort,
     displacement,

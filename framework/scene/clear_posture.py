@@ -1,0 +1,87 @@
+"""An end posture clear of the scene and the body: the predicted posture, moved out of any overlap.
+
+The posture prediction (:func:`~motionpred.framework.run.posture.predict_posture`) knows no scene; the
+motion's end posture is fixed, so no term of the motion can move it. Where the predicted posture
+overlaps an obstacle or the body, :func:`cleared_posture` solves the posture prediction again with
+the clearances as inequality constraints (nlopt's LD_SLSQP, exact gradients): the least weighted
+displacement from the same reference, the hand within eps of the target, and every sphere of the
+arm at least :data:`CLEARANCE_AIM` from each solid nearer than :data:`WATCHED_CM` at the predicted
+posture.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from motionpred.framework.model import KinematicModel
+from motionpred.framework.numerics.optimizers import nlopt_minimize
+from motionpred.framework.scene.clearance import ClearanceGeometry
+
+#: The clearance the moved posture keeps, cm.
+CLEARANCE_AIM = 0.1
+#: Pairs of an arm sphere and a solid nearer than this (cm) at the predicted posture are constrained.
+WATCHED_CM = 5.0
+
+
+def cleared_posture(
+    model: KinematicModel,
+    geometry: ClearanceGeometry,
+    q: np.ndarray,
+    target: np.ndarray,
+    eps: float,
+    weights: np.ndarray,
+    reference: np.ndarray,
+    max_evaluations: int = 500,
+) -> np.ndarray:
+    """``q`` (n,) where it overlaps nothing, else the nearest clear posture that reaches ``target`` (see the module).
+
+    Parameters
+    ----------
+    model : KinematicModel
+    geometry : ClearanceGeometry
+    q : ndarray, shape (n,)
+        The predicted posture, rad (cm for prismatic joints).
+    target : ndarray, shape (3,)
+        cm.
+    eps : float
+        cm^2: the hand within ``sqrt(eps)`` of the target.
+    weights, reference : ndarray, shape (n,)
+        The posture prediction's weights and the posture its displacement counts from.
+    max_evaluations : int
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        ``q`` itself where it is clear or where no clear posture was found within the evaluations.
+    """
+    distance = geometry.contacts(q[None]).distance[0]
+    if distance.min() >= 0.0:
+        return q
+    watched = np.where(distance < WATCHED_CM, np.inf, -np.inf)  # a margin that keeps exactly these pairs
+
+    def displacement(p: np.ndarray) -> tuple[float, np.ndarray]:
+        diff = p - reference
+        return float(np.sum(weights * diff * diff)), 2.0 * weights * diff
+
+    def reach(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        x, jac = model.fk_jacobian(p)
+        gap = x - target
+        return np.array([gap @ gap - 0.99 * eps]), (2.0 * gap @ jac)[None, :]
+
+    def clear(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        contacts = geometry.contacts(p[None], watched)
+        values = contacts.distance[0][contacts.sphere, contacts.solid]
+        return CLEARANCE_AIM - values, -contacts.gradient
+
+    outcome = nlopt_minimize(
+        "LD_SLSQP",
+        displacement,
+        q,
+        model.lower,
+        model.upper,
+        [(reach, 0.01 * eps), (clear, 1e-6)],
+        ftol_rel=1e-10,
+        max_evaluations=max_evaluations,
+    )
+    moved = outcome.z
+    reached = float(np.sum((model.fk(moved) - target) ** 2)) <= eps
+    return moved if reached and geometry.contacts(moved[None]).distance.min() >= 0.0 else q

@@ -1,0 +1,79 @@
+"""Collision avoidance as a penalty: the arm's squared intrusion into a margin around the scene and the body."""
+
+from __future__ import annotations
+
+import numpy as np
+from motionpred.framework.checks import positive
+from motionpred.framework.errors import UserError
+from motionpred.framework.objective import Objective, SampleGradient, SampleHessian, Samples
+from motionpred.framework.registry import register
+from motionpred.framework.scene.clearance import Contacts
+
+
+@register("objective", "clearance")
+class Clearance(Objective):
+    """f = sum over the instants and the contacts of ``max(0, m - d)^2`` (cm^2).
+
+    ``d`` is the signed distance (cm, negative inside) of each sphere covering the upper arm, forearm
+    and hand (:mod:`motionpred.framework.scene.clearance`) to each obstacle of the scene and, where
+    ``body``, to each capsule of the trunk and thighs. ``m`` is ``margin``, except for a pair that is
+    nearer than that at the initial or the final posture (the forearm resting on the table at ``rest``):
+    there it is that nearer distance (not below 0), so the arm may leave the table at its own pace and is
+    kept from sinking into it (the end postures are fixed; their distances are no choice of the motion's).
+    A penalty, not a constraint: the term is zero
+    where every distance is at least ``margin`` and grows with the square of the intrusion; its
+    weight against the other terms sets how far into the margin the optimum may come. The gradient
+    is exact; the curvature is the Gauss-Newton one of those residuals, ``2 sum g g^T`` per instant
+    (``g`` the gradient of an intruding distance in the joints). A run with obstacles gets this term
+    with its defaults where its objective has none (docs/scene.md).
+
+    Parameters
+    ----------
+    weight : float
+    margin : float
+        cm, > 0: the clearance below which the term acts.
+    body : bool
+        Whether the arm's clearance to the trunk and thighs counts too.
+    """
+
+    needs_scene = True
+
+    def __init__(self, weight: float = 1.0e4, margin: float = 1.0, body: bool = True) -> None:
+        super().__init__(weight)
+        self.margin = positive("objective.clearance.margin", margin)
+        if not isinstance(body, bool):
+            raise UserError(f"objective.clearance.body must be true or false; got {body!r}")
+        self.body = body
+        self._last: tuple[np.ndarray, Contacts] | None = None
+
+    def evaluate(self, samples: Samples) -> tuple[float, SampleGradient]:
+        contacts = self._contacts(samples)
+        margins = self._margins(samples)[contacts.sphere, contacts.solid]
+        intrusion = margins - contacts.distance[contacts.instant, contacts.sphere, contacts.solid]
+        grad = np.zeros_like(samples.q)
+        np.add.at(grad[0], contacts.instant, -2.0 * intrusion[:, None] * contacts.gradient)
+        return float(np.sum(intrusion**2)), SampleGradient(q=grad)
+
+    def hessian(self, samples: Samples) -> SampleHessian:
+        contacts = self._contacts(samples)
+        count, dof = samples.q.shape[1], samples.q.shape[2]
+        blocks = np.zeros((count, dof, dof))
+        np.add.at(blocks, contacts.instant, 2.0 * contacts.gradient[:, :, None] * contacts.gradient[:, None, :])
+        return SampleHessian(q=np.zeros_like(samples.q), blocks=blocks[:, None, :, None, :])
+
+    def _contacts(self, samples: Samples) -> Contacts:
+        """The contacts within the margin at the samples' postures, kept for the next call at the same postures."""
+        geometry = samples.context.clearance
+        if geometry is None:
+            raise UserError("objective.clearance: the problem carries no scene geometry (it is built by the run)")
+        q = samples.q[0]
+        if self._last is None or not np.array_equal(self._last[0], q):
+            self._last = (q.copy(), geometry.contacts(q, self._margins(samples), self.body))
+        return self._last[1]
+
+    def _margins(self, samples: Samples) -> np.ndarray:
+        """The margin of each sphere and solid, (S, K) cm: ``margin``, or less where an end posture is nearer."""
+        context = samples.context
+        ends = np.stack([context.q_init, context.q_final])
+        nearest = context.clearance.contacts(ends).distance.min(axis=0)
+        return np.clip(nearest, 0.0, self.margin)
