@@ -1,4 +1,4 @@
-"""Scene data a run may carry for its viewer: obstacles and a load at the hand, checked.
+"""Scene data a run may carry, checked: obstacles (which the arm avoids and the viewer draws) and a load at the hand.
 
 Config fields (cm, N)::
 
@@ -9,7 +9,10 @@ Config fields (cm, N)::
       half_spaces: [{normal: [nx, ny, nz], offset: c}]    # the points x with normal . x <= c
     load: {mass_kg: m, force_n: [fx, fy, fz], label: text}  # mass_kg and/or force_n; label optional
 
-A malformed entry raises a :class:`~motionpred.framework.errors.UserError` naming the field.
+A malformed entry (a wrong count of numbers, a radius or edge length not above 0, a zero normal, a
+rotation whose columns are not orthonormal) raises a :class:`~motionpred.framework.errors.UserError`
+naming the field. ``scene=table`` and ``scene=shelf`` (conf/scene/) set ``obstacles``; the arm avoids
+them (docs/scene.md).
 """
 
 from __future__ import annotations
@@ -54,8 +57,22 @@ def checked_obstacles(obstacles: Mapping[str, Any] | None) -> dict[str, list[dic
             if kind == "boxes" and entry.get("rotation") is not None:
                 rotation = _numbers(f"obstacles.boxes[{number}].rotation", np.ravel(entry["rotation"]).tolist(), 9)
                 item["rotation"] = np.reshape(rotation, (3, 3)).tolist()
+            _check_shape(f"obstacles.{kind}[{number}]", item)
             checked[kind].append(item)
     return checked
+
+
+def _check_shape(where: str, item: Mapping[str, Any]) -> None:
+    """A radius and edge lengths > 0, a normal not zero, a rotation with orthonormal columns (1e-6)."""
+    if "radius" in item and item["radius"] <= 0:
+        raise UserError(f"{where}.radius must be a number > 0 (cm); got {item['radius']!r}")
+    if "size" in item and min(item["size"]) <= 0:
+        raise UserError(f"{where}.size must be 3 numbers > 0 (cm); got {item['size']!r}")
+    if "normal" in item and not np.any(item["normal"]):
+        raise UserError(f"{where}.normal must not be zero; got {item['normal']!r}")
+    rotation = item.get("rotation")
+    if rotation is not None and not np.allclose(np.array(rotation).T @ np.array(rotation), np.eye(3), atol=1e-6):
+        raise UserError(f"{where}.rotation must have orthonormal columns (the box's axes); got {rotation!r}")
 
 
 def checked_load(load: Mapping[str, Any] | None) -> dict[str, Any] | None:
