@@ -25,6 +25,11 @@ import numpy as np
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.report.scene import checked_obstacles
 from motionpred.framework.scene.collision_body import CollisionBody, collision_body
+from motionpred.framework.scene.segment_bounds import (
+    segment_box_bound,
+    segment_half_space_distance,
+    segment_segment_distance,
+)
 from motionpred.framework.scene.signed_distance import (
     box_distance,
     capsule_distance,
@@ -34,11 +39,16 @@ from motionpred.framework.scene.signed_distance import (
 
 #: Distance between the centres of a chain's spheres, a share of the capsule's radius.
 SPHERE_SPACING = 0.25
+#: The bounds of :meth:`ClearanceGeometry._segment_bounds` are lowered by this (cm) against rounding: a pair is
+#: skipped only where its segment's bound is clearly beyond the margin.
+BOUND_SLACK = 1e-6
 #: A clearance below minus this (cm) is a collision: the square root of the default eps (1e-4 cm^2), 0.1 mm.
 COLLISION_TOLERANCE_CM = 0.01
 
 #: A solid of the scene as a function of points (..., 3) to signed distances (...,) and gradients (..., 3).
 Solid = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+#: A lower bound of a solid's distance to segments (their ends (..., 3) each), shape (...,).
+Bound = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
 @dataclass(frozen=True)
@@ -74,7 +84,7 @@ class ClearanceGeometry:
 
     def __init__(self, body: CollisionBody, obstacles: Mapping[str, list[dict[str, Any]]]) -> None:
         self.body = body
-        self.obstacle_names, self.solids = _solids(obstacles)
+        self.obstacle_names, self.solids, self._bounds = _solids(obstacles)
         ends = [point for capsule in body.arm for point in (capsule.start, capsule.end)]
         self._ends = ends + [point for capsule in body.body for point in (capsule.start, capsule.end)]
         start, _ = body.points(np.zeros((1, body.table.dof)), ends)
@@ -87,6 +97,11 @@ class ClearanceGeometry:
             radius += [math.hypot(capsule.radius, 0.5 * length / count)] * (count + 1)
         #: Per sphere of the chain: its arm segment (S,), its place on the segment (S,) and its radius (S,) cm.
         self.segment, self.fraction, self.radius = np.array(segment), np.array(fraction), np.array(radius)
+        self._body_radius = np.array([capsule.radius for capsule in body.body])
+        counts = np.bincount(self.segment, minlength=len(body.arm))
+        #: Per arm segment: its first sphere, its count of spheres and their radius (cm).
+        self._first, self._count = np.concatenate([[0], np.cumsum(counts)[:-1]]), counts
+        self._segment_radius = self.radius[self._first]
 
     @classmethod
     def of_model(cls, model: KinematicModel, obstacles: Mapping[str, Any] | None) -> ClearanceGeometry:
@@ -102,45 +117,82 @@ class ClearanceGeometry:
         """The distances at postures ``q`` (T, n) and the gradients of those below ``margin`` (cm; None: none).
 
         ``margin`` is one number or one per sphere and solid, shape (S, K); ``body`` False leaves the body's
-        capsules out of the contacts (their distances are still given).
+        capsules out of the contacts. With a margin, the distances of the spheres of an arm segment that a
+        lower bound of the segment's distance (:mod:`motionpred.framework.scene.segment_bounds`) puts beyond
+        it are not computed: ``inf`` in :attr:`Contacts.distance`.
         """
         q = np.atleast_2d(np.asarray(q, dtype=float))
         position, jacobian = self.body.points(q, self._ends)
         arm, obstacles = 2 * len(self.body.arm), self.n_obstacles
-        first, last = 2 * self.segment, 2 * self.segment + 1
-        s = self.fraction[None, :, None]
-        centre = (1.0 - s) * position[:, first] + s * position[:, last]  # (T, S, 3)
         count, spheres, dof = q.shape[0], len(self.segment), q.shape[1]
         solids = obstacles + len(self.body.body)
-        distance = np.empty((count, spheres, solids))
-        grad_centre = np.empty((count, spheres, solids, 3))
-        for k, solid in enumerate(self.solids):
-            distance[:, :, k], grad_centre[:, :, k] = solid(centre)
-        body_ends = position[:, arm:].reshape(count, -1, 2, 3)
-        grad_ends = np.empty((count, spheres, len(self.body.body), 2, 3))
-        for k, capsule in enumerate(self.body.body):
-            ends = body_ends[:, None, k]
-            found = capsule_distance(centre, ends[..., 0, :], ends[..., 1, :], capsule.radius)
-            distance[:, :, obstacles + k], grad_centre[:, :, obstacles + k] = found[:2]
-            grad_ends[:, :, k, 0], grad_ends[:, :, k, 1] = found[2:]
-        distance -= self.radius[None, :, None]
+        arm_ends = position[:, :arm].reshape(count, -1, 2, 3)  # (T, A, 2, 3)
+        body_ends = position[:, arm:].reshape(count, -1, 2, 3)  # (T, B, 2, 3)
+        if margin is None:
+            instant, sphere, solid = (index.ravel() for index in np.indices((count, spheres, solids)))
+        else:
+            limit = np.array(np.broadcast_to(margin, (spheres, solids)), dtype=float)
+            if not body:
+                limit[:, obstacles:] = -np.inf
+            reach = np.maximum.reduceat(limit, self._first, axis=0)  # (A, K): the largest margin of each segment
+            at, segment, solid = np.nonzero(self._segment_bounds(arm_ends, body_ends) < reach[None])
+            runs = self._count[segment]
+            instant, solid = np.repeat(at, runs), np.repeat(solid, runs)
+            within = np.arange(runs.sum()) - np.repeat(np.cumsum(runs) - runs, runs)
+            sphere = np.repeat(self._first[segment], runs) + within
+        s = self.fraction[sphere][:, None]
+        first, last = 2 * self.segment[sphere], 2 * self.segment[sphere] + 1
+        centre = (1.0 - s) * position[instant, first] + s * position[instant, last]  # (E, 3)
+        found, grad_centre, grad_ends = self._distances(centre, body_ends, instant, solid)
+        found -= self.radius[sphere]
+        distance = np.full((count, spheres, solids), np.inf)
+        distance[instant, sphere, solid] = found
         if margin is None:
             none = np.zeros(0, dtype=int)
             return Contacts(distance, none, none, none, np.zeros((0, dof)))
-        near = distance < margin
-        if not body:
-            near[:, :, obstacles:] = False
-        instant, sphere, solid = np.nonzero(near)
-        fraction = self.fraction[sphere][:, None, None]
-        centre_jac = (1.0 - fraction) * jacobian[instant, first[sphere]] + fraction * jacobian[instant, last[sphere]]
-        gradient = np.einsum("ac,acn->an", grad_centre[instant, sphere, solid], centre_jac)
+        near = np.flatnonzero(found < limit[sphere, solid])
+        instant, sphere, solid, first, last = instant[near], sphere[near], solid[near], first[near], last[near]
+        s = s[near][:, :, None]
+        centre_jac = (1.0 - s) * jacobian[instant, first] + s * jacobian[instant, last]  # (A', 3, n)
+        gradient = np.einsum("ac,acn->an", grad_centre[near], centre_jac)
         on_body = np.flatnonzero(solid >= obstacles)
         if on_body.size:
             capsule = solid[on_body] - obstacles
-            at = instant[on_body]
-            ends_jac = jacobian[at[:, None], arm + 2 * capsule[:, None] + np.arange(2)]  # (B', 2, 3, n)
-            gradient[on_body] += np.einsum("aec,aecn->an", grad_ends[at, sphere[on_body], capsule], ends_jac)
+            ends_jac = jacobian[instant[on_body, None], arm + 2 * capsule[:, None] + np.arange(2)]  # (B', 2, 3, n)
+            gradient[on_body] += np.einsum("aec,aecn->an", grad_ends[near[on_body]], ends_jac)
         return Contacts(distance, instant, sphere, solid, gradient)
+
+    def _distances(
+        self, centre: np.ndarray, body_ends: np.ndarray, instant: np.ndarray, solid: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Signed distances (E,) of spheres at ``centre`` (E, 3) to their solids (E,), gradients in the centres
+        (E, 3) and in the body capsules' ends (E, 2, 3; zero for an obstacle). The spheres' radii are not yet
+        subtracted."""
+        distance = np.empty(len(solid))
+        grad_centre = np.empty((len(solid), 3))
+        grad_ends = np.zeros((len(solid), 2, 3))
+        for k, shape in enumerate(self.solids):
+            picked = solid == k
+            distance[picked], grad_centre[picked] = shape(centre[picked])
+        picked = np.flatnonzero(solid >= self.n_obstacles)
+        capsule = solid[picked] - self.n_obstacles
+        ends = body_ends[instant[picked], capsule]  # (E', 2, 3)
+        found = capsule_distance(centre[picked], ends[:, 0], ends[:, 1], self._body_radius[capsule])
+        distance[picked], grad_centre[picked] = found[:2]
+        grad_ends[picked, 0], grad_ends[picked, 1] = found[2:]
+        return distance, grad_centre, grad_ends
+
+    def _segment_bounds(self, arm_ends: np.ndarray, body_ends: np.ndarray) -> np.ndarray:
+        """Lower bounds (T, A, K) of the distances of each arm segment's spheres to each solid, cm."""
+        a, b = arm_ends[:, :, 0], arm_ends[:, :, 1]  # (T, A, 3)
+        bounds = np.empty(a.shape[:2] + (self.n_obstacles + body_ends.shape[1],))
+        for k, bound in enumerate(self._bounds):
+            bounds[:, :, k] = bound(a, b)
+        axis = segment_segment_distance(
+            a[:, :, None], b[:, :, None], body_ends[:, None, :, 0], body_ends[:, None, :, 1]
+        )
+        bounds[:, :, self.n_obstacles :] = axis - self._body_radius
+        return bounds - self._segment_radius[None, :, None] - BOUND_SLACK
 
     def smallest(self, q: np.ndarray) -> dict[str, float | str]:
         """The smallest clearances over postures ``q`` (T, n) and where they are.
@@ -182,25 +234,29 @@ def collision_metrics(geometry: ClearanceGeometry | None, q: np.ndarray) -> dict
     return {**smallest, "collision_free": bool(worst >= -COLLISION_TOLERANCE_CM)}
 
 
-def _solids(obstacles: Mapping[str, list[dict[str, Any]]]) -> tuple[list[str], list[Solid]]:
-    """The names (``"boxes[0]"``) and distance functions of checked obstacles."""
+def _solids(obstacles: Mapping[str, list[dict[str, Any]]]) -> tuple[list[str], list[Solid], list[Bound]]:
+    """The names (``"boxes[0]"``), distance functions and segment bounds of checked obstacles."""
     names: list[str] = []
     solids: list[Solid] = []
+    bounds: list[Bound] = []
     for number, item in enumerate(obstacles.get("spheres", [])):
+        c, r = np.array(item["center"]), item["radius"]
         names.append(f"spheres[{number}]")
-        solids.append(lambda p, c=np.array(item["center"]), r=item["radius"]: sphere_distance(p, c, r))
+        solids.append(lambda p, c=c, r=r: sphere_distance(p, c, r))
+        bounds.append(lambda a, b, c=c, r=r: capsule_distance(c, a, b, r)[0])
     for number, item in enumerate(obstacles.get("capsules", [])):
+        ends, r = (np.array(item["a"]), np.array(item["b"])), item["radius"]
         names.append(f"capsules[{number}]")
-        solids.append(
-            lambda p, a=np.array(item["a"]), b=np.array(item["b"]), r=item["radius"]: capsule_distance(p, a, b, r)[:2]
-        )
+        solids.append(lambda p, e=ends, r=r: capsule_distance(p, e[0], e[1], r)[:2])
+        bounds.append(lambda a, b, e=ends, r=r: segment_segment_distance(a, b, e[0], e[1]) - r)
     for number, item in enumerate(obstacles.get("boxes", [])):
+        box = (np.array(item["center"]), np.array(item["size"]), item.get("rotation"))
         names.append(f"boxes[{number}]")
-        rotation = None if item.get("rotation") is None else np.array(item["rotation"])
-        solids.append(
-            lambda p, c=np.array(item["center"]), s=np.array(item["size"]), r=rotation: box_distance(p, c, s, r)
-        )
+        solids.append(lambda p, box=box: box_distance(p, *box))
+        bounds.append(lambda a, b, box=box: segment_box_bound(a, b, *box))
     for number, item in enumerate(obstacles.get("half_spaces", [])):
+        plane = (np.array(item["normal"]), item["offset"])
         names.append(f"half_spaces[{number}]")
-        solids.append(lambda p, n=np.array(item["normal"]), c=item["offset"]: half_space_distance(p, n, c))
-    return names, solids
+        solids.append(lambda p, plane=plane: half_space_distance(p, *plane))
+        bounds.append(lambda a, b, plane=plane: segment_half_space_distance(a, b, *plane))
+    return names, solids, bounds

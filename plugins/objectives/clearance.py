@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from motionpred.framework.checks import positive
 from motionpred.framework.errors import UserError
-from motionpred.framework.objective import Objective, SampleGradient, SampleHessian, Samples
+from motionpred.framework.objective import MotionContext, Objective, SampleGradient, SampleHessian, Samples
 from motionpred.framework.registry import register
 from motionpred.framework.scene.clearance import Contacts
 
@@ -45,6 +45,7 @@ class Clearance(Objective):
             raise UserError(f"objective.clearance.body must be true or false; got {body!r}")
         self.body = body
         self._last: tuple[np.ndarray, Contacts] | None = None
+        self._ends: tuple[MotionContext, np.ndarray] | None = None
 
     def evaluate(self, samples: Samples) -> tuple[float, SampleGradient]:
         contacts = self._contacts(samples)
@@ -74,6 +75,8 @@ class Clearance(Objective):
     def _margins(self, samples: Samples) -> np.ndarray:
         """The margin of each sphere and solid, (S, K) cm: ``margin``, or less where an end posture is nearer."""
         context = samples.context
-        ends = np.stack([context.q_init, context.q_final])
-        nearest = context.clearance.contacts(ends).distance.min(axis=0)
-        return np.clip(nearest, 0.0, self.margin)
+        if self._ends is None or self._ends[0] is not context:
+            ends = np.stack([context.q_init, context.q_final])
+            nearest = context.clearance.contacts(ends).distance.min(axis=0)
+            self._ends = (context, np.clip(nearest, 0.0, self.margin))
+        return self._ends[1]
