@@ -206,8 +206,8 @@ def small_problem(
     reproducer of that weakness).
 
     The context carries the default subject's body dynamics on the arm (where Pinocchio is installed),
-    for the terms of the joint torques, and the arm's clearance geometry with the obstacles of
-    :data:`SMALL_SCENE`, for the terms of the scene. The 3-link planar arm of :func:`small_model` moves from q = (0, 30, 30) deg
+    for the terms of the joint torques, and (where the parts include shoulder, elbow and wrist) the arm's
+    clearance geometry with the obstacles of :data:`SMALL_SCENE`, for the terms of the scene. The 3-link planar arm of :func:`small_model` moves from q = (0, 30, 30) deg
     along a minimum-jerk straight path to the target (30, 30, 0) cm; the final
     posture comes from :func:`motionpred.framework.run.posture.predict_posture`. With 3 joints
     for 2 task coordinates the arm is redundant, so the objectives matter.
@@ -246,7 +246,8 @@ def small_problem(
     points = minimum_jerk_points(model.fk(q_init), np.array(ARM_TARGET), times)
     q_final = predict_posture(model, points[-1], eps).q
     maps = trajectory.maps(q_init, q_final, times, model.lower, model.upper)
-    clearance = ClearanceGeometry.of_model(model, SMALL_SCENE)
+    has_arm = {"shoulder", "elbow", "wrist"} <= set(parts)  # the collision shapes need the three segments
+    clearance = ClearanceGeometry.of_model(model, SMALL_SCENE) if has_arm else None
     context = MotionContext.of_model(
         model, times, points, q_init, q_final, dynamics=_default_dynamics(model), clearance=clearance
     )
