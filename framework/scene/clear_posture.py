@@ -6,7 +6,8 @@ overlaps an obstacle or the body, :func:`cleared_posture` solves the posture pre
 the clearances as inequality constraints (nlopt's LD_SLSQP, exact gradients): the least weighted
 displacement from the same reference, the hand within eps of the target, and every sphere of the
 arm at least :data:`CLEARANCE_AIM` from each solid nearer than :data:`WATCHED_CM` at the predicted
-posture.
+posture; from the predicted posture, then from the reference and the middle of the limits, the
+first clear result kept.
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ def cleared_posture(
     Returns
     -------
     ndarray, shape (n,)
-        ``q`` itself where it is clear or where no clear posture was found within the evaluations.
+        ``q`` itself where it is clear or where no start gave a clear posture within the evaluations.
     """
     distance = geometry.contacts(q[None]).distance[0]
     if distance.min() >= 0.0:
@@ -72,16 +73,18 @@ def cleared_posture(
         values = contacts.distance[0][contacts.sphere, contacts.solid]
         return CLEARANCE_AIM - values, -contacts.gradient
 
-    outcome = nlopt_minimize(
-        "LD_SLSQP",
-        displacement,
-        q,
-        model.lower,
-        model.upper,
-        [(reach, 0.01 * eps), (clear, 1e-6)],
-        ftol_rel=1e-10,
-        max_evaluations=max_evaluations,
-    )
-    moved = outcome.z
-    reached = float(np.sum((model.fk(moved) - target) ** 2)) <= eps
-    return moved if reached and geometry.contacts(moved[None]).distance.min() >= 0.0 else q
+    for start in (q, reference, 0.5 * (model.lower + model.upper)):
+        moved = nlopt_minimize(
+            "LD_SLSQP",
+            displacement,
+            start,
+            model.lower,
+            model.upper,
+            [(reach, 0.01 * eps), (clear, 1e-6)],
+            ftol_rel=1e-10,
+            max_evaluations=max_evaluations,
+        ).z
+        reached = float(np.sum((model.fk(moved) - target) ** 2)) <= eps
+        if reached and geometry.contacts(moved[None]).distance.min() >= 0.0:
+            return moved
+    return q

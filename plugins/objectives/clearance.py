@@ -52,14 +52,14 @@ class Clearance(Objective):
         margins = self._margins(samples)[contacts.sphere, contacts.solid]
         intrusion = margins - contacts.distance[contacts.instant, contacts.sphere, contacts.solid]
         grad = np.zeros_like(samples.q)
-        np.add.at(grad[0], contacts.instant, -2.0 * intrusion[:, None] * contacts.gradient)
+        _sum_by_instant(grad[0], contacts.instant, -2.0 * intrusion[:, None] * contacts.gradient)
         return float(np.sum(intrusion**2)), SampleGradient(q=grad)
 
     def hessian(self, samples: Samples) -> SampleHessian:
         contacts = self._contacts(samples)
         count, dof = samples.q.shape[1], samples.q.shape[2]
         blocks = np.zeros((count, dof, dof))
-        np.add.at(blocks, contacts.instant, 2.0 * contacts.gradient[:, :, None] * contacts.gradient[:, None, :])
+        _sum_by_instant(blocks, contacts.instant, 2.0 * contacts.gradient[:, :, None] * contacts.gradient[:, None, :])
         return SampleHessian(q=np.zeros_like(samples.q), blocks=blocks[:, None, :, None, :])
 
     def _contacts(self, samples: Samples) -> Contacts:
@@ -80,3 +80,12 @@ class Clearance(Objective):
             nearest = context.clearance.contacts(ends).distance.min(axis=0)
             self._ends = (context, np.clip(nearest, 0.0, self.margin))
         return self._ends[1]
+
+
+def _sum_by_instant(out: np.ndarray, instant: np.ndarray, rows: np.ndarray) -> None:
+    """Add each of ``rows`` (A, ...) into ``out`` (T, ...) at its instant (A,), in place."""
+    if not instant.size:
+        return
+    order = np.argsort(instant, kind="stable")
+    present, starts = np.unique(instant[order], return_index=True)
+    out[present] += np.add.reduceat(rows[order], starts, axis=0)
