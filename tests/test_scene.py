@@ -240,3 +240,37 @@ def test_a_model_without_an_arm_gives_no_scene() -> None:
         UserError, match=re.escape("scene: collision avoidance needs a DH model with shoulder, elbow and wrist joints")
     ):
         collision_body(small_model(parts=("torso", "torso", "shoulder")))
+
+
+@pytest.mark.slow
+def test_motionpred_with_a_table(tmp_path, capsys) -> None:
+    """The command line: result.json and summary line carry the clearances; the plots draw the table."""
+    import json
+
+    from app_runner import run_app
+
+    status, out, _ = run_app(["+experiment=predictive", "scene=table", "target=[60,-40,0]"], tmp_path, capsys)
+    assert status == 0
+    metrics = json.loads((tmp_path / "result.json").read_text())["metrics"]
+    assert metrics["collision_free"] is True and metrics["clearance_scene_cm"] >= -0.01
+    assert metrics["clearance_scene_at"] == "forearm - boxes[0]"
+    assert "  clearance on the 10x grid: scene 0.001 cm (forearm - boxes[0]), body 2.438 cm" in out
+    assert (tmp_path / "motion.gif").exists()
+
+
+@pytest.mark.parametrize(
+    "override, line",
+    [
+        ("scene=round_table", "motionpred: error: scene: unknown option 'round_table'; known: shelf, table"),
+        (
+            "+obstacles={spheres:[{center:[0,0,0],radius:-1}]}",
+            "motionpred: error: obstacles.spheres[0].radius must be a number > 0 (cm); got -1.0",
+        ),
+    ],
+)
+def test_a_bad_scene_on_the_command_line_is_one_line(override: str, line: str, tmp_path, capsys) -> None:
+    from app_runner import run_app
+
+    status, _, err = run_app(["+experiment=predictive", override], tmp_path, capsys)
+    assert status == 2
+    assert err.strip().splitlines()[-1] == line

@@ -13,6 +13,7 @@ each run or sweep takes its output folder for itself (:mod:`motionpred.framework
 
 from __future__ import annotations
 
+import math
 import sys
 import traceback
 from pathlib import Path
@@ -95,8 +96,22 @@ def summary_lines(outcome: dict[str, Any], directory: Path) -> list[str]:
         f"  {m['n_design_vars']} design variables, {m['iterations']} iterations, {m['evaluations']} evaluations; "
         f"solve {1000 * m['solve_seconds']:.1f} ms, posture prediction {1000 * m['posture_seconds']:.1f} ms, "
         f"kernel loading {1000 * m['kernel_seconds']:.0f} ms",
+        *clearance_lines(m),
         f"  output: {directory}",
     ]
+
+
+def clearance_lines(metrics: dict[str, Any]) -> list[str]:
+    """The arm's smallest clearances on the 10x grid (docs/scene.md), where the run measured them: one line."""
+    body = metrics.get("clearance_body_cm")
+    if body is None or not math.isfinite(body):
+        return []
+    scene = metrics.get("clearance_scene_cm")
+    to_scene = (
+        "" if scene is None or not math.isfinite(scene) else f"scene {scene:.3f} cm ({metrics['clearance_scene_at']}), "
+    )
+    verdict = "no collision" if metrics["collision_free"] else "COLLISION"
+    return [f"  clearance on the 10x grid: {to_scene}body {body:.3f} cm ({metrics['clearance_body_at']}): {verdict}"]
 
 
 def score(name: Any, outcome: dict[str, Any]) -> float | None:
