@@ -23,6 +23,7 @@ nav:
   - Dynamics: dynamics.md
   - Predicted hand paths: predictive.md
   - Initial postures: initial_postures.md
+  - The scene: scene.md
   - Safety of configs: safety.md
   - Viewer: viewer.md
   - Export: export.md
