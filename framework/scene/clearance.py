@@ -42,6 +42,9 @@ SPHERE_SPACING = 0.25
 #: The bounds of :meth:`ClearanceGeometry._segment_bounds` are lowered by this (cm) against rounding: a pair is
 #: skipped only where its segment's bound is clearly beyond the margin.
 BOUND_SLACK = 1e-6
+#: The first margin (cm) of the search for the smallest clearance, and its growth from one try to the next.
+SEARCH_START_CM = 4.0
+SEARCH_GROWTH = 4.0
 #: A clearance below minus this (cm) is a collision: the square root of the default eps (1e-4 cm^2), 0.1 mm.
 COLLISION_TOLERANCE_CM = 0.01
 
@@ -113,18 +116,34 @@ class ClearanceGeometry:
         """O: the solids of the scene, which come first among the K solids of :class:`Contacts`."""
         return len(self.solids)
 
-    def contacts(self, q: np.ndarray, margin: float | np.ndarray | None = None, body: bool = True) -> Contacts:
+    def contacts(
+        self, q: np.ndarray, margin: float | np.ndarray | None = None, body: bool = True, gradient: bool = True
+    ) -> Contacts:
         """The distances at postures ``q`` (T, n) and the gradients of those below ``margin`` (cm; None: none).
 
         ``margin`` is one number or one per sphere and solid, shape (S, K); ``body`` False leaves the body's
-        capsules out of the contacts. With a margin, the distances of the spheres of an arm segment that a
+        capsules out of the contacts; ``gradient`` False leaves their gradients out (an empty (0, n) array).
+        With a margin, the distances of the spheres of an arm segment that a
         lower bound of the segment's distance (:mod:`motionpred.framework.scene.segment_bounds`) puts beyond
         it are not computed: ``inf`` in :attr:`Contacts.distance`.
         """
         q = np.atleast_2d(np.asarray(q, dtype=float))
-        position, jacobian = self.body.points(q, self._ends)
+        position, jacobian = self.body.points(q, self._ends, jacobian=gradient and margin is not None)
+        return self._contacts_at(position, jacobian, q.shape[1], margin, body)
+
+    def _contacts_at(
+        self,
+        position: np.ndarray,
+        jacobian: np.ndarray | None,
+        dof: int,
+        margin: float | np.ndarray | None,
+        body: bool = True,
+    ) -> Contacts:
+        """:meth:`contacts` from the positions (T, P, 3) and Jacobians (T, P, 3, n; None: no gradients) of the
+        capsules' ends."""
+        gradient = jacobian is not None
         arm, obstacles = 2 * len(self.body.arm), self.n_obstacles
-        count, spheres, dof = q.shape[0], len(self.segment), q.shape[1]
+        count, spheres = position.shape[0], len(self.segment)
         solids = obstacles + len(self.body.body)
         arm_ends = position[:, :arm].reshape(count, -1, 2, 3)  # (T, A, 2, 3)
         body_ends = position[:, arm:].reshape(count, -1, 2, 3)  # (T, B, 2, 3)
@@ -152,6 +171,8 @@ class ClearanceGeometry:
             return Contacts(distance, none, none, none, np.zeros((0, dof)))
         near = np.flatnonzero(found < limit[sphere, solid])
         instant, sphere, solid, first, last = instant[near], sphere[near], solid[near], first[near], last[near]
+        if not gradient:
+            return Contacts(distance, instant, sphere, solid, np.zeros((0, dof)))
         s = s[near][:, :, None]
         centre_jac = (1.0 - s) * jacobian[instant, first] + s * jacobian[instant, last]  # (A', 3, n)
         gradient = np.einsum("ac,acn->an", grad_centre[near], centre_jac)
@@ -197,23 +218,39 @@ class ClearanceGeometry:
     def smallest(self, q: np.ndarray) -> dict[str, float | str]:
         """The smallest clearances over postures ``q`` (T, n) and where they are.
 
+        Searched with margins 4, 16, 64, ... cm until one holds a pair: the smallest distance found below a
+        margin is the smallest of all, every pair left out being beyond it.
+
         Returns
         -------
         dict
             ``clearance_scene_cm`` (NaN without obstacles), ``clearance_scene_at`` (``"<arm segment> -
             <obstacle>"``), ``clearance_body_cm``, ``clearance_body_at`` (``"<arm segment> - <body capsule>"``).
         """
-        distance = self.contacts(q).distance
         names = [capsule.name for capsule in self.body.arm]
         solids = [*self.obstacle_names, *(capsule.name for capsule in self.body.body)]
+        spheres, obstacles = len(self.segment), self.n_obstacles
+        q = np.atleast_2d(np.asarray(q, dtype=float))
+        position, _ = self.body.points(q, self._ends, jacobian=False)
+        dof = q.shape[1]
         result: dict[str, float | str] = {}
-        for key, part in (("scene", distance[:, :, : self.n_obstacles]), ("body", distance[:, :, self.n_obstacles :])):
+        for key, columns in (("scene", slice(0, obstacles)), ("body", slice(obstacles, len(solids)))):
             result[f"clearance_{key}_cm"], result[f"clearance_{key}_at"] = float("nan"), ""
-            if part.size:
-                _, sphere, solid = np.unravel_index(np.argmin(part), part.shape)
-                solid += 0 if key == "scene" else self.n_obstacles
-                result[f"clearance_{key}_cm"] = float(part.min())
-                result[f"clearance_{key}_at"] = f"{names[self.segment[sphere]]} - {solids[solid]}"
+            if columns.start == columns.stop:
+                continue
+            reach = SEARCH_START_CM
+            while True:
+                limit = np.full((spheres, len(solids)), -np.inf)
+                limit[:, columns] = reach
+                found = self._contacts_at(position, None, dof, limit)
+                if found.instant.size:
+                    break
+                reach *= SEARCH_GROWTH
+            near = found.distance[found.instant, found.sphere, found.solid]
+            best = int(np.argmin(near))
+            result[f"clearance_{key}_cm"] = float(near[best])
+            where = f"{names[self.segment[found.sphere[best]]]} - {solids[found.solid[best]]}"
+            result[f"clearance_{key}_at"] = where
         return result
 
 

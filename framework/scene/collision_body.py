@@ -85,14 +85,19 @@ class CollisionBody:
     arm: tuple[Capsule, ...]
     body: tuple[Capsule, ...]
 
-    def points(self, q: np.ndarray, points: list[FramePoint]) -> tuple[np.ndarray, np.ndarray]:
-        """Positions (T, P, 3) cm and Jacobians (T, P, 3, n) of ``points`` at postures ``q`` (T, n)."""
+    def points(
+        self, q: np.ndarray, points: list[FramePoint], jacobian: bool = True
+    ) -> tuple[np.ndarray, np.ndarray | None]:
+        """Positions (T, P, 3) cm and Jacobians (T, P, 3, n) of ``points`` at postures ``q`` (T, n); the Jacobians
+        None where ``jacobian`` is False."""
         poses = frame_poses(self.table, np.asarray(q, dtype=float))
         frames = np.array([point.frame for point in points])
         local = np.array([point.local for point in points])
         carried = poses[:, frames]  # (T, P, 4, 4)
         rotation, origin = carried[:, :, :3, :3], carried[:, :, :3, 3]
         position = np.einsum("tpij,pj->tpi", rotation, local) + origin
+        if not jacobian:
+            return position, None
         axes, origins = poses[:, :-1, :3, 2], poses[:, :-1, :3, 3]  # (T, n, 3) joint axes and origins
         lever = position[:, :, None, :] - origins[:, None, :, :]  # (T, P, n, 3)
         columns = np.where(
