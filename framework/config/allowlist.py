@@ -184,7 +184,8 @@ def check_hydra(full: DictConfig, baseline: DictConfig, keys: Sequence[str], dec
 #: Top-level nodes that hold data only, each checked where it is read: the solve strategy
 #: (:class:`motionpred.framework.solve_strategy.StrategySettings`; its ``fallback`` names a solver plugin, not
 #: code), the subject's body (:func:`motionpred.framework.dynamics.anthropometry.subject_from_config`) and the
-#: obstacles drawn in the viewer (:func:`motionpred.framework.report.scene.checked_obstacles`).
+#: obstacles the arm avoids and the viewer draws, which ``scene=table|shelf`` sets
+#: (:func:`motionpred.framework.report.scene.checked_obstacles`).
 DATA_GROUPS = ("strategy", "subject", "obstacles")
 
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 from typing import Any, Callable, Mapping
 
 import numpy as np
@@ -277,23 +278,38 @@ def _solids(obstacles: Mapping[str, list[dict[str, Any]]]) -> tuple[list[str], l
     solids: list[Solid] = []
     bounds: list[Bound] = []
     for number, item in enumerate(obstacles.get("spheres", [])):
-        c, r = np.array(item["center"]), item["radius"]
+        shape = {"center": np.array(item["center"]), "radius": item["radius"]}
         names.append(f"spheres[{number}]")
-        solids.append(lambda p, c=c, r=r: sphere_distance(p, c, r))
-        bounds.append(lambda a, b, c=c, r=r: capsule_distance(c, a, b, r)[0])
+        solids.append(partial(sphere_distance, **shape))
+        bounds.append(partial(_sphere_bound, **shape))
     for number, item in enumerate(obstacles.get("capsules", [])):
-        ends, r = (np.array(item["a"]), np.array(item["b"])), item["radius"]
+        shape = {"c": np.array(item["a"]), "d": np.array(item["b"]), "radius": item["radius"]}
         names.append(f"capsules[{number}]")
-        solids.append(lambda p, e=ends, r=r: capsule_distance(p, e[0], e[1], r)[:2])
-        bounds.append(lambda a, b, e=ends, r=r: segment_segment_distance(a, b, e[0], e[1]) - r)
+        solids.append(partial(_capsule_solid, **shape))
+        bounds.append(partial(_capsule_bound, **shape))
     for number, item in enumerate(obstacles.get("boxes", [])):
-        box = (np.array(item["center"]), np.array(item["size"]), item.get("rotation"))
+        shape = {"center": np.array(item["center"]), "size": np.array(item["size"]), "rotation": item.get("rotation")}
         names.append(f"boxes[{number}]")
-        solids.append(lambda p, box=box: box_distance(p, *box))
-        bounds.append(lambda a, b, box=box: segment_box_bound(a, b, *box))
+        solids.append(partial(box_distance, **shape))
+        bounds.append(partial(segment_box_bound, **shape))
     for number, item in enumerate(obstacles.get("half_spaces", [])):
-        plane = (np.array(item["normal"]), item["offset"])
+        shape = {"normal": np.array(item["normal"]), "offset": item["offset"]}
         names.append(f"half_spaces[{number}]")
-        solids.append(lambda p, plane=plane: half_space_distance(p, *plane))
-        bounds.append(lambda a, b, plane=plane: segment_half_space_distance(a, b, *plane))
+        solids.append(partial(half_space_distance, **shape))
+        bounds.append(partial(segment_half_space_distance, **shape))
     return names, solids, bounds
+
+
+def _sphere_bound(a: np.ndarray, b: np.ndarray, center: np.ndarray, radius: float) -> np.ndarray:
+    """The distance of segments ``a b`` to a sphere (exact: the centre's distance to the segment, less the radius)."""
+    return capsule_distance(center, a, b, radius)[0]
+
+
+def _capsule_solid(p: np.ndarray, c: np.ndarray, d: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
+    """A fixed capsule's signed distance and gradient at points ``p``."""
+    return capsule_distance(p, c, d, radius)[:2]
+
+
+def _capsule_bound(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray, radius: float) -> np.ndarray:
+    """The distance of segments ``a b`` to a capsule about ``c d`` (exact)."""
+    return segment_segment_distance(a, b, c, d) - radius
