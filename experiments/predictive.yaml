@@ -14,12 +14,15 @@
 #   meets fewer criteria in all; joint jerk alone meets all but straightness on most targets;
 # * the penalty solver: with the path free only the ends are constraints, and the end postures
 #   hold them; Levenberg-Marquardt solves the quadratic objective in 0.02-0.5 s.
+# * the arm keeps clear of the trunk and thighs (the clearance term, docs/scene.md; zero where the arm
+#   stays 1 cm away, so the motion is unchanged there) and of a scene's obstacles (scene=table);
+#   a predicted end posture that overlaps them is moved clear.
 #   motionpred +experiment=predictive
 defaults:
   - override /path: free
   - override /trajectory: poly6
   - override /solver: levenberg_marquardt
-  - override /objective: [jerk]
+  - override /objective: [jerk, clearance]
 
 initial_posture: rest
 objective:

@@ -158,7 +158,7 @@ def test_predictive_reaches_on_a_free_path_from_rest_by_joint_jerk() -> None:
     config, _ = composed(["+experiment=predictive"])
     assert config["path"]["name"] == "free" and config["initial_posture"] == "rest"
     assert config["trajectory"]["name"] == "poly6" and config["solver"]["name"] == "levenberg_marquardt"
-    assert list(config["objective"]) == ["jerk"]
+    assert list(config["objective"]) == ["jerk", "clearance"]
     problem, _, _ = build_problem(config, build_plugins(config))
     assert problem.n_design == 21
     assert problem.context.constrained.tolist() == [True] + [False] * 41 + [True]

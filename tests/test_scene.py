@@ -164,9 +164,11 @@ def test_the_terms_curvature_is_gauss_newton() -> None:
 
 def test_a_scene_turns_the_term_on() -> None:
     names = lambda overrides: [term.plugin_name for term in build_plugins(composed_config(overrides)).objectives]  # noqa: E731
-    assert names(["+experiment=predictive"]) == ["jerk"]
-    assert names(["+experiment=predictive", "scene=table"]) == ["jerk", "clearance"]
-    assert names(["+experiment=predictive", "scene=shelf", "objective=[jerk,clearance]"]) == ["jerk", "clearance"]
+    assert names([]) == ["displacement"]
+    assert names(["scene=table"]) == ["displacement", "clearance"]
+    assert (
+        names(["+experiment=predictive"]) == names(["+experiment=predictive", "scene=shelf"]) == ["jerk", "clearance"]
+    )
     assert composed_config(["scene=table"])["obstacles"] == {
         "boxes": [{"center": [50.0, -20.0, -5.0], "size": [80.0, 120.0, 3.0]}]
     }

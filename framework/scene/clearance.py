@@ -129,20 +129,20 @@ class ClearanceGeometry:
         it are not computed: ``inf`` in :attr:`Contacts.distance`.
         """
         q = np.atleast_2d(np.asarray(q, dtype=float))
-        position, jacobian = self.body.points(q, self._ends, jacobian=gradient and margin is not None)
-        return self._contacts_at(position, jacobian, q.shape[1], margin, body)
+        position, _ = self.body.points(q, self._ends, jacobian=False)
+        jacobians = (lambda: self.body.points(q, self._ends)[1]) if gradient and margin is not None else None
+        return self._contacts_at(position, jacobians, q.shape[1], margin, body)
 
     def _contacts_at(
         self,
         position: np.ndarray,
-        jacobian: np.ndarray | None,
+        jacobians: Callable[[], np.ndarray] | None,
         dof: int,
         margin: float | np.ndarray | None,
         body: bool = True,
     ) -> Contacts:
-        """:meth:`contacts` from the positions (T, P, 3) and Jacobians (T, P, 3, n; None: no gradients) of the
-        capsules' ends."""
-        gradient = jacobian is not None
+        """:meth:`contacts` from the positions (T, P, 3) of the capsules' ends and what gives their Jacobians
+        (T, P, 3, n), called only where a contact needs them (None: no gradients)."""
         arm, obstacles = 2 * len(self.body.arm), self.n_obstacles
         count, spheres = position.shape[0], len(self.segment)
         solids = obstacles + len(self.body.body)
@@ -172,8 +172,11 @@ class ClearanceGeometry:
             return Contacts(distance, none, none, none, np.zeros((0, dof)))
         near = np.flatnonzero(found < limit[sphere, solid])
         instant, sphere, solid, first, last = instant[near], sphere[near], solid[near], first[near], last[near]
-        if not gradient:
+        if jacobians is None:
             return Contacts(distance, instant, sphere, solid, np.zeros((0, dof)))
+        if not near.size:
+            return Contacts(distance, instant, sphere, solid, np.zeros((0, dof)))
+        jacobian = jacobians()
         s = s[near][:, :, None]
         centre_jac = (1.0 - s) * jacobian[instant, first] + s * jacobian[instant, last]  # (A', 3, n)
         gradient = np.einsum("ac,acn->an", grad_centre[near], centre_jac)
