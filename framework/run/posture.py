@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 from motionpred.framework.errors import UserError
 from motionpred.framework.model import KinematicModel
-from motionpred.framework.numerics.optimizers import nlopt_minimize
+from motionpred.framework.numerics.optimizers import Inequality, nlopt_minimize
 from motionpred.framework.numerics.posture_newton import newton_posture
 
 #: Newton's method puts the hand this fraction of eps (squared) inside the tolerance ball.
@@ -123,7 +124,7 @@ def predict_posture(
                 f"target {target.round(3).tolist()} cm is out of reach of model {model.label}: the closest the hand "
                 f"gets within the joint limits is {gap:.3g} cm (eps allows {np.sqrt(eps):.3g} cm)"
             )
-        best, used = _least_displacement(model, target, tight, closest, w, max_evaluations, origin)
+        best, used = least_displacement(model, target, tight, closest, w, max_evaluations, origin)
         evaluations += used
         if _squared_distance(model, best, target) > eps:
             best = closest
@@ -175,7 +176,7 @@ def _slsqp_attempts(
     """SLSQP from each start in turn: the first posture within ``tight``, else the first within ``eps``, else None."""
     best, evaluations = None, 0
     for guess in starts:
-        q, used = _least_displacement(
+        q, used = least_displacement(
             model, target, tight, np.clip(guess, model.lower, model.upper), w, limit, reference
         )
         evaluations += used
@@ -196,7 +197,7 @@ def _squared_distance(model: KinematicModel, q: np.ndarray, target: np.ndarray) 
     return float(np.sum((model.fk(q) - target) ** 2))
 
 
-def _least_displacement(
+def least_displacement(
     model: KinematicModel,
     target: np.ndarray,
     eps: float,
@@ -204,8 +205,10 @@ def _least_displacement(
     w: np.ndarray,
     limit: int,
     reference: np.ndarray,
+    inequalities: Sequence[tuple[Inequality, float]] = (),
 ) -> tuple[np.ndarray, int]:
-    """nlopt's LD_SLSQP on ``min sum_i w_i (q_i - reference_i)^2`` with the hand within ``eps`` of ``target``."""
+    """nlopt's LD_SLSQP on ``min sum_i w_i (q_i - reference_i)^2`` with the hand within ``eps`` of ``target``
+    (and any further ``inequalities``, each ``c(q) -> (values, jacobian)`` with its tolerance: ``c <= tolerance``)."""
 
     def objective(q: np.ndarray) -> tuple[float, np.ndarray]:
         diff = q - reference
@@ -224,7 +227,7 @@ def _least_displacement(
         start,
         model.lower,
         model.upper,
-        [(reach, 0.01 * eps)],
+        [(reach, 0.01 * eps), *inequalities],
         ftol_rel=1e-12,
         xtol_rel=1e-10,
         max_evaluations=limit,

@@ -3,7 +3,8 @@
 The posture prediction (:func:`~motionpred.framework.run.posture.predict_posture`) knows no scene; the
 motion's end posture is fixed, so no term of the motion can move it. Where the predicted posture
 overlaps an obstacle or the body, :func:`cleared_posture` solves the posture prediction again with
-the clearances as inequality constraints (nlopt's LD_SLSQP, exact gradients): the least weighted
+the clearances as inequality constraints (nlopt's LD_SLSQP, exact gradients, as
+:func:`~motionpred.framework.run.posture.least_displacement`): the least weighted
 displacement from the same reference, the hand within eps of the target, and every sphere of the
 arm at least :data:`CLEARANCE_AIM` from each solid nearer than :data:`WATCHED_CM` at the predicted
 posture; from the predicted posture, then from the reference and the middle of the limits, the
@@ -14,11 +15,13 @@ from __future__ import annotations
 
 import numpy as np
 from motionpred.framework.model import KinematicModel
-from motionpred.framework.numerics.optimizers import nlopt_minimize
+from motionpred.framework.run.posture import least_displacement
 from motionpred.framework.scene.clearance import ClearanceGeometry
 
 #: The clearance the moved posture keeps, cm.
 CLEARANCE_AIM = 0.1
+#: How far (cm) nlopt may leave a clearance short of its aim.
+CLEARANCE_TOLERANCE_CM = 1e-6
 #: Pairs of an arm sphere and a solid nearer than this (cm) at the predicted posture are constrained.
 WATCHED_CM = 5.0
 
@@ -59,31 +62,15 @@ def cleared_posture(
         return q
     watched = np.where(distance < WATCHED_CM, np.inf, -np.inf)  # a margin that keeps exactly these pairs
 
-    def displacement(p: np.ndarray) -> tuple[float, np.ndarray]:
-        diff = p - reference
-        return float(np.sum(weights * diff * diff)), 2.0 * weights * diff
-
-    def reach(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        x, jac = model.fk_jacobian(p)
-        gap = x - target
-        return np.array([gap @ gap - 0.99 * eps]), (2.0 * gap @ jac)[None, :]
-
     def clear(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         contacts = geometry.contacts(p[None], watched)
         values = contacts.distance[0][contacts.sphere, contacts.solid]
         return CLEARANCE_AIM - values, -contacts.gradient
 
     for start in (q, reference, 0.5 * (model.lower + model.upper)):
-        moved = nlopt_minimize(
-            "LD_SLSQP",
-            displacement,
-            start,
-            model.lower,
-            model.upper,
-            [(reach, 0.01 * eps), (clear, 1e-6)],
-            ftol_rel=1e-10,
-            max_evaluations=max_evaluations,
-        ).z
+        moved, _ = least_displacement(
+            model, target, eps, start, weights, max_evaluations, reference, [(clear, CLEARANCE_TOLERANCE_CM)]
+        )
         reached = float(np.sum((model.fk(moved) - target) ** 2)) <= eps
         if reached and geometry.contacts(moved[None]).distance.min() >= 0.0:
             return moved
