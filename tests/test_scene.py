@@ -276,3 +276,12 @@ def test_a_bad_scene_on_the_command_line_is_one_line(override: str, line: str, t
     status, _, err = run_app(["+experiment=predictive", override], tmp_path, capsys)
     assert status == 2
     assert err.strip().splitlines()[-1] == line
+
+
+def test_a_weight_of_zero_draws_the_table_without_avoiding_it() -> None:
+    """The same reach as without the table, its clearance to the table measured: -1.47 cm, a collision."""
+    overrides = ["+experiment=predictive", "target=[60,-40,0]", "plots=false", "scene=table"]
+    solved = run(composed_config([*overrides, "objective.clearance.weight=0"]))
+    metrics = compute_metrics(solved, dense_trajectory(solved))
+    assert metrics["clearance_scene_cm"] == pytest.approx(-1.467, abs=0.01)
+    assert metrics["clearance_scene_at"] == "hand - boxes[0]" and metrics["collision_free"] is False
