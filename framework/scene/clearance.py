@@ -62,11 +62,13 @@ class Contacts:
     Attributes
     ----------
     distance : ndarray, shape (T, S, K)
-        cm, for the S spheres of the chain and the K solids: the O obstacles, then the body's capsules.
+        cm, for the S spheres of the chain and the K solids: the O obstacles, then the body's capsules;
+        ``inf`` for a pair left out as beyond the margin asked for.
     instant, sphere, solid : ndarray of int, shape (A,)
         The A contacts whose distance is below the margin asked for (none where none was asked for).
-    gradient : ndarray, shape (A, n)
-        d distance / d q of each of them at its instant (cm/rad; per cm for prismatic joints).
+    gradient : ndarray, shape (A, n) or (0, n)
+        d distance / d q of each of them at its instant (cm/rad; per cm for prismatic joints); empty where
+        no gradients were asked for.
     """
 
     distance: np.ndarray
