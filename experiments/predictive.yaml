@@ -17,12 +17,15 @@
 # * experiments/motor_models.yaml ranks it first of six motor-control models on eight targets
 #   across the workspace (53 of 60 criteria met; the composite of jerk and effort 52, the
 #   constrained straight path 44, minimum torque change 30, hand jerk 25, minimum effort 23).
+# * the arm keeps clear of the trunk and thighs (the clearance term, docs/scene.md; zero where the arm
+#   stays 1 cm away, so the motion is unchanged there) and of a scene's obstacles (scene=table);
+#   a predicted end posture that overlaps them is moved clear.
 #   motionpred +experiment=predictive
 defaults:
   - override /path: free
   - override /trajectory: poly6
   - override /solver: levenberg_marquardt
-  - override /objective: [jerk]
+  - override /objective: [jerk, clearance]
 
 initial_posture: rest
 objective:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Callable
+from typing import Sequence
 
 import numpy as np
 from motionpred.framework.errors import UserError
@@ -14,7 +14,7 @@ from motionpred.framework.kinematics.hand_orientation import (
     orientation_error_deg,
 )
 from motionpred.framework.model import KinematicModel
-from motionpred.framework.numerics.optimizers import nlopt_minimize
+from motionpred.framework.numerics.optimizers import Inequality, nlopt_minimize
 from motionpred.framework.numerics.posture_newton import newton_posture
 
 #: Newton's method puts the hand this fraction of eps (squared) inside the tolerance ball.
@@ -136,7 +136,7 @@ def predict_posture(
                 f"target {target.round(3).tolist()} cm is out of reach of model {model.label}: the closest the hand "
                 f"gets within the joint limits is {gap:.3g} cm (eps allows {np.sqrt(eps):.3g} cm)"
             )
-        best, used = _least_displacement(model, target, tight, closest, w, max_evaluations, origin)
+        best, used = least_displacement(model, target, tight, closest, w, max_evaluations, origin)
         evaluations += used
         if _squared_distance(model, best, target) > eps:
             best = closest
@@ -191,7 +191,7 @@ def _slsqp_attempts(
     """SLSQP from each start in turn: the first posture within ``tight``, else the first within ``eps``, else None."""
     best, evaluations = None, 0
     for guess in starts:
-        q, used = _least_displacement(
+        q, used = least_displacement(
             model, target, tight, np.clip(guess, model.lower, model.upper), w, limit, reference
         )
         evaluations += used
@@ -232,7 +232,7 @@ def _oriented_posture(
         return orientation_constraint(model, q, orientation)
 
     for guess in starts:
-        q, used = _least_displacement(
+        q, used = least_displacement(
             model, target, eps, np.clip(guess, model.lower, model.upper), w, limit, reference, [(aligned, 1e-10)]
         )
         evaluations += used
@@ -257,7 +257,7 @@ def _squared_distance(model: KinematicModel, q: np.ndarray, target: np.ndarray) 
     return float(np.sum((model.fk(q) - target) ** 2))
 
 
-def _least_displacement(
+def least_displacement(
     model: KinematicModel,
     target: np.ndarray,
     eps: float,
@@ -265,10 +265,10 @@ def _least_displacement(
     w: np.ndarray,
     limit: int,
     reference: np.ndarray,
-    also: list[tuple[Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]], float]] | None = None,
+    inequalities: Sequence[tuple[Inequality, float]] = (),
 ) -> tuple[np.ndarray, int]:
     """nlopt's LD_SLSQP on ``min sum_i w_i (q_i - reference_i)^2`` with the hand within ``eps`` of ``target``
-    (and the inequalities ``also``, each ``c(q) -> (values, jacobian)`` with its tolerance)."""
+    (and any further ``inequalities``, each ``c(q) -> (values, jacobian)`` with its tolerance: ``c <= tolerance``)."""
 
     def objective(q: np.ndarray) -> tuple[float, np.ndarray]:
         diff = q - reference
@@ -287,7 +287,7 @@ def _least_displacement(
         start,
         model.lower,
         model.upper,
-        [(reach, 0.01 * eps), *(also or [])],
+        [(reach, 0.01 * eps), *inequalities],
         ftol_rel=1e-12,
         xtol_rel=1e-10,
         max_evaluations=limit,
