@@ -39,7 +39,6 @@ from motionpred.framework.config.settings import at_most
 from motionpred.framework.errors import UserError
 from motionpred.framework.measures import SquaredPathDistance
 from motionpred.framework.numerics.kernel_timing import kernel_seconds
-from motionpred.framework.numerics.levenberg_marquardt import levenberg_marquardt
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import REGISTRY
 from motionpred.framework.solver import (
@@ -348,6 +347,8 @@ def path_fit(problem: MotionProblem, start: np.ndarray, max_iter: int = 100) -> 
     The result is never a success (status ``PATH_FIT``): it is what to report where the
     path constraints cannot be met, the trajectory nearest to the path.
     """
+    from motionpred.framework.numerics.levenberg_marquardt import levenberg_marquardt  # scipy.linalg, on use
+
     began = time.perf_counter()
     outcome = levenberg_marquardt(
         problem, [SquaredPathDistance()], start, max_iter=max_iter, rows=problem.limit_constraints()

@@ -69,3 +69,32 @@ def test_a_run_of_the_numpy_model_imports_neither_torch_nor_pytorch_kinematics(t
     completed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, timeout=300)
     assert completed.returncode == 0, completed.stderr
     assert completed.stdout.strip() == "[]"
+
+
+@pytest.mark.slow
+def test_registering_the_plugins_imports_no_solver_numerics(tmp_path: Path) -> None:
+    code = (
+        "import sys; from motionpred.framework.registry import REGISTRY; "
+        "names = REGISTRY.names('solver'); "
+        "print(sorted(m for m in ('scipy.linalg', 'scipy.optimize', 'numba', 'nlopt', 'cyipopt') if m in sys.modules)); "
+        "print(len(names))"
+    )
+    completed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    assert completed.returncode == 0, completed.stderr
+    imported, count = completed.stdout.split("\n")[:2]
+    assert imported == "[]" and int(count) >= 8
+
+
+@pytest.mark.slow
+def test_a_default_run_imports_neither_scipy_optimize_nor_nlopt_nor_cyipopt(tmp_path: Path) -> None:
+    code = (
+        "import sys; from motionpred.framework.run.pipeline import run; "
+        "from motionpred.framework.testing import composed_config; "
+        "outcome = run(composed_config(['plots=false'])); "
+        "print(outcome.plugins.solver.plugin_name, outcome.result.success); "
+        "print(sorted(m for m in ('scipy.optimize', 'nlopt', 'cyipopt') if m in sys.modules))"
+    )
+    completed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    assert completed.returncode == 0, completed.stderr
+    solved, imported = completed.stdout.strip().split("\n")[-2:]
+    assert solved == "interior_point True" and imported == "[]"

@@ -26,7 +26,6 @@ import time
 
 import numpy as np
 from motionpred.framework.checks import positive, positive_integer
-from motionpred.framework.numerics.qp import solve_qp
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import register
 from motionpred.framework.solver import (
@@ -105,6 +104,8 @@ def gauss_newton_sqp(
     -------
     SolverOutcome
     """
+    from motionpred.framework.numerics.qp import solve_qp  # scipy.linalg: imported by the runs that use it
+
     lower, upper = problem.maps.lower, problem.maps.upper
     limit_rows, limit_bound = problem.limit_constraints()
     radius = np.sqrt(problem.eps)

@@ -6,7 +6,6 @@ import time
 
 import numpy as np
 from motionpred.framework.checks import positive, positive_integer
-from motionpred.framework.numerics.levenberg_marquardt import levenberg_marquardt
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import register
 from motionpred.framework.solver import IterationCallback, SolveResult, make_result, start_of
@@ -39,6 +38,8 @@ class LevenbergMarquardtSolver(PenaltyFormulation):
     def solve(
         self, problem: MotionProblem, z0: np.ndarray | None = None, callback: IterationCallback | None = None
     ) -> SolveResult:
+        from motionpred.framework.numerics.levenberg_marquardt import levenberg_marquardt  # scipy.linalg, on use
+
         began = time.perf_counter()
         outcome = levenberg_marquardt(
             problem,
