@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from motionpred.framework.numerics.interior_point import _Iterate, _Solver
 
@@ -12,8 +14,7 @@ def random_interior_iterate(solver: _Solver, z0: np.ndarray, seed: int = 11) -> 
     so that the inertia correction runs."""
     it = solver._start(z0 + 0.05)
     rng = np.random.default_rng(seed)
-    it.y = rng.normal(scale=0.3, size=it.y.shape)
-    it.eta = 1.0 + rng.random(it.eta.shape)
-    it.sigma = rng.normal(scale=0.002, size=it.sigma.shape)
-    it.w = np.full(it.w.shape, 0.5 * solver.lifted.eps)
-    return it
+    y = rng.normal(scale=0.3, size=it.y.shape)
+    eta = 1.0 + rng.random(it.eta.shape)
+    sigma = rng.normal(scale=0.002, size=it.sigma.shape)
+    return replace(it, y=y, eta=eta, sigma=sigma, w=np.full(it.w.shape, 0.5 * solver.lifted.eps))

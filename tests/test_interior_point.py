@@ -112,7 +112,7 @@ def test_newton_step_solves_the_linearized_kkt_equations() -> None:
     it = random_interior_iterate(solver, problem.maps.z0)
     point = solver._evaluate(it.z)
     system = solver._factor(it, point, mu)
-    delta = system[2]
+    delta = system.delta
     assert delta > 0.0
     hand_residual, ball_residual = solver._residuals(it, point)
     step = solver._direction(it, point, mu, system, hand_residual, ball_residual)

@@ -31,10 +31,12 @@ parameter follows IPOPT's monotone rule.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 from motionpred.framework.numerics import lifted_kernels
+from motionpred.framework.numerics.lifted_kernels import BoundGaps, LiftedState, Linearization, ReducedSystem
 from motionpred.framework.numerics.lifted_problem import LiftedProblem
 from motionpred.framework.solver import Iteration, IterationCallback, SolverOutcome, SolveStatus
 from scipy.linalg.lapack import dpbtrf, dpotrf
@@ -113,9 +115,11 @@ class InteriorPointOptions:
     restoration_shrink: float = 0.9
 
 
-@dataclass
+@dataclass(frozen=True)
 class _Iterate:
-    """Primal and dual variables: z (N,), sigma (T, 3), w (T,), y (T, 3), eta (T,), v (T,), bound and limit duals."""
+    """Primal and dual variables: z (N,), sigma (T, 3) cm, w (T,) cm^2, y (T, 3), eta (T,), v (T,), the bound
+    duals z_L, z_U (N,) and the sampled limits' duals nu (L,); ``gaps`` and ``slack`` (L,) are z's distances to
+    its bounds and the limits' slacks (:meth:`_Solver._gaps`)."""
 
     z: np.ndarray
     sigma: np.ndarray
@@ -126,22 +130,33 @@ class _Iterate:
     z_lower: np.ndarray
     z_upper: np.ndarray
     nu: np.ndarray
-    gaps: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # of z, kept once computed
+    gaps: BoundGaps
+    slack: np.ndarray
+
+    @cached_property
+    def state(self) -> LiftedState:
+        """The variables besides z and nu, as the kernels take them."""
+        return LiftedState(self.sigma, self.w, self.y, self.eta, self.v, self.z_lower, self.z_upper)
 
 
-@dataclass
+@dataclass(frozen=True)
 class _Point:
-    """What is evaluated at a primal point: hand (T, 3), Jacobian (T, 3, n), the chain the hand Hessian needs,
-    objective and gradient."""
+    """What is evaluated at a primal point: hand (T, 3) cm, Jacobian (T, 3, n), the chain the hand Hessian needs,
+    objective and gradient (N,) with the basis (T, m), as the kernels take them (``linearization``)."""
 
     hand: np.ndarray
     jacobian: np.ndarray
     chain: np.ndarray
     value: float
-    gradient: np.ndarray
+    linearization: Linearization
+
+    @property
+    def gradient(self) -> np.ndarray:
+        """The objective's gradient in z, shape (N,)."""
+        return self.linearization.gradient
 
 
-@dataclass
+@dataclass(frozen=True)
 class _Step:
     """A Newton direction of every variable."""
 
@@ -236,36 +251,31 @@ class _Solver:
         sigma = np.zeros((count, 3))
         w = np.full(count, min(0.0, self.bound - o.bound_push * max(1.0, self.bound)))
         return _Iterate(
-            z=z,
-            sigma=sigma,
-            w=w,
-            y=np.zeros((count, 3)),
-            eta=np.ones(count),
-            v=np.ones(count),
-            z_lower=np.where(self.has_lower, 1.0, 0.0),
-            z_upper=np.where(self.has_upper, 1.0, 0.0),
-            nu=np.ones(self.rows.shape[0]),
+            z,
+            sigma,
+            w,
+            np.zeros((count, 3)),
+            np.ones(count),
+            np.ones(count),
+            np.where(self.has_lower, 1.0, 0.0),
+            np.where(self.has_upper, 1.0, 0.0),
+            np.ones(self.rows.shape[0]),
+            *self._gaps(z),
         )
 
     def _evaluate(self, z: np.ndarray) -> _Point:
         hand, jacobian, chain = self.lifted.hand_jacobians(z)
         value, gradient = self.lifted.objective(z)
         self.evaluations += 1
-        return _Point(hand, jacobian, chain, value, gradient)
+        return _Point(hand, jacobian, chain, value, Linearization(gradient, jacobian, self.lifted.basis))
 
     # ---------------------------------------------------------------- measures
 
-    def _iterate_gaps(self, it: _Iterate) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """:meth:`_gaps` of the iterate's z, computed once."""
-        if it.gaps is None:
-            it.gaps = self._gaps(it.z)
-        return it.gaps
-
-    def _gaps(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Distances to the bounds (1 where none) and slacks of the sampled limits."""
+    def _gaps(self, z: np.ndarray) -> tuple[BoundGaps, np.ndarray]:
+        """Distances to the bounds (1 where none) and slacks of the sampled limits (L,)."""
         lower_gap, upper_gap = lifted_kernels.bound_gaps(z, self.lower, self.upper, self.has_lower, self.has_upper)
         slack = self.limits - self.rows @ z if self.rows.shape[0] else np.zeros(0)
-        return lower_gap, upper_gap, slack
+        return BoundGaps(lower_gap, upper_gap, self.has_lower, self.has_upper, self.bound), slack
 
     def _residuals(self, it: _Iterate, point: _Point) -> tuple[np.ndarray, np.ndarray]:
         """Constraint residuals: hand equalities (T, 3) cm and ball equalities (T,)."""
@@ -277,8 +287,10 @@ class _Solver:
         return lifted_kernels.violation(point.hand, self.lifted.path, it.sigma, it.w)
 
     def _phi(self, it: _Iterate, point: _Point, mu: float) -> float:
-        lower_gap, upper_gap, slack = self._iterate_gaps(it)
-        logs = lifted_kernels.barrier_logs(self.bound - it.w, lower_gap, upper_gap, self.has_lower, self.has_upper)
+        gaps, slack = it.gaps, it.slack
+        logs = lifted_kernels.barrier_logs(
+            self.bound - it.w, gaps.lower_gap, gaps.upper_gap, self.has_lower, self.has_upper
+        )
         if slack.size:
             logs += float(np.sum(np.log(slack))) if np.all(slack > 0.0) else -np.inf
         return float(point.value - mu * logs)
@@ -289,33 +301,14 @@ class _Solver:
         Returns the dual and primal part, the complementarity products and their scale s_c;
         :func:`_barrier_error` gives the error of the barrier problem for a mu.
         """
-        lifted = self.lifted
-        lower_gap, upper_gap, slack = self._iterate_gaps(it)
         extra = self.rows.T @ it.nu if self.rows.shape[0] else np.zeros(it.z.shape[0])
         dual, primal, multipliers, count, bound_sum, bound_count, products = lifted_kernels.optimality_parts(
-            point.gradient,
-            extra,
-            point.jacobian,
-            lifted.basis,
-            point.hand,
-            lifted.path,
-            it.sigma,
-            it.w,
-            it.y,
-            it.eta,
-            it.v,
-            it.z_lower,
-            it.z_upper,
-            lower_gap,
-            upper_gap,
-            self.has_lower,
-            self.has_upper,
-            self.bound,
+            point.linearization, extra, point.hand, self.lifted.path, it.state, it.gaps
         )
         if self.rows.shape[0]:
             multipliers, bound_sum = multipliers + it.nu.sum(), bound_sum + it.nu.sum()
             count, bound_count = count + it.nu.size, bound_count + it.nu.size
-            products = np.concatenate([products, it.nu * slack])
+            products = np.concatenate([products, it.nu * it.slack])
         s_max = 100.0
         s_dual = max(s_max, multipliers / max(count, 1)) / s_max
         s_comp = max(s_max, bound_sum / max(bound_count, 1)) / s_max
@@ -323,8 +316,9 @@ class _Solver:
 
     # ---------------------------------------------------------------- the Newton step
 
-    def _factor(self, it: _Iterate, point: _Point, mu: float):
-        """Assemble and factor the reduced matrix, with the inertia correction; returns the system's parts.
+    def _factor(self, it: _Iterate, point: _Point, mu: float) -> ReducedSystem | None:
+        """Assemble and factor the reduced matrix, with the inertia correction; None where no correction up to
+        ``delta_max`` makes it positive definite.
 
         The matrix is affine in delta: ``M(delta) = M0 + delta (P + I)``, with P the pulled-back
         ``J^T (I + 4 sigma sigma^T) J / r^2``, so each trial delta costs one Cholesky: dense, or banded
@@ -332,9 +326,9 @@ class _Solver:
         (:mod:`motionpred.framework.numerics.banded`) and the objective Hessian lies within it.
         """
         lifted, o = self.lifted, self.options
-        lower_gap, upper_gap, slack = self._iterate_gaps(it)
+        gaps, slack = it.gaps, it.slack
         diagonal = lifted_kernels.bound_barrier_diagonal(
-            it.z_lower, it.z_upper, lower_gap, upper_gap, self.has_lower, self.has_upper
+            it.z_lower, it.z_upper, gaps.lower_gap, gaps.upper_gap, self.has_lower, self.has_upper
         )
         limits = self.rows.T @ ((it.nu / slack)[:, None] * self.rows) if self.rows.shape[0] else None
         hessian = lifted.objective_hessian_band(it.z) if lifted.layout is not None else None
@@ -388,40 +382,28 @@ class _Solver:
             self.delta_last = delta
         s_scalar = 2.0 * it.eta + delta
         s_outer = 4.0 * (sigma_w + delta)
-        return factor, order, delta, s_scalar, s_outer, sigma_w, lower_gap, upper_gap, slack
+        return ReducedSystem(factor, order, delta, s_scalar, s_outer, sigma_w)
 
     def _direction(
-        self, it: _Iterate, point: _Point, mu: float, system, hand_residual: np.ndarray, ball_residual: np.ndarray
+        self,
+        it: _Iterate,
+        point: _Point,
+        mu: float,
+        system: ReducedSystem,
+        hand_residual: np.ndarray,
+        ball_residual: np.ndarray,
     ) -> _Step:
         """The Newton direction for the given constraint residuals (the current ones, or a second-order
         correction's)."""
-        lifted = self.lifted
-        factor, order, delta, s_scalar, s_outer, sigma_w, lower_gap, upper_gap, slack = system
+        slack = it.slack
         extra = -(self.rows.T @ (mu / slack)) if self.rows.shape[0] else np.zeros(it.z.shape[0])
         dz, d_sigma, dw, dy, d_eta, dv, dz_lower, dz_upper = lifted_kernels.newton_direction(
-            factor,
-            order,
-            point.gradient,
+            system,
+            it.state,
+            it.gaps,
+            point.linearization,
             extra,
-            point.jacobian,
-            lifted.basis,
-            it.sigma,
-            it.w,
-            it.y,
-            it.eta,
-            it.v,
-            it.z_lower,
-            it.z_upper,
-            lower_gap,
-            upper_gap,
-            self.has_lower,
-            self.has_upper,
-            self.bound,
             mu,
-            delta,
-            s_scalar,
-            s_outer,
-            sigma_w,
             np.ascontiguousarray(hand_residual),
             np.ascontiguousarray(ball_residual),
         )
@@ -429,12 +411,12 @@ class _Solver:
         return _Step(dz, d_sigma, dw, dy, d_eta, dv, dz_lower, dz_upper, d_nu)
 
     def _max_primal(self, it: _Iterate, step: _Step, tau: float) -> float:
-        lower_gap, upper_gap, slack = self._iterate_gaps(it)
+        gaps = it.gaps
         alpha = lifted_kernels.primal_fraction(
-            self.bound - it.w, step.w, lower_gap, upper_gap, step.z, self.has_lower, self.has_upper, tau
+            self.bound - it.w, step.w, gaps.lower_gap, gaps.upper_gap, step.z, self.has_lower, self.has_upper, tau
         )
         if self.rows.shape[0]:
-            alpha = min(alpha, _fraction_to_boundary(slack, -(self.rows @ step.z), tau))
+            alpha = min(alpha, _fraction_to_boundary(it.slack, -(self.rows @ step.z), tau))
         return alpha
 
     def _max_dual(self, it: _Iterate, step: _Step, tau: float) -> float:
@@ -527,7 +509,7 @@ class _Solver:
                 it, point = restored
                 continue
             it, point = accepted
-            self._safeguard(it, mu)
+            it = self._safeguard(it, mu)
         return self._failed(
             it,
             SolveStatus.MAXITER_REACHED,
@@ -566,20 +548,28 @@ class _Solver:
         point: _Point,
         mu: float,
         tau: float,
-        system,
+        system: ReducedSystem,
         step: _Step,
         filter_: _Filter,
         theta_min: float,
-    ):
+    ) -> tuple[_Iterate, _Point] | None:
         """The filter line search with second-order corrections; the accepted (iterate, point) or None."""
         o = self.options
         theta, phi = self._theta(it, point), self._phi(it, point, mu)
-        lower_gap, upper_gap, slack = self._iterate_gaps(it)
+        gaps = it.gaps
         slope = lifted_kernels.barrier_slope(
-            point.gradient, step.z, step.w, lower_gap, upper_gap, self.bound - it.w, self.has_lower, self.has_upper, mu
+            point.gradient,
+            step.z,
+            step.w,
+            gaps.lower_gap,
+            gaps.upper_gap,
+            self.bound - it.w,
+            self.has_lower,
+            self.has_upper,
+            mu,
         )
         if self.rows.shape[0]:
-            slope += mu * float(np.sum((self.rows @ step.z) / slack))
+            slope += mu * float(np.sum((self.rows @ step.z) / it.slack))
         alpha_max = self._max_primal(it, step, tau)
         alpha_dual = self._max_dual(it, step, tau)
         alpha_min = o.gamma_theta
@@ -638,7 +628,7 @@ class _Solver:
         point: _Point,
         mu: float,
         tau: float,
-        system,
+        system: ReducedSystem,
         step: _Step,
         alpha: float,
         trial: _Iterate,
@@ -648,7 +638,7 @@ class _Solver:
         slope: float,
         filter_: _Filter,
         theta_min: float,
-    ):
+    ) -> tuple[_Iterate, _Point, str] | None:
         """Up to ``max_soc`` second-order corrections of a rejected first trial; (iterate, point, kind) or None."""
         o = self.options
         hand_soc, ball_soc = self._residuals(it, point)
@@ -670,31 +660,42 @@ class _Solver:
         return None
 
     def _moved(self, it: _Iterate, step: _Step, alpha: float, alpha_dual: float) -> _Iterate:
+        z = it.z + alpha * step.z
         return _Iterate(
-            z=it.z + alpha * step.z,
-            sigma=it.sigma + alpha * step.sigma,
-            w=it.w + alpha * step.w,
-            y=it.y + alpha * step.y,
-            eta=it.eta + alpha * step.eta,
-            v=it.v + alpha_dual * step.v,
-            z_lower=it.z_lower + alpha_dual * step.z_lower,
-            z_upper=it.z_upper + alpha_dual * step.z_upper,
-            nu=it.nu + alpha_dual * step.nu,
+            z,
+            it.sigma + alpha * step.sigma,
+            it.w + alpha * step.w,
+            it.y + alpha * step.y,
+            it.eta + alpha * step.eta,
+            it.v + alpha_dual * step.v,
+            it.z_lower + alpha_dual * step.z_lower,
+            it.z_upper + alpha_dual * step.z_upper,
+            it.nu + alpha_dual * step.nu,
+            *self._gaps(z),
         )
 
-    def _safeguard(self, it: _Iterate, mu: float) -> None:
-        """Keep each bound multiplier within a factor kappa_sigma of its primal-dual value mu / gap (in place)."""
+    def _safeguard(self, it: _Iterate, mu: float) -> _Iterate:
+        """The iterate with each bound multiplier within a factor kappa_sigma of its primal-dual value mu / gap."""
         k = self.options.kappa_sigma
-        lower_gap, upper_gap, slack = self._iterate_gaps(it)
-        it.v, it.z_lower, it.z_upper = lifted_kernels.safeguard(
-            it.v, self.bound - it.w, it.z_lower, lower_gap, it.z_upper, upper_gap, self.has_lower, self.has_upper, mu, k
+        gaps, slack = it.gaps, it.slack
+        v, z_lower, z_upper = lifted_kernels.safeguard(
+            it.v,
+            self.bound - it.w,
+            it.z_lower,
+            gaps.lower_gap,
+            it.z_upper,
+            gaps.upper_gap,
+            self.has_lower,
+            self.has_upper,
+            mu,
+            k,
         )
-        if slack.size:
-            it.nu = np.clip(it.nu, mu / (k * slack), k * mu / slack)
+        nu = np.clip(it.nu, mu / (k * slack), k * mu / slack) if slack.size else it.nu
+        return replace(it, v=v, z_lower=z_lower, z_upper=z_upper, nu=nu)
 
     # ---------------------------------------------------------------- restoration
 
-    def _restore(self, it: _Iterate, point: _Point, mu: float, filter_: _Filter):
+    def _restore(self, it: _Iterate, point: _Point, mu: float, filter_: _Filter) -> tuple[_Iterate, _Point] | None:
         """Levenberg-Marquardt steps in z on ``1/2 sum_j dist(x_j, tube)^2 - mu sum log(gaps)`` (the tube shrunk
         by ``restoration_shrink``; the barrier keeps z inside the bounds and sampled limits), the offsets set to
         the hand's offsets clipped into the tube, until the point is acceptable to the filter; (iterate, point)
@@ -717,7 +718,8 @@ class _Solver:
             outside = distance > radius
             excess = np.where(outside, 1.0 - radius / np.maximum(distance, 1e-300), 0.0)[:, None] * offsets
             masked = current.jacobian * outside[:, None, None]
-            lower_gap, upper_gap, slack = self._gaps(z)
+            gaps, slack = self._gaps(z)
+            lower_gap, upper_gap = gaps.lower_gap, gaps.upper_gap
             normal = lifted.pull_back(np.einsum("tai,taj->tij", masked, masked))
             _add_to_diagonal(
                 normal,
@@ -758,8 +760,8 @@ class _Solver:
         barrier of the bounds and limits."""
         offsets = point.hand - self.lifted.path
         distance = np.sqrt(np.einsum("ta,ta->t", offsets, offsets))
-        lower_gap, upper_gap, slack = self._gaps(z)
-        logs = lifted_kernels.barrier_logs(np.ones(0), lower_gap, upper_gap, self.has_lower, self.has_upper)
+        gaps, slack = self._gaps(z)
+        logs = lifted_kernels.barrier_logs(np.ones(0), gaps.lower_gap, gaps.upper_gap, self.has_lower, self.has_upper)
         if slack.size:
             logs += float(np.sum(np.log(slack))) if np.all(slack > 0.0) else -np.inf
         return 0.5 * float(np.sum(np.maximum(distance - radius, 0.0) ** 2)) - mu * logs
@@ -770,17 +772,19 @@ class _Solver:
         sigma = offsets * np.minimum(1.0, radius / np.maximum(distance, 1e-300))[:, None]
         w = np.einsum("ta,ta->t", sigma, sigma)
         v = mu / (self.bound - w)
-        lower_gap, upper_gap, slack = self._gaps(z)
+        gaps, slack = self._gaps(z)
         return _Iterate(
-            z=z,
-            sigma=sigma,
-            w=w,
-            y=2.0 * v[:, None] * sigma,
-            eta=v.copy(),
-            v=v,
-            z_lower=np.where(self.has_lower, mu / lower_gap, 0.0),
-            z_upper=np.where(self.has_upper, mu / upper_gap, 0.0),
-            nu=mu / slack if slack.size else np.zeros(0),
+            z,
+            sigma,
+            w,
+            2.0 * v[:, None] * sigma,
+            v.copy(),
+            v,
+            np.where(self.has_lower, mu / gaps.lower_gap, 0.0),
+            np.where(self.has_upper, mu / gaps.upper_gap, 0.0),
+            mu / slack if slack.size else np.zeros(0),
+            gaps,
+            slack,
         )
 
     def _max_squared_distance(self, point: _Point) -> float:

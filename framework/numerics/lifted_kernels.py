@@ -3,16 +3,106 @@
 Shapes: T instants, n joints, m free coefficients per joint, N = n m design
 variables (joint-major: ``z[i m + k]`` is coefficient k of joint i); ``basis``
 (T, m) maps a joint's coefficients to its position at the instants.
+
+The Newton step's kernels take and return named tuples (numba compiles them as typed
+tuples, so the fields cost what separate arguments cost): :class:`LiftedState`,
+:class:`BoundGaps`, :class:`Linearization`, :class:`ReducedSystem`, :class:`Direction`
+and :class:`OptimalityParts`.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np  # noqa: E402
 from motionpred.framework.numerics import numba_cache  # noqa: F401  (sets the cache folder before numba compiles)
 from motionpred.framework.numerics.banded import band_cholesky_solve
 from numba import njit  # noqa: E402
+
+
+class LiftedState(NamedTuple):
+    """The lifted variables besides z and their multipliers (the interior point's iterate, less z and nu)."""
+
+    #: Hand offsets, shape (T, 3), cm.
+    sigma: np.ndarray
+    #: Ball slacks ``w_j`` (T,), cm^2.
+    w: np.ndarray
+    #: Multipliers of the hand equalities (T, 3).
+    y: np.ndarray
+    #: Multipliers of the ball equalities (T,).
+    eta: np.ndarray
+    #: Multipliers of the bounds ``w_j <= b`` (T,).
+    v: np.ndarray
+    #: Multipliers of the lower and upper bounds on z, each (N,) (0 where the bound is infinite).
+    z_lower: np.ndarray
+    z_upper: np.ndarray
+
+
+class BoundGaps(NamedTuple):
+    """The bounds at a point z: ``z - lower`` and ``upper - z`` (N,) (1 where the bound is infinite), which
+    bounds are finite (N,) bool, and the balls' bound ``b`` on w (cm^2)."""
+
+    lower_gap: np.ndarray
+    upper_gap: np.ndarray
+    has_lower: np.ndarray
+    has_upper: np.ndarray
+    bound: float
+
+
+class Linearization(NamedTuple):
+    """The first derivatives at a point: the objective's gradient (N,), the hand Jacobians in q (T, 3, n) and the
+    basis (T, m) that carries them to z."""
+
+    gradient: np.ndarray
+    jacobian: np.ndarray
+    basis: np.ndarray
+
+
+class ReducedSystem(NamedTuple):
+    """The factored reduced matrix K of the Newton step and the per-instant terms eliminated into it.
+
+    ``factor`` is the dense lower Cholesky factor (N, N) of K where ``order`` is empty, else the lower band
+    factor (width, N) of K permuted by ``order`` (N,) (:mod:`motionpred.framework.numerics.banded`);
+    ``delta`` the inertia correction; ``S_j = s_scalar_j I + s_outer_j sigma_j sigma_j^T`` (each (T,)) and
+    ``sigma_w = v / (b - w)`` (T,).
+    """
+
+    factor: np.ndarray
+    order: np.ndarray
+    delta: float
+    s_scalar: np.ndarray
+    s_outer: np.ndarray
+    sigma_w: np.ndarray
+
+
+class Direction(NamedTuple):
+    """A Newton direction: dz (N,), d sigma (T, 3), dw (T,), dy (T, 3), d eta (T,), dv (T,), dz_L, dz_U (N,)."""
+
+    dz: np.ndarray
+    d_sigma: np.ndarray
+    dw: np.ndarray
+    dy: np.ndarray
+    d_eta: np.ndarray
+    dv: np.ndarray
+    dz_lower: np.ndarray
+    dz_upper: np.ndarray
+
+
+class OptimalityParts(NamedTuple):
+    """The parts of IPOPT's optimality error (:func:`optimality_parts`)."""
+
+    #: The largest dual residual (z, sigma and w rows) and the largest constraint residual.
+    dual: float
+    primal: float
+    #: The sum and count of the multipliers (y, eta and the bound multipliers).
+    multipliers: float
+    count: int
+    #: The sum and count of the bound multipliers.
+    bound_sum: float
+    bound_count: int
+    #: The complementarity products v (b - w), z_L gap_L and z_U gap_U at the finite bounds.
+    products: np.ndarray
 
 
 @njit(cache=True)
@@ -113,31 +203,7 @@ def cholesky_solve(factor, rhs):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def newton_direction(
-    factor,
-    order,
-    gradient,
-    extra_rhs,
-    jacobian,
-    basis,
-    sigma,
-    w,
-    y,
-    eta,
-    v,
-    z_lower,
-    z_upper,
-    lower_gap,
-    upper_gap,
-    has_lower,
-    has_upper,
-    bound,
-    mu,
-    delta,
-    s_scalar,
-    s_outer,
-    sigma_w,
-    hand_residual,
-    ball_residual,
+    system, state, gaps, linearization, extra_rhs, mu, hand_residual, ball_residual
 ):  # pragma: no cover - compiled
     """The interior point's Newton direction from the factored reduced matrix (see
     :mod:`motionpred.framework.numerics.interior_point` for the equations).
@@ -149,11 +215,28 @@ def newton_direction(
     ``dw = 2 sigma . d sigma + c_ball``, ``eta + d eta = (sigma_w + delta) dw + mu / (b - w)``,
     ``v + dv = mu / (b - w) + sigma_w dw``, bound duals ``z + dz_B = mu / gap -+ z dz / gap``.
 
-    ``factor`` is the dense lower Cholesky factor (N, N) of K where ``order`` is empty, else the lower band
-    factor (width, N) of K permuted by ``order`` (N,) (:mod:`motionpred.framework.numerics.banded`).
+    Parameters
+    ----------
+    system : ReducedSystem
+    state : LiftedState
+    gaps : BoundGaps
+    linearization : Linearization
+    extra_rhs : ndarray, shape (N,)
+        Added to the right-hand side (the sampled limits' barrier gradient).
+    mu : float
+        Barrier parameter.
+    hand_residual : ndarray, shape (T, 3)
+    ball_residual : ndarray, shape (T,)
+        The constraint residuals c_hand (cm) and c_ball (cm^2): the current ones or a second-order correction's.
 
-    Returns dz (N,), d sigma (T, 3), dw (T,), dy (T, 3), d eta (T,), dv (T,), dz_L (N,), dz_U (N,).
+    Returns
+    -------
+    Direction
     """
+    factor, order, delta, s_scalar, s_outer, sigma_w = system
+    sigma, w, y, eta, v, z_lower, z_upper = state
+    lower_gap, upper_gap, has_lower, has_upper, bound = gaps
+    gradient, jacobian, basis = linearization
     count = sigma.shape[0]
     weights = np.empty((count, 3))
     k = np.empty((count, 3))
@@ -196,7 +279,7 @@ def newton_direction(
             dz_lower[i] = mu / lower_gap[i] - z_lower[i] - z_lower[i] / lower_gap[i] * dz[i]
         if has_upper[i]:
             dz_upper[i] = mu / upper_gap[i] - z_upper[i] + z_upper[i] / upper_gap[i] * dz[i]
-    return dz, d_sigma, dw, dy, d_eta, dv, dz_lower, dz_upper
+    return Direction(dz, d_sigma, dw, dy, d_eta, dv, dz_lower, dz_upper)
 
 
 @njit(cache=True)
@@ -272,33 +355,20 @@ def barrier_logs(ball_gap, lower_gap, upper_gap, has_lower, has_upper):  # pragm
 
 
 @njit(cache=True)
-def optimality_parts(
-    gradient,
-    extra_dual,
-    jacobian,
-    basis,
-    hand,
-    path,
-    sigma,
-    w,
-    y,
-    eta,
-    v,
-    z_lower,
-    z_upper,
-    lower_gap,
-    upper_gap,
-    has_lower,
-    has_upper,
-    bound,
-):  # pragma: no cover - compiled
-    """The parts of IPOPT's optimality error: the largest dual residual (z, sigma and w rows), the largest
-    constraint residual, the sum and count of the multipliers (y, eta and the bound multipliers), the sum and
-    count of the bound multipliers, and the complementarity products (v (b - w), z_L gap_L, z_U gap_U at the
-    finite bounds; unused entries at the end are 0, the count given).
+def optimality_parts(linearization, extra_dual, hand, path, state, gaps):  # pragma: no cover - compiled
+    """The parts of IPOPT's optimality error at a point with hand positions ``hand`` (T, 3) cm on a path
+    ``path`` (T, 3) cm, for the multipliers in ``state`` (:class:`LiftedState`) and the bounds in ``gaps``
+    (:class:`BoundGaps`); unused entries at the end of the products are cut off.
 
     ``extra_dual`` (N,) is added to the z rows (the sampled limits' ``A^T nu``).
+
+    Returns
+    -------
+    OptimalityParts
     """
+    gradient, jacobian, basis = linearization
+    sigma, w, y, eta, v, z_lower, z_upper = state
+    lower_gap, upper_gap, has_lower, has_upper, bound = gaps
     dual_z = gradient + extra_dual + jacobian_transpose(jacobian, y, basis)
     n = dual_z.shape[0]
     count = sigma.shape[0]
@@ -339,7 +409,7 @@ def optimality_parts(
         bound_sum += v[t]
         bound_count += 1
     multipliers += bound_sum
-    return dual, primal, multipliers, 4 * count + bound_count, bound_sum, bound_count, products[:used]
+    return OptimalityParts(dual, primal, multipliers, 4 * count + bound_count, bound_sum, bound_count, products[:used])
 
 
 @njit(cache=True)
