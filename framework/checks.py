@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import Any, Collection
 
 import numpy as np
 from motionpred.framework.errors import UserError
@@ -41,7 +41,7 @@ def non_negative_integer(field: str, value: Any) -> int:
     return value
 
 
-def one_of(field: str, value: Any, accepted: Sequence[str]) -> str:
+def one_of(field: str, value: Any, accepted: Collection[str]) -> str:
     """A value that must be one of ``accepted``."""
     if value not in accepted:
         raise UserError(f"{field} {value!r} is not known; accepted: {', '.join(accepted)}")

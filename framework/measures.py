@@ -11,7 +11,7 @@ the samples (:class:`~motionpred.framework.objective.SampleGradient`); the
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Mapping, Sequence
 
 import numpy as np
 from motionpred.framework.objective import Objective, SampleGradient, SampleHessian, Samples
@@ -80,7 +80,7 @@ def discomfort_curvature(
     return SampleHessian(q=curvature)
 
 
-def _part_weights(parts: list[str], gamma: Mapping[str, float]) -> np.ndarray:
+def _part_weights(parts: Sequence[str], gamma: Mapping[str, float]) -> np.ndarray:
     default = gamma.get("default", 1.0)
     return np.array([gamma.get(part, default) for part in parts])
 

@@ -72,7 +72,7 @@ def weights_by_part(
     """
     if weights is None:
         return np.asarray(unset, dtype=float)
-    if weights == MODEL:
+    if isinstance(weights, str):  # MODEL, the one string checked_part_weights lets through
         return np.asarray(model_weights, dtype=float)
     default = weights.get("default", 1.0)
     return np.array([weights.get(part, default) for part in parts])

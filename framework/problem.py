@@ -179,7 +179,7 @@ class MotionProblem:
             return np.zeros((0, self.n_design)), np.zeros(0)
         n, m = self.maps.n_joints, self.maps.n_free
         basis = self.maps.basis[0]
-        rows = np.zeros((self.n_time, n, n, m))
+        rows: np.ndarray = np.zeros((self.n_time, n, n, m))
         rows[:, np.arange(n), np.arange(n), :] = basis[:, None, :]
         rows = rows.reshape(self.n_time * n, n * m)
         offset = self.maps.offset[0].reshape(-1)

@@ -21,9 +21,9 @@ from importlib.metadata import entry_points, packages_distributions
 from pathlib import Path
 from typing import Any, Callable, Mapping, TypeVar
 
-from motionpred.framework.config.plugin_fields import check_fields
-from motionpred.framework.config.targets import TARGET, target_class
 from motionpred.framework.errors import UserError
+from motionpred.framework.plugin_fields import check_fields
+from motionpred.framework.plugin_targets import TARGET, target_class
 
 KINDS: tuple[str, ...] = ("model", "path", "trajectory", "objective", "solver")
 ENTRY_POINT_GROUP = "motionpred.plugins"
@@ -40,11 +40,11 @@ class Registry:
     """
 
     def __init__(self) -> None:
-        self._classes: dict[str, dict[str, type]] = {kind: {} for kind in KINDS}
+        self._classes: dict[str, dict[str, type[Any]]] = {kind: {} for kind in KINDS}
         #: Names registered by :meth:`add_lazy`, by kind: the module that registers each when imported.
         self._lazy: dict[str, dict[str, str]] = {kind: {} for kind in KINDS}
 
-    def add(self, kind: str, name: str, cls: type) -> None:
+    def add(self, kind: str, name: str, cls: type[Any]) -> None:
         """Register ``cls`` under ``kind``/``name``; a name taken by another class is a :class:`UserError`."""
         if kind not in self._classes:
             raise ValueError(f"unknown plugin kind {kind!r}; known kinds: {', '.join(KINDS)}")
@@ -63,7 +63,7 @@ class Registry:
         self._classes[kind][name] = cls
         cls.plugin_name = name
 
-    def get(self, kind: str, name: str) -> type:
+    def get(self, kind: str, name: str) -> type[Any]:
         """The class registered as ``kind``/``name``; an unknown name lists the known ones."""
         load_plugins()
         module = self._lazy.get(kind, {}).get(name)
@@ -105,10 +105,10 @@ class Registry:
         """Instantiate the plugin named by ``config['name']`` with the other fields as keywords.
 
         The fields are checked against the class's constructor first
-        (:func:`motionpred.framework.config.plugin_fields.check_fields`). A config with
+        (:func:`motionpred.framework.plugin_fields.check_fields`). A config with
         ``_target_`` instead of ``name`` is refused unless ``allow_target``
         (the app passes its ``allow_targets`` setting); then it names the class
-        (:func:`motionpred.framework.config.targets.target_class`).
+        (:func:`motionpred.framework.plugin_targets.target_class`).
         """
         if not isinstance(config, Mapping):
             raise UserError(

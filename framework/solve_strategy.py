@@ -312,7 +312,8 @@ class SolveStrategy:
             trace: list[Iteration] = []
             loaded = kernel_seconds()
             if solver.objective_scaling:
-                result = solver.solve(problem, start, callback=trace.append, objective_scale=scale)
+                # the solvers with objective_scaling take objective_scale (Solver.objective_scaling)
+                result = solver.solve(problem, start, callback=trace.append, objective_scale=scale)  # type: ignore[call-arg]
             else:
                 result = solver.solve(problem, start, callback=trace.append)
             prefix = f"{label}objective scale {scale:g}: " if len(scales) > 1 else label

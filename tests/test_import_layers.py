@@ -7,9 +7,11 @@ The rules:
 * the interfaces at the framework's top (:data:`INTERFACES`: what a plugin implements or receives, and the
   run's record) import at run time nothing of the project but one another; an import under
   ``if TYPE_CHECKING:`` is for annotations only and is not counted;
-* no module of the framework imports, at its top, a module that imports it back (directly or through others).
+* no module of the framework imports, at its top, a module that imports it back (directly or through others);
+* no subpackage of the framework (``config``, ``run``, ...; a module at the top, such as ``registry``, counts as
+  one of its own) imports, anywhere in it, one that imports it back (directly or through others).
 
-For the first three rules every import counts, at the top of a module or inside a function, so that a rule cannot
+For the first three rules and the last every import counts, at the top of a module or inside a function, so that a rule cannot
 be dodged by importing late.
 """
 
@@ -157,3 +159,40 @@ def test_no_module_imports_itself_back_at_its_top() -> None:
     assert "run.pipeline" in graph["run.batch_solve"] and "run_record" in graph["results.metrics"]
     order = list(graphlib.TopologicalSorter(graph).static_order())
     assert len(order) == len(modules)
+
+
+def subpackage_graph() -> dict[str, set[str]]:
+    """For each subpackage of the framework (a module at its top as one of its own), the others it imports at run
+    time, at the top of a module or inside a function."""
+    parts = {module_name(path).split(".")[0] for path in FRAMEWORK.rglob("*.py")} - {""}
+    graph: dict[str, set[str]] = {part: set() for part in parts}
+    for path in FRAMEWORK.rglob("*.py"):
+        part = module_name(path).split(".")[0]
+        if part:
+            graph[part] |= {name.split(".")[0] for name in project_imports(path, run_time_only=True)} & parts - {part}
+    return graph
+
+
+def import_cycle(graph: dict[str, set[str]]) -> list[str]:
+    """A cycle of ``graph`` (node -> the nodes it imports), as the nodes along it in import order, the first
+    repeated at the end; empty where there is none."""
+    try:
+        list(graphlib.TopologicalSorter(graph).static_order())
+    except graphlib.CycleError as error:
+        return list(reversed(error.args[1]))  # graphlib lists each node before the one that imports it
+    return []
+
+
+def test_the_cycle_finder_names_a_cycle_through_three_subpackages() -> None:
+    graph = {"config": {"registry"}, "registry": {"run"}, "run": {"config"}, "errors": set()}
+    cycle = import_cycle(graph)
+    assert len(cycle) == 4 and cycle[0] == cycle[-1] and set(cycle) == {"config", "registry", "run"}
+    assert all(after in graph[before] for before, after in zip(cycle, cycle[1:]))
+    assert import_cycle({"config": {"registry"}, "registry": {"errors"}, "errors": set()}) == []
+
+
+def test_no_subpackage_imports_itself_back() -> None:
+    """The graph of subpackage imports (every run-time import, function-level ones included) has no cycle."""
+    graph = subpackage_graph()
+    assert {"registry", "plugin_fields"} <= graph["config"] and "kinematics" in graph["numerics"]
+    assert import_cycle(graph) == []

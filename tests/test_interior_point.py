@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 from interior_iterates import random_interior_iterate
 from motionpred.framework.config.loading import load_model
-from motionpred.framework.kinematics.dh_numba import CompiledDHKinematics
 from motionpred.framework.numerics import numba_cache
+from motionpred.framework.numerics.dh_numba import CompiledDHKinematics
 from motionpred.framework.numerics.interior_point import InteriorPointOptions, _Solver, interior_point
 from motionpred.framework.numerics.lifted_problem import LiftedProblem
 from motionpred.framework.numerics.optimizers import scipy_minimize

@@ -15,9 +15,9 @@ import pytest
 import yaml
 from app_runner import run_app
 from motionpred.framework.config.loading import read_yaml
-from motionpred.framework.config.plugin_fields import check_fields
 from motionpred.framework.config.targets import check_targets, find_targets
 from motionpred.framework.errors import UserError
+from motionpred.framework.plugin_fields import check_fields
 from motionpred.framework.registry import REGISTRY, Registry
 from motionpred.framework.report.drawing import save_figure
 from motionpred.framework.results.atomic import write_atomic

@@ -60,7 +60,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def listing(kinds: Sequence[str] = ()) -> list[str]:
     """The lines ``motionpred-plugins`` prints for the given kinds (all when empty)."""
-    from motionpred.framework.config.plugin_fields import plugin_fields
+    from motionpred.framework.plugin_fields import plugin_fields
     from motionpred.framework.registry import KINDS, REGISTRY
 
     lines: list[str] = []
@@ -94,6 +94,7 @@ def description(cls: type) -> str:
 def config_choices(kind: str) -> dict[str, list[tuple[str, str, dict[str, Any]]]]:
     """Plugin name -> [(option, package, fields the file sets)] over the config files of ``kind``."""
     import yaml
+    from motionpred.framework.config.containers import mapping_of
     from motionpred.framework.config.loading import CONF_DIR
     from motionpred.framework.config.plugin_configs import checked_config_dirs
     from omegaconf import DictConfig, OmegaConf
@@ -107,7 +108,7 @@ def config_choices(kind: str) -> dict[str, list[tuple[str, str, dict[str, Any]]]
                 node = OmegaConf.load(file)  # as Hydra reads it (a safe loader); interpolations left as written
             except (yaml.YAMLError, OmegaConfBaseException) as error:
                 raise UserError(f"config file {file} cannot be read: {str(error).splitlines()[0]}") from None
-            data = OmegaConf.to_container(node, resolve=False) if isinstance(node, DictConfig) else {}
+            data = mapping_of(node) if isinstance(node, DictConfig) else {}
             values = {key: value for key, value in data.items() if key != "name"}
             choices.setdefault(str(data.get("name")), []).append((file.stem, package, values))
     return choices

@@ -8,7 +8,7 @@ line (the *baseline*), and refuses every difference that is not allowed:
 * outside ``hydra``: a top-level key must be a declared field (:data:`motionpred.framework.config.settings.FIELDS`,
   less ``allow_targets``), a plugin group (:data:`motionpred.framework.registry.KINDS`) or a field one of the
   project's own experiments adds (``reach``); a plugin node may hold only ``name`` and the fields its
-  class's constructor declares (:mod:`motionpred.framework.config.plugin_fields`), and no ``_target_``;
+  class's constructor declares (:mod:`motionpred.framework.plugin_fields`), and no ``_target_``;
 * under ``hydra``: every key must equal the baseline's except those of :data:`HYDRA_KEYS` (documented in
   docs/safety.md), each with a plain value once its interpolations are resolved. A Hydra config group
   option (``hydra/sweeper: optuna``) may be chosen if the project's own search path has it: the baseline
@@ -22,6 +22,7 @@ from __future__ import annotations
 import re
 from typing import Any, Callable, Iterator, Mapping, Sequence
 
+from motionpred.framework.config.containers import mapping_of
 from motionpred.framework.errors import UserError
 from omegaconf import DictConfig, OmegaConf
 
@@ -124,7 +125,9 @@ def _unresolved(config: DictConfig, path: str) -> Any:
     if not isinstance(node, DictConfig) or key not in node:
         return "(removed)"
     value = node._get_node(key)
-    return OmegaConf.to_container(value, resolve=False) if isinstance(value, DictConfig) else value._value()
+    if isinstance(value, DictConfig):
+        return mapping_of(value)
+    return value._value() if value is not None else "(removed)"
 
 
 def _resolved(config: DictConfig, path: str) -> Any:
@@ -256,7 +259,7 @@ def plugin_nodes(kind: str, node: Any) -> Iterator[tuple[str, Any]]:
 
 def check_plugin_node(kind: str, where: str, node: Any, allowed: bool) -> None:
     """A plugin node from a file: ``name`` and its class's declared fields, or ``_target_`` if the user allowed it."""
-    from motionpred.framework.config.plugin_fields import check_fields
+    from motionpred.framework.plugin_fields import check_fields
     from motionpred.framework.registry import REGISTRY
 
     if not isinstance(node, Mapping):

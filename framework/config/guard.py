@@ -27,11 +27,12 @@ from typing import Any, Callable, Iterator, Sequence
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.types import RunMode
 from motionpred.framework.config.allowlist import check_hydra
+from motionpred.framework.config.containers import mapping_of
 from motionpred.framework.config.input_files import read_bytes_limited
 from motionpred.framework.config.limits import MAX_CONFIG_FILE_BYTES, MAX_CONFIG_FILES
 from motionpred.framework.config.yaml_bounds import check_yaml_text
 from motionpred.framework.errors import UserError
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
 #: The prefix of the search-path providers of plugin packages' config folders
 #: (:class:`motionpred.framework.config.plugin_configs.PluginConfigs`).
@@ -168,9 +169,7 @@ def check_outside_config(
             field != "allow_targets" and not field.startswith("hydra") and (field in fields or is_group(field))
         ),
     )
-    config = OmegaConf.to_container(full, resolve=False)
-    assert isinstance(config, dict)
-    check_project_fields(config, keys, fields)
+    check_project_fields(mapping_of(full), keys, fields)
 
 
 def one_choice_each(config: DictConfig, overrides: Sequence[str], is_group: Callable[[str], bool]) -> list[list[str]]:
@@ -181,11 +180,11 @@ def one_choice_each(config: DictConfig, overrides: Sequence[str], is_group: Call
     sweep may choose is checked once; other swept values (numbers) cannot bring a ``hydra`` node.
     """
     node = config.hydra.sweeper.get("params")
-    params = OmegaConf.to_container(node, resolve=False) if isinstance(node, DictConfig) else {}
+    params = mapping_of(node) if isinstance(node, DictConfig) else {}
     arguments = [*overrides, *(f"{key}={value}" for key, value in params.items())]
     parsed = OverridesParser.create().parse_overrides(arguments)
-    fixed = [override.input_line for override in parsed if not override.is_sweep_override()]
-    chosen = []
+    fixed = [override.input_line for override in parsed if override.input_line and not override.is_sweep_override()]
+    chosen: list[list[str]] = []
     for override in parsed:
         if not override.is_sweep_override() or not is_group(override.key_or_group):
             continue
@@ -304,20 +303,25 @@ class composer:
         from motionpred.framework.config.loading import CONF_DIR
 
         search_path = create_automatic_config_search_path(None, "motionpred.framework.cli", str(CONF_DIR))
-        search_path.config_search_path = [
-            element for element in search_path.config_search_path if not element.provider.startswith(PLUGIN_PROVIDER)
+        # the implementation's list of elements (ConfigSearchPathImpl), which the interface does not declare
+        search_path.config_search_path = [  # type: ignore[attr-defined]
+            element
+            for element in search_path.config_search_path  # type: ignore[attr-defined]
+            if not element.provider.startswith(PLUGIN_PROVIDER)
         ]
         hydra = Hydra(task_name=str(full.hydra.job.name), config_loader=ConfigLoaderImpl(search_path))
         parsed = OverridesParser.create().parse_overrides(list(overrides))
         own = [
             override.input_line
             for override in parsed
-            if override.key_or_group.startswith(("hydra.", "hydra/")) and override.key_or_group != "hydra.searchpath"
+            if override.input_line
+            and override.key_or_group.startswith(("hydra.", "hydra/"))
+            and override.key_or_group != "hydra.searchpath"
         ]
         given = {override.key_or_group for override in parsed}
         choices = {
             group: value
-            for group, value in OmegaConf.to_container(full.hydra.runtime.choices).items()
+            for group, value in mapping_of(full.hydra.runtime.choices).items()
             if group.startswith("hydra/") and group not in given
         }
 
@@ -337,7 +341,7 @@ class composer:
 
         baseline, extra = compose([]), []
         for depth in sorted({group.count("/") for group in choices}):  # hydra/sweeper before hydra/sweeper/sampler
-            own_choices = OmegaConf.to_container(baseline.hydra.runtime.choices)
+            own_choices = mapping_of(baseline.hydra.runtime.choices)
             more = [
                 f"{'' if group in own_choices else '+'}{group}={'null' if value is None else value}"
                 for group, value in sorted(choices.items())

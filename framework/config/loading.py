@@ -5,7 +5,7 @@ from __future__ import annotations
 import io
 from importlib.resources import files
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Mapping, cast
 
 import yaml
 from motionpred.framework.config.limits import MAX_MODEL_FILE_BYTES
@@ -47,7 +47,7 @@ def read_yaml(path: Path, max_bytes: int = MAX_MODEL_FILE_BYTES) -> dict[str, An
         raise UserError(f"{what}: {' '.join(str(error).split('full_key:')[0].split())}") from None
     if not isinstance(data, dict):
         raise UserError(f"{what} must hold a mapping; got {type(data).__name__}")
-    return data
+    return cast("dict[str, Any]", data)
 
 
 def model_config(name: str) -> dict[str, Any]:

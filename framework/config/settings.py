@@ -4,7 +4,7 @@
 single source of those defaults in the code (a test keeps ``conf/config.yaml`` equal to them) and of their
 checks: :meth:`Settings.parse` validates a composed config and returns the settings every module reads.
 The plugin groups (``model``, ``objective``, ...) are not fields here: each plugin declares its own fields
-by its constructor (:mod:`motionpred.framework.config.plugin_fields`), and the groups are the registry's
+by its constructor (:mod:`motionpred.framework.plugin_fields`), and the groups are the registry's
 kinds (:data:`motionpred.framework.registry.KINDS`), so a new plugin or group needs no edit of this module;
 the ``strategy`` node has its own schema
 (:class:`motionpred.framework.solve_strategy.StrategySettings`).

@@ -7,7 +7,7 @@ line, so a config file from elsewhere cannot make a run import and call
 arbitrary code. With ``allow_targets=true`` a plugin node (``model``,
 ``path``, ``trajectory``, ``solver``, ``objective.<term>``) may give
 ``_target_: package.module.Class`` instead of ``name:``; the class must
-subclass that kind's interface (:data:`INTERFACES`) and gets the node's
+subclass that kind's interface (:func:`motionpred.framework.plugin_targets.target_class`) and gets the node's
 other fields as keywords, checked like a registered plugin's. The
 ``hydra`` node is Hydra's own and is not looked at here
 (:mod:`motionpred.framework.config.guard` checks it).
@@ -21,25 +21,16 @@ from the command line (``allow_targets=true``) or the environment
 
 from __future__ import annotations
 
-import importlib
 import os
 from typing import Any, Iterator, Mapping, Sequence
 
 from motionpred.framework.errors import UserError
+from motionpred.framework.plugin_targets import INTERFACES, TARGET
 
-TARGET = "_target_"
 #: The setting that lets plugin nodes name their class by ``_target_``.
 SETTING = "allow_targets"
 #: The environment variable that allows ``_target_`` like ``allow_targets=true`` on the command line.
 ENVIRONMENT = "MOTIONPRED_ALLOW_TARGETS"
-#: Plugin kind -> (module, class) of its interface.
-INTERFACES = {
-    "model": ("motionpred.framework.model", "KinematicModel"),
-    "path": ("motionpred.framework.path", "Path"),
-    "trajectory": ("motionpred.framework.trajectory", "Trajectory"),
-    "objective": ("motionpred.framework.objective", "Objective"),
-    "solver": ("motionpred.framework.solver", "Solver"),
-}
 
 
 def check_targets(config: Mapping[str, Any]) -> bool:
@@ -119,22 +110,3 @@ def is_plugin_node(where: str) -> bool:
     return (kind in INTERFACES and kind != "objective" and not rest) or (
         kind == "objective" and bool(rest) and "." not in rest and "[" not in rest
     )
-
-
-def target_class(kind: str, target: Any) -> type:
-    """The class a plugin node's ``_target_`` names; it must subclass the kind's interface.
-
-    The class is looked up (its module imported) but nothing is called.
-    """
-    module_name, interface_name = INTERFACES[kind]
-    interface = getattr(importlib.import_module(module_name), interface_name)
-    module, _, name = str(target).rpartition(".")
-    try:
-        cls = getattr(importlib.import_module(module), name) if module else None
-    except (ImportError, AttributeError) as error:
-        raise UserError(f"{kind}: _target_ {target!r} cannot be found: {error}") from None
-    if not (isinstance(cls, type) and issubclass(cls, interface)):
-        raise UserError(f"{kind}: _target_ {target!r} is not a subclass of {module_name}.{interface_name}")
-    if "plugin_name" not in cls.__dict__:
-        cls.plugin_name = str(target)
-    return cls

@@ -159,6 +159,7 @@ def dh_to_chain(
         parent, pending = child, np.eye(4)
     tool = np.eye(4)
     tool[:3, 3] = np.asarray(table.tool, dtype=float)
+    assert pending is not None  # set again after the last joint
     parent.add_child(fixed(TOOL_FRAME, pending @ tool))
     chain = pk.Chain(root, dtype=dtype, device=device)
     return pk.SerialChain(chain, TOOL_FRAME, dtype=dtype, device=device)
@@ -212,19 +213,19 @@ class TorchKinematics:
             raise ValueError(f"postures must have shape (T, n) with n = {self.table.dof}; got {tuple(q.shape)}")
         return q
 
-    def hand_positions_torch(self, q: torch.Tensor) -> torch.Tensor:
+    def hand_positions_torch(self, q: np.ndarray | torch.Tensor) -> torch.Tensor:
         """(T, n) -> (T, 3) tensor, cm."""
         transforms = self.chain.forward_kinematics_tensor(self.as_tensor(q))
         return transforms[self._tool_index, :, :3, 3]
 
-    def hand_jacobians_torch(self, q: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def hand_jacobians_torch(self, q: np.ndarray | torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """(T, n) -> (T, 3) tensor cm, (T, 3, n) tensor: one forward pass feeds both."""
         q = self.as_tensor(q)
         transforms = self.chain.forward_kinematics_tensor(q)
         jac = self.chain.jacobian_tensor(q, all_transforms=transforms)
         return transforms[self._tool_index, :, :3, 3], jac[:, :3, :]
 
-    def frame_origins_torch(self, q: torch.Tensor) -> torch.Tensor:
+    def frame_origins_torch(self, q: np.ndarray | torch.Tensor) -> torch.Tensor:
         """(T, n) -> (T, n+1, 3) tensor, cm: origins of DH frames 0..n."""
         chain = self.frames_chain
         transforms = chain.forward_kinematics_tensor(self.as_tensor(q))

@@ -127,7 +127,7 @@ def _link(name: str, body: tuple[float, np.ndarray, np.ndarray] | None) -> list[
 _UPPER = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 
-def _fixed(name: str, parent: str, child: str, xyz_cm: Sequence[float], rpy: Sequence[float]) -> list[str]:
+def _fixed(name: str, parent: str, child: str, xyz_cm: Sequence[float] | np.ndarray, rpy: Sequence[float]) -> list[str]:
     """The lines of a fixed joint whose origin is ``xyz_cm`` (cm) and ``rpy`` (rad)."""
     return [
         f'  <joint name="{name}" type="fixed">',
@@ -138,7 +138,7 @@ def _fixed(name: str, parent: str, child: str, xyz_cm: Sequence[float], rpy: Seq
     ]
 
 
-def _origin(xyz_cm: Sequence[float], rpy: Sequence[float]) -> str:
+def _origin(xyz_cm: Sequence[float] | np.ndarray, rpy: Sequence[float]) -> str:
     xyz = " ".join(_number(value / CM_PER_METRE) for value in xyz_cm)
     return f'<origin xyz="{xyz}" rpy="{" ".join(_number(value) for value in rpy)}"/>'
 

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from functools import cached_property
+from typing import Callable
 
 import numpy as np
 from motionpred.framework.numerics import lifted_kernels
@@ -331,9 +332,12 @@ class _Solver:
             it.z_lower, it.z_upper, gaps.lower_gap, gaps.upper_gap, self.has_lower, self.has_upper
         )
         limits = self.rows.T @ ((it.nu / slack)[:, None] * self.rows) if self.rows.shape[0] else None
-        hessian = lifted.objective_hessian_band(it.z) if lifted.layout is not None else None
-        if hessian is not None:
-            order = lifted.layout.order
+        layout = lifted.layout
+        hessian = lifted.objective_hessian_band(it.z) if layout is not None else None
+        pull_back: Callable[[np.ndarray], np.ndarray]
+        factorize: Callable[[np.ndarray], np.ndarray | None]
+        if layout is not None and hessian is not None:
+            order = layout.order
             pull_back, factorize = lifted.pull_back_band, _band_cholesky
             base = hessian
             base[0] += diagonal[order]
@@ -441,8 +445,8 @@ class _Solver:
         for iteration in range(o.max_iter):
             theta = self._theta(it, point)
             if self.callback is not None:
-                step = float(np.max(np.abs(it.z - previous), initial=0.0))
-                self.callback(Iteration(iteration, point.value / self.lifted.scale, theta, step))
+                moved = float(np.max(np.abs(it.z - previous), initial=0.0))
+                self.callback(Iteration(iteration, point.value / self.lifted.scale, theta, moved))
                 previous = it.z.copy()
             if theta < 0.99 * best_theta:
                 best_theta, best_at = theta, iteration

@@ -145,7 +145,7 @@ class LiftedNLP:
     def _at(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Hand (T, 3) cm, joint-space Jacobians (T, 3, n) and chain at x, evaluated once per point."""
         key = x.tobytes()
-        if key != self._key:
+        if key != self._key or self._kinematics is None:
             self._kinematics = self.lifted.hand_jacobians(np.ascontiguousarray(x[: self.n_design]))
             self._key = key
             self.evaluations += 1

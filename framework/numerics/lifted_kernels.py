@@ -97,7 +97,7 @@ class OptimalityParts(NamedTuple):
     primal: float
     #: The sum and count of the multipliers (y, eta and the bound multipliers).
     multipliers: float
-    count: int
+    multiplier_count: int
     #: The sum and count of the bound multipliers.
     bound_sum: float
     bound_count: int

@@ -9,7 +9,7 @@ the hand Hessian contracted with multipliers, the objective (scaled) with its
 Hessian, and the chain rule between joint space and z.
 
 The kinematics are the compiled DH kernels
-(:mod:`motionpred.framework.kinematics.dh_numba`) for a model with a DH table,
+(:mod:`motionpred.framework.numerics.dh_numba`) for a model with a DH table,
 and the model's own ``fk_jacobian``/``fk_hessian`` otherwise (a URDF model).
 Where every objective term has a constant Hessian (quadratic terms:
 displacement, jerk, ...), the objective is evaluated from its value, gradient
@@ -20,8 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 from motionpred.framework.kinematics.dh import DHTable
-from motionpred.framework.kinematics.dh_numba import CompiledDHKinematics
 from motionpred.framework.numerics import banded, lifted_kernels
+from motionpred.framework.numerics.dh_numba import CompiledDHKinematics
 from motionpred.framework.problem import MotionProblem
 
 #: The accepted values of :class:`LiftedProblem`'s ``factorization``.
@@ -95,7 +95,9 @@ class LiftedProblem:
         self.limit_rows, self.limit_bound = problem.limit_constraints()
         table = getattr(problem.model, "table", None)
         self.compiled = bool(compiled and isinstance(table, DHTable))
-        self.kinematics = CompiledDHKinematics(table) if self.compiled else _ModelKinematics(problem.model)
+        self.kinematics = (
+            CompiledDHKinematics(table) if isinstance(table, DHTable) and compiled else _ModelKinematics(problem.model)
+        )
         # products of basis entries per instant, (T, m * m), for pulling joint-space matrices back to z
         self._basis_pairs = np.einsum("tk,th->tkh", self.basis, self.basis).reshape(self.n_time, -1)
         active = [term for term in problem.objectives if term.weight != 0.0]
@@ -165,12 +167,15 @@ class LiftedProblem:
     def pull_back_band(self, matrices: np.ndarray) -> np.ndarray:
         """:meth:`pull_back` in the band storage of :attr:`layout`, shape (width, N)."""
         layout = self.layout
+        assert layout is not None, "called only where the problem has a band layout"
         return banded.pull_back_band(matrices, self.basis, layout.first, layout.count, layout.width)
 
     def to_band(self, matrix: np.ndarray) -> tuple[np.ndarray, float]:
         """A symmetric (N, N) matrix in the band storage of :attr:`layout`, shape (width, N), and the largest
         ``|entry|`` the band leaves out (0 where it holds the matrix)."""
-        return banded.gather_band(matrix, self.layout.order, self.layout.width)
+        layout = self.layout
+        assert layout is not None, "called only where the problem has a band layout"
+        return banded.gather_band(matrix, layout.order, layout.width)
 
     # ---------------------------------------------------------------- objective
 
@@ -191,6 +196,7 @@ class LiftedProblem:
         """Scaled objective Hessian (N, N) at z (exact for quadratic terms, the problem's otherwise)."""
         if self.quadratic:
             self.objective(z)
+            assert self._anchor is not None, "objective() keeps the quadratic anchor"
             return self.scale * self._anchor[3]
         return self.scale * self.problem.objective_hessian(z)
 

@@ -30,8 +30,8 @@ os.environ.setdefault("NUMBA_CACHE_DIR", str(cache_folder()))
 if "numba" in sys.modules:  # imported already (by another package): its config read the environment then
     from numba.core import config as _numba_config
 
-    if not _numba_config.CACHE_DIR:
-        _numba_config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
+    if not getattr(_numba_config, "CACHE_DIR", ""):  # read from the environment when numba was imported
+        setattr(_numba_config, "CACHE_DIR", os.environ["NUMBA_CACHE_DIR"])
 
 from motionpred.framework.numerics.kernel_timing import start_clock  # noqa: E402
 

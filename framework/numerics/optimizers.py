@@ -179,7 +179,10 @@ def scipy_minimize(
     constraints = [
         {"type": "ineq", "fun": (lambda x, c=c: -c(x)[0]), "jac": (lambda x, c=c: -c(x)[1])} for c in inequalities
     ]
-    bounds = list(zip(np.where(np.isfinite(lower), lower, None), np.where(np.isfinite(upper), upper, None)))
+    bounds = [
+        (float(low) if np.isfinite(low) else None, float(high) if np.isfinite(high) else None)
+        for low, high in zip(lower, upper)
+    ]
     options: dict[str, float | int] = {"maxiter": max_iter, "ftol": ftol}
     if gtol is not None:
         options["gtol"] = gtol

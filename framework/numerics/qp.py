@@ -181,24 +181,25 @@ def solve_qp(
     shifted = hessian + (1e-12 * max(1.0, float(np.trace(hessian)) / n)) * np.eye(n)
     space = _Factored(shifted, a)
     guess = warm if warm is not None and warm.rows.shape == (m_rows,) and warm.at_upper.shape == (n,) else None
-    for _ in range(ACTIVE_SET_STEPS if guess is not None else 0):
+    for _ in range(ACTIVE_SET_STEPS):
+        if guess is None:
+            break
         solved, guess = _solve_on(space, gradient, b, lower, upper, elastic, guess)
         if solved is not None:
             return solved
-        if guess is None:
-            break
     if m == 0:
         factor = _factor(shifted)
         x = -dpotrs(factor, gradient, lower=1)[0] if factor is not None else np.zeros(n)
         return QPResult(x=x, multipliers=np.zeros(0), violation=np.zeros(0), iterations=1, converged=factor is not None)
-    cost = np.full(n_soft, float(elastic)) if soft else np.zeros(0)
+    elastic_weight = float(elastic) if elastic is not None else 0.0
+    cost = np.full(n_soft, elastic_weight) if soft else np.zeros(0)
     x, v = np.zeros(n), np.zeros(n_soft)
     slack = np.maximum(bound - product(x, v), 1.0)
     dual = np.ones(m)
     if soft:
-        dual[: cuts[0]] = dual[cuts[2] :] = 0.5 * float(elastic)
+        dual[: cuts[0]] = dual[cuts[2] :] = 0.5 * elastic_weight
     scale = 1.0 + max(float(np.abs(gradient).max(initial=0.0)), float(np.abs(b).max(initial=0.0)))
-    elastic_scale = 1.0 + (float(elastic) if soft else 0.0)
+    elastic_scale = 1.0 + elastic_weight
     converged = False
     iteration = 0
     for iteration in range(1, max_iter + 1):
@@ -212,14 +213,14 @@ def solve_qp(
             converged = True
             break
         if gap <= POLISH_GAP * scale and iteration % POLISH_EVERY == 0:
-            guess = QPResult(
+            candidate = QPResult(
                 x=x,
                 multipliers=dual[: cuts[0]],
                 violation=v if soft else np.zeros(m_rows),
                 iterations=iteration,
                 converged=False,
             )
-            polished = _polish(space, gradient, b, lower, upper, elastic, guess, slack[: cuts[0]])
+            polished = _polish(space, gradient, b, lower, upper, elastic, candidate, slack[: cuts[0]])
             if polished is not None:
                 return polished
         weight = dual / slack
@@ -314,7 +315,7 @@ def _solve_on(
     active = guess.rows & ~relaxed
     fixed = at_upper | at_lower
     free = ~fixed
-    pulled = gradient + (float(elastic) * a[relaxed].sum(axis=0) if np.any(relaxed) else 0.0)
+    pulled = gradient + (float(elastic) * a[relaxed].sum(axis=0) if elastic is not None and np.any(relaxed) else 0.0)
     try:
         x, active_multipliers = space.solve(pulled, active, fixed, b[active], np.where(at_upper, upper, lower)[fixed])
     except np.linalg.LinAlgError:

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from motionpred.framework.config.settings import Settings
 from motionpred.framework.kinematics.body_frames import arm_length, shoulder_centre, trunk_motion
 from motionpred.framework.measures import discomfort, displacement, inconsistency
 from motionpred.framework.model import BODY_PARTS
@@ -14,6 +14,9 @@ from motionpred.framework.results.criteria import criteria_metrics
 from motionpred.framework.results.dynamics_outputs import dynamics_metrics
 from motionpred.framework.run_record import Run
 from motionpred.framework.trajectory import TrajectoryMaps
+
+if TYPE_CHECKING:  # annotations only: the run's settings come from config/, which writes results through export/
+    from motionpred.framework.config.settings import Settings
 
 #: Grid density for the between-instant checks, relative to the instants.
 DENSE_FACTOR = 10

@@ -38,6 +38,7 @@ from pathlib import Path
 from typing import Any, Iterator
 
 from hydra.experimental.callback import Callback
+from motionpred.framework.config.containers import list_of, mapping_of
 from motionpred.framework.results.provenance import NOT_IN_DIGEST
 from omegaconf import DictConfig, OmegaConf
 
@@ -183,8 +184,7 @@ def live_holder(folders: Iterator[Path]) -> Path | None:
 
 def job_part(config: DictConfig) -> dict[str, Any]:
     """A composed config less its ``hydra`` node and the keys that do not change results, unresolved."""
-    container = OmegaConf.to_container(config, resolve=False)
-    assert isinstance(container, dict)
+    container = mapping_of(config)
     return {key: value for key, value in container.items() if key != "hydra" and key not in NOT_IN_DIGEST}
 
 
@@ -216,7 +216,7 @@ def sweep_identity(config: DictConfig) -> dict[str, Any]:
     """What makes a sweep the same sweep: its config, its sweep overrides and its sweeper (a digest), and when it began."""
     overrides = [
         str(item)
-        for item in OmegaConf.to_container(config.hydra.overrides.task, resolve=False)
+        for item in list_of(config.hydra.overrides.task)
         if str(item).lstrip("+~").split("=")[0] not in NOT_IN_DIGEST
     ]
     sweeper = OmegaConf.to_container(config.hydra.sweeper, resolve=False)
@@ -286,7 +286,7 @@ class FolderLock(Callback):
         check_folder_files(folder, config, "hydra.sweep.subdir")
         self.job_lock = acquire(folder, "hydra.sweep.subdir")
 
-    def on_job_end(self, config: DictConfig, **kwargs: Any) -> None:
+    def on_job_end(self, config: DictConfig, job_return: Any, **kwargs: Any) -> None:
         if self.job_lock is not None:
             release(self.job_lock)
             self.job_lock = None

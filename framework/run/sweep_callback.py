@@ -21,7 +21,8 @@ from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.core.utils import JobReturn, JobStatus
 from hydra.experimental.callback import Callback
 from hydra.types import RunMode
-from omegaconf import DictConfig, OmegaConf
+from motionpred.framework.config.containers import list_of
+from omegaconf import DictConfig
 
 #: The sweep folder's counter of finished jobs (see :func:`finished_count`).
 PROGRESS_DIR = ".progress"
@@ -38,7 +39,7 @@ def planned_jobs(config: DictConfig) -> int | None:
 
         params = sweeper.get("params") or {}
         arguments = [f"{key}={value}" for key, value in params.items()]
-        arguments += list(OmegaConf.to_container(config.hydra.overrides.task, resolve=False))
+        arguments += list_of(config.hydra.overrides.task)
         try:
             overrides = OverridesParser.create().parse_overrides(arguments)
             return sum(len(batch) for batch in BasicSweeper.split_arguments(overrides, None))

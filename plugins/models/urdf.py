@@ -150,7 +150,7 @@ class URDFModel(KinematicModel):
         self.neutral = self._neutral(neutral)
         self.weights = np.ones(self.dof) if weights is None else _floats(label, "weights", weights, self.dof)
         if np.any(self.weights < 0):
-            raise UserError(f"{where}: weights must be >= 0; got {list(weights)!r}")
+            raise UserError(f"{where}: weights must be >= 0; got {list(weights or ())!r}")
         self.parts = self._parts(parts)
 
         self.device = torch.device(device)
@@ -190,17 +190,17 @@ class URDFModel(KinematicModel):
             q = q.copy()  # torch warns on (and may not own) read-only arrays
         return torch.as_tensor(q, dtype=self.dtype, device=self.device)
 
-    def hand_positions_torch(self, q: torch.Tensor) -> torch.Tensor:
+    def hand_positions_torch(self, q: np.ndarray | torch.Tensor) -> torch.Tensor:
         """(T, n) -> (T, 3) tensor, cm."""
         tip = self.chain.forward_kinematics_tensor(self.as_tensor(q))[self._tip_index]
         return tip[:, :3, :3] @ self._tool + tip[:, :3, 3]
 
-    def hand_jacobians_torch(self, q: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def hand_jacobians_torch(self, q: np.ndarray | torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """(T, n) -> (T, 3) tensor cm, (T, 3, n) tensor (pytorch-kinematics' Jacobian at the tool point)."""
         jac, pose = self.chain.jacobian(self.as_tensor(q), locations=self._tool, ret_eef_pose=True)
         return pose[:, :3, 3], jac[:, :3, :]
 
-    def frame_origins_torch(self, q: torch.Tensor) -> torch.Tensor:
+    def frame_origins_torch(self, q: np.ndarray | torch.Tensor) -> torch.Tensor:
         """(T, n) -> (T, n+1, 3) tensor, cm: points along the chain, as the DH frame origins 0..n are.
 
         Point 0 is the ``base_link`` origin, point k (1 <= k < n) the place of

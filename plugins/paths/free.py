@@ -64,7 +64,8 @@ def _parse_via(via: Any) -> tuple[np.ndarray, np.ndarray]:
     """The via points' times (k,) and points (k, 3) cm, checked."""
     if isinstance(via, (str, bytes, Mapping)) or not isinstance(via, Sequence):
         raise UserError(f"path.via must be a list of {{t: time, point: [x, y, z]}} entries; got {via!r}")
-    times, points = [], []
+    times: list[float] = []
+    points: list[np.ndarray] = []
     for index, entry in enumerate(via):
         if not isinstance(entry, Mapping) or set(entry) != {"t", "point"}:
             raise UserError(f"path.via[{index}] must be a mapping with fields t and point; got {entry!r}")

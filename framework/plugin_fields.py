@@ -62,7 +62,7 @@ class Field:
 def plugin_fields(cls: type) -> tuple[list[Field], bool]:
     """The keyword fields of ``cls(...)`` in signature order, and whether it takes ``**kwargs`` too."""
     try:
-        hints = typing.get_type_hints(cls.__init__)
+        hints = typing.get_type_hints(getattr(cls, "__init__"))
     except Exception:  # an annotation that does not resolve (or a built-in __init__): no type checks
         hints = {}
     fields, open_ended = [], False
