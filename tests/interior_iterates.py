@@ -14,7 +14,9 @@ def random_interior_iterate(solver: _Solver, z0: np.ndarray, seed: int = 11) -> 
     so that the inertia correction runs."""
     it = solver._start(z0 + 0.05)
     rng = np.random.default_rng(seed)
-    y = rng.normal(scale=0.3, size=it.y.shape)
-    eta = 1.0 + rng.random(it.eta.shape)
-    sigma = rng.normal(scale=0.002, size=it.sigma.shape)
-    return replace(it, y=y, eta=eta, sigma=sigma, w=np.full(it.w.shape, 0.5 * solver.lifted.eps))
+    state = it.state
+    y = rng.normal(scale=0.3, size=state.y.shape)
+    eta = 1.0 + rng.random(state.eta.shape)
+    sigma = rng.normal(scale=0.002, size=state.sigma.shape)
+    w = np.full(state.w.shape, 0.5 * solver.lifted.eps)
+    return replace(it, state=state._replace(y=y, eta=eta, sigma=sigma, w=w))

@@ -120,7 +120,7 @@ def test_newton_step_solves_the_linearized_kkt_equations() -> None:
     explicit = problem.hand_jacobian_z(problem.samples(it.z))
     np.testing.assert_allclose(explicit @ step.z - step.sigma, -hand_residual, rtol=0, atol=1e-9)
     np.testing.assert_allclose(
-        2 * np.einsum("ta,ta->t", it.sigma, step.sigma) - step.w, -ball_residual, rtol=0, atol=1e-12
+        2 * np.einsum("ta,ta->t", it.state.sigma, step.sigma) - step.w, -ball_residual, rtol=0, atol=1e-12
     )
     # z-row: grad L + H dz + J^T dy - d z_L + d z_U = 0, H by central differences of grad L
     h = 1e-6
@@ -129,25 +129,25 @@ def test_newton_step_solves_the_linearized_kkt_equations() -> None:
         shift = np.zeros(problem.n_design)
         shift[k] = h
         hessian[:, k] = (
-            lagrangian_gradient(problem, it.z + shift, it.y, scale)
-            - lagrangian_gradient(problem, it.z - shift, it.y, scale)
+            lagrangian_gradient(problem, it.z + shift, it.state.y, scale)
+            - lagrangian_gradient(problem, it.z - shift, it.state.y, scale)
         ) / (2 * h)
     assert np.linalg.eigvalsh(hessian)[0] < 0.0
     row = (
-        lagrangian_gradient(problem, it.z, it.y + step.y, scale)
+        lagrangian_gradient(problem, it.z, it.state.y + step.y, scale)
         + hessian @ step.z
         + delta * step.z
-        - (it.z_lower + step.z_lower)
-        + (it.z_upper + step.z_upper)
+        - (it.state.z_lower + step.z_lower)
+        + (it.state.z_upper + step.z_upper)
     )
     assert np.abs(row).max() <= 1e-6 * np.abs(hessian @ step.z).max()
     # sigma-row: (2 eta + delta) d sigma - dy + 2 sigma d eta = y - 2 eta sigma; w-row: -d eta + delta dw + dv = eta - v
-    sigma_row = -step.y + (2 * it.eta + delta)[:, None] * step.sigma + 2 * it.sigma * step.eta[:, None]
-    np.testing.assert_allclose(sigma_row, it.y - 2 * it.eta[:, None] * it.sigma, rtol=0, atol=1e-8)
-    np.testing.assert_allclose(-step.eta + delta * step.w + step.v, it.eta - it.v, rtol=0, atol=1e-8)
+    sigma_row = -step.y + (2 * it.state.eta + delta)[:, None] * step.sigma + 2 * it.state.sigma * step.eta[:, None]
+    np.testing.assert_allclose(sigma_row, it.state.y - 2 * it.state.eta[:, None] * it.state.sigma, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(-step.eta + delta * step.w + step.v, it.state.eta - it.state.v, rtol=0, atol=1e-8)
     # complementarity: (b - w) dv - v dw = mu - v (b - w)
-    gap = solver.bound - it.w
-    np.testing.assert_allclose(gap * step.v - it.v * step.w, mu - it.v * gap, rtol=0, atol=1e-10)
+    gap = solver.bound - it.state.w
+    np.testing.assert_allclose(gap * step.v - it.state.v * step.w, mu - it.state.v * gap, rtol=0, atol=1e-10)
 
 
 # ------------------------------------------------------------------ optima

@@ -32,7 +32,6 @@ parameter follows IPOPT's monotone rule.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from functools import cached_property
 from typing import Callable
 
 import numpy as np
@@ -118,26 +117,15 @@ class InteriorPointOptions:
 
 @dataclass(frozen=True)
 class _Iterate:
-    """Primal and dual variables: z (N,), sigma (T, 3) cm, w (T,) cm^2, y (T, 3), eta (T,), v (T,), the bound
-    duals z_L, z_U (N,) and the sampled limits' duals nu (L,); ``gaps`` and ``slack`` (L,) are z's distances to
-    its bounds and the limits' slacks (:meth:`_Solver._gaps`)."""
+    """Primal and dual variables: z (N,), the offsets, slacks and their multipliers with the bound duals
+    (``state``, as the kernels take them) and the sampled limits' duals nu (L,); ``gaps`` and ``slack`` (L,) are
+    z's distances to its bounds and the limits' slacks (:meth:`_Solver._gaps`)."""
 
     z: np.ndarray
-    sigma: np.ndarray
-    w: np.ndarray
-    y: np.ndarray
-    eta: np.ndarray
-    v: np.ndarray
-    z_lower: np.ndarray
-    z_upper: np.ndarray
+    state: LiftedState
     nu: np.ndarray
     gaps: BoundGaps
     slack: np.ndarray
-
-    @cached_property
-    def state(self) -> LiftedState:
-        """The variables besides z and nu, as the kernels take them."""
-        return LiftedState(self.sigma, self.w, self.y, self.eta, self.v, self.z_lower, self.z_upper)
 
 
 @dataclass(frozen=True)
@@ -251,8 +239,7 @@ class _Solver:
         count = lifted.n_time
         sigma = np.zeros((count, 3))
         w = np.full(count, min(0.0, self.bound - o.bound_push * max(1.0, self.bound)))
-        return _Iterate(
-            z,
+        state = LiftedState(
             sigma,
             w,
             np.zeros((count, 3)),
@@ -260,9 +247,8 @@ class _Solver:
             np.ones(count),
             np.where(self.has_lower, 1.0, 0.0),
             np.where(self.has_upper, 1.0, 0.0),
-            np.ones(self.rows.shape[0]),
-            *self._gaps(z),
         )
+        return _Iterate(z, state, np.ones(self.rows.shape[0]), *self._gaps(z))
 
     def _evaluate(self, z: np.ndarray) -> _Point:
         hand, jacobian, chain = self.lifted.hand_jacobians(z)
@@ -280,17 +266,17 @@ class _Solver:
 
     def _residuals(self, it: _Iterate, point: _Point) -> tuple[np.ndarray, np.ndarray]:
         """Constraint residuals: hand equalities (T, 3) cm and ball equalities (T,)."""
-        hand = point.hand - self.lifted.path - it.sigma
-        ball = np.einsum("ta,ta->t", it.sigma, it.sigma) - it.w
+        hand = point.hand - self.lifted.path - it.state.sigma
+        ball = np.einsum("ta,ta->t", it.state.sigma, it.state.sigma) - it.state.w
         return hand, ball
 
     def _theta(self, it: _Iterate, point: _Point) -> float:
-        return lifted_kernels.violation(point.hand, self.lifted.path, it.sigma, it.w)
+        return lifted_kernels.violation(point.hand, self.lifted.path, it.state.sigma, it.state.w)
 
     def _phi(self, it: _Iterate, point: _Point, mu: float) -> float:
         gaps, slack = it.gaps, it.slack
         logs = lifted_kernels.barrier_logs(
-            self.bound - it.w, gaps.lower_gap, gaps.upper_gap, self.has_lower, self.has_upper
+            self.bound - it.state.w, gaps.lower_gap, gaps.upper_gap, self.has_lower, self.has_upper
         )
         if slack.size:
             logs += float(np.sum(np.log(slack))) if np.all(slack > 0.0) else -np.inf
@@ -329,7 +315,7 @@ class _Solver:
         lifted, o = self.lifted, self.options
         gaps, slack = it.gaps, it.slack
         diagonal = lifted_kernels.bound_barrier_diagonal(
-            it.z_lower, it.z_upper, gaps.lower_gap, gaps.upper_gap, self.has_lower, self.has_upper
+            it.state.z_lower, it.state.z_upper, gaps.lower_gap, gaps.upper_gap, self.has_lower, self.has_upper
         )
         limits = self.rows.T @ ((it.nu / slack)[:, None] * self.rows) if self.rows.shape[0] else None
         layout = lifted.layout
@@ -350,11 +336,11 @@ class _Solver:
             _add_to_diagonal(base, diagonal)
             if limits is not None:
                 base += limits
-        curvature = lifted.contracted_hessians(point.chain, point.jacobian, it.y)
-        sigma_w = it.v / (self.bound - it.w)
-        count = it.w.shape[0]
+        curvature = lifted.contracted_hessians(point.chain, point.jacobian, it.state.y)
+        sigma_w = it.state.v / (self.bound - it.state.w)
+        count = it.state.w.shape[0]
         matrix0 = base + pull_back(
-            lifted.joint_matrices(curvature, point.jacobian, it.sigma, 2.0 * it.eta, 4.0 * sigma_w)
+            lifted.joint_matrices(curvature, point.jacobian, it.state.sigma, 2.0 * it.state.eta, 4.0 * sigma_w)
         )
         regularization = None
         delta = 0.0
@@ -363,7 +349,11 @@ class _Solver:
                 if regularization is None:
                     regularization = pull_back(
                         lifted.joint_matrices(
-                            np.zeros(curvature.shape), point.jacobian, it.sigma, np.ones(count), np.full(count, 4.0)
+                            np.zeros(curvature.shape),
+                            point.jacobian,
+                            it.state.sigma,
+                            np.ones(count),
+                            np.full(count, 4.0),
                         )
                     )
                     if order.size:
@@ -384,7 +374,7 @@ class _Solver:
                 return None
         if delta:
             self.delta_last = delta
-        s_scalar = 2.0 * it.eta + delta
+        s_scalar = 2.0 * it.state.eta + delta
         s_outer = 4.0 * (sigma_w + delta)
         return ReducedSystem(factor, order, delta, s_scalar, s_outer, sigma_w)
 
@@ -417,7 +407,7 @@ class _Solver:
     def _max_primal(self, it: _Iterate, step: _Step, tau: float) -> float:
         gaps = it.gaps
         alpha = lifted_kernels.primal_fraction(
-            self.bound - it.w, step.w, gaps.lower_gap, gaps.upper_gap, step.z, self.has_lower, self.has_upper, tau
+            self.bound - it.state.w, step.w, gaps.lower_gap, gaps.upper_gap, step.z, self.has_lower, self.has_upper, tau
         )
         if self.rows.shape[0]:
             alpha = min(alpha, _fraction_to_boundary(it.slack, -(self.rows @ step.z), tau))
@@ -425,7 +415,15 @@ class _Solver:
 
     def _max_dual(self, it: _Iterate, step: _Step, tau: float) -> float:
         alpha = lifted_kernels.dual_fraction(
-            it.v, step.v, it.z_lower, step.z_lower, it.z_upper, step.z_upper, self.has_lower, self.has_upper, tau
+            it.state.v,
+            step.v,
+            it.state.z_lower,
+            step.z_lower,
+            it.state.z_upper,
+            step.z_upper,
+            self.has_lower,
+            self.has_upper,
+            tau,
         )
         return min(alpha, _fraction_to_boundary(it.nu, step.nu, tau)) if it.nu.size else alpha
 
@@ -567,7 +565,7 @@ class _Solver:
             step.w,
             gaps.lower_gap,
             gaps.upper_gap,
-            self.bound - it.w,
+            self.bound - it.state.w,
             self.has_lower,
             self.has_upper,
             mu,
@@ -664,30 +662,28 @@ class _Solver:
         return None
 
     def _moved(self, it: _Iterate, step: _Step, alpha: float, alpha_dual: float) -> _Iterate:
-        z = it.z + alpha * step.z
-        return _Iterate(
-            z,
-            it.sigma + alpha * step.sigma,
-            it.w + alpha * step.w,
-            it.y + alpha * step.y,
-            it.eta + alpha * step.eta,
-            it.v + alpha_dual * step.v,
-            it.z_lower + alpha_dual * step.z_lower,
-            it.z_upper + alpha_dual * step.z_upper,
-            it.nu + alpha_dual * step.nu,
-            *self._gaps(z),
+        z, state = it.z + alpha * step.z, it.state
+        moved = LiftedState(
+            state.sigma + alpha * step.sigma,
+            state.w + alpha * step.w,
+            state.y + alpha * step.y,
+            state.eta + alpha * step.eta,
+            state.v + alpha_dual * step.v,
+            state.z_lower + alpha_dual * step.z_lower,
+            state.z_upper + alpha_dual * step.z_upper,
         )
+        return _Iterate(z, moved, it.nu + alpha_dual * step.nu, *self._gaps(z))
 
     def _safeguard(self, it: _Iterate, mu: float) -> _Iterate:
         """The iterate with each bound multiplier within a factor kappa_sigma of its primal-dual value mu / gap."""
         k = self.options.kappa_sigma
         gaps, slack = it.gaps, it.slack
         v, z_lower, z_upper = lifted_kernels.safeguard(
-            it.v,
-            self.bound - it.w,
-            it.z_lower,
+            it.state.v,
+            self.bound - it.state.w,
+            it.state.z_lower,
             gaps.lower_gap,
-            it.z_upper,
+            it.state.z_upper,
             gaps.upper_gap,
             self.has_lower,
             self.has_upper,
@@ -695,7 +691,7 @@ class _Solver:
             k,
         )
         nu = np.clip(it.nu, mu / (k * slack), k * mu / slack) if slack.size else it.nu
-        return replace(it, v=v, z_lower=z_lower, z_upper=z_upper, nu=nu)
+        return replace(it, state=it.state._replace(v=v, z_lower=z_lower, z_upper=z_upper), nu=nu)
 
     # ---------------------------------------------------------------- restoration
 
@@ -777,8 +773,7 @@ class _Solver:
         w = np.einsum("ta,ta->t", sigma, sigma)
         v = mu / (self.bound - w)
         gaps, slack = self._gaps(z)
-        return _Iterate(
-            z,
+        state = LiftedState(
             sigma,
             w,
             2.0 * v[:, None] * sigma,
@@ -786,10 +781,8 @@ class _Solver:
             v,
             np.where(self.has_lower, mu / gaps.lower_gap, 0.0),
             np.where(self.has_upper, mu / gaps.upper_gap, 0.0),
-            mu / slack if slack.size else np.zeros(0),
-            gaps,
-            slack,
         )
+        return _Iterate(z, state, mu / slack if slack.size else np.zeros(0), gaps, slack)
 
     def _max_squared_distance(self, point: _Point) -> float:
         """The largest ``||x_j - p_j||^2`` over the instants, cm^2."""
