@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from motionpred.framework.config.settings import Settings
 from motionpred.framework.errors import UserError
 from motionpred.framework.kinematics.body_frames import arm_length, shoulder_centre, trunk_motion
 from motionpred.framework.kinematics.hand_orientation import orientation_error_deg
@@ -17,6 +17,9 @@ from motionpred.framework.results.dynamics_outputs import dynamics_metrics
 from motionpred.framework.run_record import Run
 from motionpred.framework.scene.clearance import ClearanceGeometry, collision_metrics
 from motionpred.framework.trajectory import TrajectoryMaps
+
+if TYPE_CHECKING:  # annotations only: the run's settings come from config/, which writes results through export/
+    from motionpred.framework.config.settings import Settings
 
 #: Grid density for the between-instant checks, relative to the instants.
 DENSE_FACTOR = 10
