@@ -37,6 +37,7 @@ def test_the_experiments_are_the_studies_of_the_issue() -> None:
         "natural",
         "predictive",
         "reach_distance",
+        "reach_envelope",
         "seed_15dof_dot",
         "seed_21dof_sqp",
         "seed_poly6",

@@ -89,6 +89,8 @@ from motionpred.framework.results.provenance import (  # noqa: E402
 from motionpred.framework.run.batch import BATCH_INFO_FILE, batch_targets, default_workers, run_batch, write_batch  # noqa: E402
 from motionpred.framework.run.batch_executors import EXECUTORS  # noqa: E402
 from motionpred.framework.run.batch_resume import ROWS_FILE, finished_rows  # noqa: E402
+from motionpred.framework.run.envelope import EnvelopeSettings, effort_note, envelope_centre  # noqa: E402
+from motionpred.framework.run.pipeline import build_plugins  # noqa: E402
 from motionpred.framework.run.run_lock import FolderRefused, held  # noqa: E402
 from omegaconf import OmegaConf, open_dict  # noqa: E402
 from omegaconf.errors import OmegaConfBaseException  # noqa: E402
@@ -193,6 +195,7 @@ def batch(arguments: Sequence[str]) -> int:
     settings, overrides = split_arguments(arguments)
     config, hydra_node = compose_config(overrides)
     targets = batch_targets(settings, {**config, "hydra": hydra_node})
+    envelope = envelope_info(config)
     workers = settings["workers"] if settings["workers"] is not None else default_workers()
     directory = Path(settings["dir"]) if settings["dir"] else default_directory()
     digest = config_digest({**config, "target": None, "warm_start": settings["warm_start"]})
@@ -210,12 +213,16 @@ def batch(arguments: Sequence[str]) -> int:
             "versions": package_versions(),
             "machine": machine(),
         }
+        if envelope is not None:
+            info["envelope"] = envelope
         write_json(directory / BATCH_INFO_FILE, {**info, "state": "running"})
         print(
             f"{PROG}: {len(targets)} targets ({len(finished)} already finished), {workers} worker(s), "
             f"{settings['executor']} executor; output: {directory}",
             flush=True,
         )
+        if envelope is not None and envelope.get("note"):
+            print(f"{PROG}: reach envelope, {envelope['mode']} mode: {envelope['note']}", flush=True)
         step = max(1, len(targets) // 10)
         shown = [0]
 
@@ -248,7 +255,7 @@ def batch(arguments: Sequence[str]) -> int:
         counts = {str(key): int(value) for key, value in summary["status"].value_counts().items()}
         info.update(status_counts=counts, solve_wall_seconds=solve_seconds, state="interrupted" if received else "done")
         reporting = time.perf_counter()
-        report = write_batch(directory, summary, info, report=settings["report"])
+        report = write_batch(directory, summary, info, report=settings["report"], envelope=envelope)
         report_seconds = time.perf_counter() - reporting
         print(
             f"{PROG}: {len(targets)} targets: "
@@ -272,6 +279,24 @@ def batch(arguments: Sequence[str]) -> int:
         if received:
             return 128 + received[0]
         return INCOMPLETE_STATUS if lost else 0
+
+
+def envelope_info(config: dict[str, Any]) -> dict[str, Any] | None:
+    """A reach envelope's facts for batch_info.json and its report (None without an ``envelope`` node):
+    ``mode``, ``model``, the shoulder ``centre`` (cm) the slices cross and, where the effort is left out, a ``note``."""
+    settings = EnvelopeSettings.from_config(config)
+    if settings is None:
+        return None
+    model = build_plugins(config).model
+    facts: dict[str, Any] = {
+        "mode": settings.mode,
+        "model": model.label,
+        "centre": [round(float(value), 6) for value in envelope_centre(model)],
+    }
+    note = effort_note(config) if settings.mode == "posture" else None
+    if note:
+        facts["note"] = note
+    return facts
 
 
 def claim_directory(directory: Path, targets: Any, digest: str, resume: bool) -> dict[int, dict[str, Any]]:

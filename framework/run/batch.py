@@ -52,6 +52,7 @@ from motionpred.framework.run.batch_limits import (
 from motionpred.framework.run.batch_resume import RowJournal
 from motionpred.framework.run.batch_schedule import Schedule
 from motionpred.framework.run.batch_solve import Item, target_row
+from motionpred.framework.run.envelope import EnvelopeSettings, envelope_axes
 from motionpred.framework.run.pipeline import build_plugins
 
 BATCH_INFO_FILE = "batch_info.json"
@@ -155,12 +156,19 @@ def read_targets(path: str | Path) -> np.ndarray:
 def batch_targets(settings: Mapping[str, Any], config: Mapping[str, Any]) -> np.ndarray:
     """The targets a batch's settings name: ``targets`` ``grid`` (axes ``x``, ``y``, ``z``) or a CSV file.
 
-    A grid axis left out takes the values of the config's sweep (``hydra.sweeper.params`` entry
+    A reach envelope's config (an ``envelope`` node) gives its grid
+    (:func:`motionpred.framework.run.envelope.envelope_axes`) where no axis is given. A grid axis
+    left out takes the values of the config's sweep (``hydra.sweeper.params`` entry
     ``grid.<axis>``, as in ``+experiment=sweep_targets``), else the config's target coordinate.
     """
     source = settings.get("targets", "grid")
     if source != "grid":
         return read_targets(str(source))
+    envelope = EnvelopeSettings.from_config(config)
+    if envelope is not None and all(settings.get(axis) is None for axis in AXES):
+        job = {key: value for key, value in config.items() if key != "hydra"}
+        axes = envelope_axes(build_plugins(job).model, envelope)
+        return grid_targets(*(axis.tolist() for axis in axes))
     sweep = ((config.get("hydra") or {}).get("sweeper") or {}).get("params") or {}
     target = config.get("target")
     specs = []
@@ -316,13 +324,32 @@ def summary_table(rows: list[dict[str, Any]]) -> pd.DataFrame:
     return table[leading + rest + trailing]
 
 
-def write_batch(directory: Path, summary: pd.DataFrame, info: Mapping[str, Any], report: bool = True) -> Path | None:
-    """Write ``summary.csv`` and ``batch_info.json`` (atomically), then the sweep report; returns report.html's path."""
+def write_batch(
+    directory: Path,
+    summary: pd.DataFrame,
+    info: Mapping[str, Any],
+    report: bool = True,
+    envelope: Mapping[str, Any] | None = None,
+) -> Path | None:
+    """Write ``summary.csv`` and ``batch_info.json`` (atomically), then the report; returns the report's path.
+
+    The report is the sweep report (report.html); for a reach envelope (``envelope``: its ``mode``
+    and the shoulder ``centre``, cm) also the envelope's table and slices
+    (:func:`motionpred.framework.report.envelope_plots.write_envelope`), and in ``posture`` mode only
+    those (the sweep report's figures are a motion's): the slices' path is returned then.
+    """
     directory = Path(directory)
     write_csv(directory / SUMMARY_FILE, summary)
     write_json(directory / BATCH_INFO_FILE, dict(info))
     if not report:
         return None
+    if envelope is not None:
+        from motionpred.framework.report.envelope_plots import write_envelope
+
+        title = f"Reach zones of {envelope.get('model', 'the model')} ({envelope['mode']} mode) through the shoulder centre (+)"
+        slices = write_envelope(directory, summary, envelope["centre"], title)[1]
+        if envelope["mode"] == "posture":
+            return slices
     from motionpred.framework.report.report import write_report
 
     return write_report(directory, summary)

@@ -22,6 +22,7 @@ from motionpred.framework.results.aggregate import flatten_result
 from motionpred.framework.results.atomic import write_atomic
 from motionpred.framework.results.files import error_record, result_record, write_run
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings
+from motionpred.framework.run.envelope import EnvelopeSettings, posture_rows
 from motionpred.framework.run.pipeline import solve_config
 from motionpred.framework.run.threads import limited_threads
 from motionpred.framework.run.warm_start import COLD, COLD_AFTER_WARM, WARM, WarmStarts, with_start
@@ -153,8 +154,15 @@ def solve_task(
     warm : bool
         Start each target from its nearest target solved before it in this task.
 
-    BLAS and OpenMP use at most the config's ``threads`` threads meanwhile, as in a run.
+    BLAS and OpenMP use at most the config's ``threads`` threads meanwhile, as in a run. A reach
+    envelope in ``posture`` mode (an ``envelope`` node, :mod:`motionpred.framework.run.envelope`)
+    scores each target's posture instead (:func:`~motionpred.framework.run.envelope.posture_rows`).
     """
+    envelope = EnvelopeSettings.from_config(config)
+    if envelope is not None and envelope.mode == "posture":
+        with limited_threads(Settings.parse(config).threads):
+            yield from posture_rows(config, plugins, items)
+        return
     starts = WarmStarts() if warm else None
     with limited_threads(Settings.parse(config).threads):
         for index, target, with_files in items:

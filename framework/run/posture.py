@@ -13,6 +13,17 @@ from motionpred.framework.numerics.posture_newton import newton_posture
 
 #: Newton's method puts the hand this fraction of eps (squared) inside the tolerance ball.
 BALL_AIM = 0.98
+#: Evaluation limit of each L-BFGS closest-posture search of ``screen_cm`` (a far target's gap settles in
+#: 15-130 evaluations on santos21; the search stops earlier where it converges).
+SCREEN_EVALUATIONS = 300
+
+
+class OutOfReach(UserError):
+    """No posture puts the hand within eps of the target; ``gap_cm``: the closest distance found, cm."""
+
+    def __init__(self, message: str, gap_cm: float) -> None:
+        super().__init__(message)
+        self.gap_cm = gap_cm
 
 
 @dataclass(frozen=True)
@@ -49,6 +60,7 @@ def predict_posture(
     max_evaluations: int = 1000,
     aim: float = 1.0,
     reference: np.ndarray | None = None,
+    screen_cm: float | None = None,
 ) -> PostureResult:
     """The posture of least weighted displacement from ``reference`` with the hand within ``eps`` of ``target``.
 
@@ -81,6 +93,12 @@ def predict_posture(
         ``qR``, the posture displacement counts from: the model's neutral posture by
         default (the seed's posture prediction); the initial posture predicts the
         final posture that moves the (weighted) joints least.
+    screen_cm : float, optional
+        First search the posture nearest to the target (L-BFGS, at most :data:`SCREEN_EVALUATIONS`
+        evaluations, a few ms) from ``start``, and where the hand stays farther than this (cm) from
+        the target, from the other two starts too: where it stays farther still, report the target
+        out of reach at once (the gap found is an upper bound of the closest distance) instead of
+        trying Newton's method, SLSQP and L-BFGS from every start. Default None: no screening. Used by the reach envelope, where targets out of reach are many.
 
     Returns
     -------
@@ -88,8 +106,9 @@ def predict_posture(
 
     Raises
     ------
-    UserError
-        When no attempt reaches the target; the message gives the closest distance reached.
+    OutOfReach
+        A :class:`UserError` where no attempt reaches the target; the message and ``gap_cm`` give the
+        closest distance reached.
     """
     began = time.perf_counter()
     target = np.asarray(target, dtype=float)
@@ -105,7 +124,17 @@ def predict_posture(
         0.5 * (model.lower + model.upper),
     ]
     tight = aim * eps
-    best, evaluations = _newton(model, target, tight, np.clip(starts[0], model.lower, model.upper), w, origin)
+    evaluations = 0
+    if screen_cm is not None:
+        nearest, evaluations = _closest_posture(model, target, starts[:1], SCREEN_EVALUATIONS)
+        if _squared_distance(model, nearest, target) > screen_cm**2:
+            nearest, used = _closest_posture(model, target, [nearest, *starts[1:]], SCREEN_EVALUATIONS)
+            evaluations += used
+            gap = float(np.sqrt(_squared_distance(model, nearest, target)))
+            if gap > screen_cm:
+                raise _out_of_reach(model, target, gap, eps)
+    best, used = _newton(model, target, tight, np.clip(starts[0], model.lower, model.upper), w, origin)
+    evaluations += used
     if reference is not None and start is None:
         other, used = _newton(model, target, tight, model.neutral, w, origin)
         evaluations += used
@@ -119,10 +148,7 @@ def predict_posture(
         evaluations += used
         gap = float(np.sqrt(_squared_distance(model, closest, target)))
         if gap**2 > eps:
-            raise UserError(
-                f"target {target.round(3).tolist()} cm is out of reach of model {model.label}: the closest the hand "
-                f"gets within the joint limits is {gap:.3g} cm (eps allows {np.sqrt(eps):.3g} cm)"
-            )
+            raise _out_of_reach(model, target, gap, eps)
         best, used = _least_displacement(model, target, tight, closest, w, max_evaluations, origin)
         evaluations += used
         if _squared_distance(model, best, target) > eps:
@@ -133,6 +159,14 @@ def predict_posture(
         objective=_weighted(best, origin, w),
         evaluations=evaluations,
         seconds=time.perf_counter() - began,
+    )
+
+
+def _out_of_reach(model: KinematicModel, target: np.ndarray, gap: float, eps: float) -> OutOfReach:
+    return OutOfReach(
+        f"target {target.round(3).tolist()} cm is out of reach of model {model.label}: the closest the hand "
+        f"gets within the joint limits is {gap:.3g} cm (eps allows {np.sqrt(eps):.3g} cm)",
+        gap,
     )
 
 
