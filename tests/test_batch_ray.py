@@ -1,4 +1,4 @@
-"""``batch.executor=ray``: the same rows as the local executor (ray is an optional extra, not in ``test``)."""
+"""``batch.executor=ray``: the same rows as the local executor (ray is in the ``test`` extra)."""
 
 from __future__ import annotations
 
@@ -17,6 +17,14 @@ from motionpred.framework.testing import composed_config
 ray = pytest.importorskip("ray")
 
 OVERRIDES = ["n_time=9", "plots=false"]
+
+
+@pytest.fixture(autouse=True)
+def no_ray_token(monkeypatch):
+    """The local Ray instance without token authentication: Ray would otherwise write a token to ~/.ray."""
+    monkeypatch.setenv("RAY_AUTH_MODE", "disabled")
+
+
 #: Columns that differ between two runs of the same solve (timings) or name where it ran.
 VARYING = ("seconds", "git_commit", "versions")
 
