@@ -40,6 +40,13 @@ the parallelism:
 ``batch.report``
     ``true`` (default) or ``false``: write report.html and its figures.
 
+A config with an ``envelope`` node (``+experiment=reach_envelope``) is a reach
+envelope: its grid (``envelope.counts`` or ``envelope.spacing`` over ``envelope.box``,
+default the arm's reach sphere's bounding box) where no ``batch.x/y/z`` is given, each
+target scored by its predicted posture (``envelope.mode=posture``, default) or solved as
+a motion (``motion``); it also writes ``envelope.csv`` and ``envelope_slices.png``
+(docs/batch.md).
+
 It writes ``summary.csv`` (one row per target, the columns of a sweep's
 summary), ``batch_rows.jsonl`` (each row as it arrives), ``batch_info.json``
 (settings, counts, times, provenance) and the sweep report. Workers use one BLAS
