@@ -9,7 +9,7 @@
 #   motionpred-batch +experiment=reach_envelope
 # (docs/batch.md); it writes envelope.csv (one row per target) and envelope_slices.png (the reach
 # zones in three orthogonal planes through the shoulder). envelope.mode=motion solves each
-# target's motion instead (the seed's 21-DOF motion, about 15x the time per target).
+# target's motion instead (the seed's 21-DOF motion solve per target).
 envelope:
   mode: posture         # posture | motion
   counts: [46, 46, 47]  # grid points along x, y, z over the box (used where spacing is null)

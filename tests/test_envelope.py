@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from motionpred.framework.cli.batch import batch as run_batch_command
+from motionpred.framework.config.settings import Settings
 from motionpred.framework.errors import UserError
 from motionpred.framework.report.envelope_plots import ENVELOPE_FILE, SLICES_FILE, envelope_table, plane, write_envelope
 from motionpred.framework.run import batch
@@ -16,6 +17,7 @@ from motionpred.framework.run.envelope import (
     EnvelopeSettings,
     envelope_axes,
     envelope_centre,
+    envelope_dynamics,
     posture_rows,
     score_posture,
 )
@@ -147,8 +149,6 @@ def test_effort_is_the_static_gravity_torque_over_strength():
     plugins = build_plugins(config)
     [row] = list(posture_rows(config, plugins, [(3, TARGETS[0], False)]))
     assert row["job"] == 3 and row["reachable"] and row["status"] == "success"
-    from motionpred.framework.config.settings import Settings
-    from motionpred.framework.run.envelope import envelope_dynamics
 
     dynamics = envelope_dynamics(config, plugins, Settings.parse(config))
     q = predict_posture(plugins.model, np.array(TARGETS[0]), 1e-4).q
