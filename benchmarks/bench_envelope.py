@@ -3,8 +3,8 @@
 Runs the command in a subprocess (a fresh batch folder under a temporary directory) and
 prints the targets, the wall time of the solving and of the report (the envelope's table
 and slices), targets per second, the peak resident memory of the batch's processes
-together (the batch and its workers, sampled every 0.2 s from /proc) and of the batch
-process alone, and the machine's load average before and after. ``--report-only`` times
+together (the batch and its local workers, sampled every 0.2 s from /proc; on Ray the
+workers are the cluster's processes and are not counted) and of the batch process alone, and the machine's load average before and after. ``--report-only`` times
 the table and the slices alone on a synthetic summary of the same size (no solving).
 
     python benchmarks/bench_envelope.py                         # 46 x 46 x 47 = 99,452 targets, 2 workers
