@@ -63,9 +63,11 @@ def build_model(motion: RunMotion):
     table = motion.table
     model = osim.Model()
     model.setName(motion.label)
-    empty = (EMPTY_MASS, np.zeros(3), EMPTY_INERTIA * np.eye(3))
-    inertials = [empty if body is None else body for body in motion.bodies] + [empty] if motion.bodies else []
-    inertials = inertials or [None] * (table.dof + 2)
+    empty: tuple[float, np.ndarray, np.ndarray] = (EMPTY_MASS, np.zeros(3), EMPTY_INERTIA * np.eye(3))
+    inertials: list[tuple[float, np.ndarray, np.ndarray] | None] = [None] * (table.dof + 2)
+    if motion.bodies:
+        inertials = [body or empty for body in motion.bodies]
+        inertials.append(empty)
     names = [frame_name(index) for index in range(table.dof + 1)] + [HAND]
     bodies = [_body(osim, name, inertial) for name, inertial in zip(names, inertials)]
     if motion.bodies:

@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import partial
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, cast
 
 import numpy as np
 from motionpred.framework.model import KinematicModel
@@ -132,7 +132,9 @@ class ClearanceGeometry:
         """
         q = np.atleast_2d(np.asarray(q, dtype=float))
         position, _ = self.body.points(q, self._ends, jacobian=False)
-        jacobians = (lambda: self.body.points(q, self._ends)[1]) if gradient and margin is not None else None
+        jacobians = (
+            (lambda: cast(np.ndarray, self.body.points(q, self._ends)[1])) if gradient and margin is not None else None
+        )
         return self._contacts_at(position, jacobians, q.shape[1], margin, body)
 
     def _contacts_at(
@@ -221,7 +223,7 @@ class ClearanceGeometry:
         bounds[:, :, self.n_obstacles :] = axis - self._body_radius
         return bounds - self._segment_radius[None, :, None] - BOUND_SLACK
 
-    def smallest(self, q: np.ndarray) -> dict[str, float | str]:
+    def smallest(self, q: np.ndarray) -> dict[str, Any]:
         """The smallest clearances over postures ``q`` (T, n) and where they are.
 
         Searched with margins 4, 16, 64, ... cm until one holds a pair: the smallest distance found below a

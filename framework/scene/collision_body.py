@@ -54,7 +54,7 @@ class FramePoint:
     """A point fixed in frame ``frame`` (0: the base, k: after joint k - 1) at ``local`` (3,) cm in that frame."""
 
     frame: int
-    local: tuple[float, float, float]
+    local: tuple[float, ...]
 
 
 @dataclass(frozen=True)
@@ -117,13 +117,13 @@ def collision_body(model: KinematicModel) -> CollisionBody:
         For a model without a DH table or without those joints.
     """
     table = getattr(model, "table", None)
-    frames = {part: first_of_part(model, part) for part in ("elbow", "wrist")}
-    if not isinstance(table, DHTable) or None in frames.values() or first_of_part(model, "shoulder") is None:
+    elbow, wrist = first_of_part(model, "elbow"), first_of_part(model, "wrist")
+    if not isinstance(table, DHTable) or elbow is None or wrist is None or first_of_part(model, "shoulder") is None:
         raise UserError(
             f"scene: collision avoidance needs a DH model with shoulder, elbow and wrist joints (santos15, santos21); "
             f"{model.label} is not one"
         )
-    frames["shoulder"] = shoulder_frame(model)
+    frames = {"elbow": elbow, "wrist": wrist, "shoulder": shoulder_frame(model)}
     length = arm_length(model)
     hand = FramePoint(model.dof, tuple(float(v) for v in table.tool))
     arm = tuple(

@@ -7,7 +7,7 @@ from motionpred.framework.checks import positive
 from motionpred.framework.errors import UserError
 from motionpred.framework.objective import MotionContext, Objective, SampleGradient, SampleHessian, Samples
 from motionpred.framework.registry import register
-from motionpred.framework.scene.clearance import Contacts
+from motionpred.framework.scene.clearance import ClearanceGeometry, Contacts
 
 
 @register("objective", "clearance")
@@ -64,9 +64,7 @@ class Clearance(Objective):
 
     def _contacts(self, samples: Samples) -> Contacts:
         """The contacts within the margin at the samples' postures, kept for the next call at the same postures."""
-        geometry = samples.context.clearance
-        if geometry is None:
-            raise UserError("objective.clearance: the problem carries no scene geometry (it is built by the run)")
+        geometry = _geometry(samples.context)
         q = samples.q[0]
         if self._last is None or not np.array_equal(self._last[0], q):
             self._last = (q.copy(), geometry.contacts(q, self._margins(samples), self.body))
@@ -77,9 +75,16 @@ class Clearance(Objective):
         context = samples.context
         if self._ends is None or self._ends[0] is not context:
             ends = np.stack([context.q_init, context.q_final])
-            nearest = context.clearance.contacts(ends).distance.min(axis=0)
+            nearest = _geometry(context).contacts(ends).distance.min(axis=0)
             self._ends = (context, np.clip(nearest, 0.0, self.margin))
         return self._ends[1]
+
+
+def _geometry(context: MotionContext) -> ClearanceGeometry:
+    """The scene geometry the run built into the problem's context."""
+    if context.clearance is None:
+        raise UserError("objective.clearance: the problem carries no scene geometry (it is built by the run)")
+    return context.clearance
 
 
 def _sum_by_instant(out: np.ndarray, instant: np.ndarray, rows: np.ndarray) -> None:
