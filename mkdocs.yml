@@ -31,4 +31,5 @@ nav:
   - Realism metrics: realism.md
   - Performance: performance.md
   - Writing plugins: plugins.md
+  - How a run flows: architecture.md
   - Troubleshooting: troubleshooting.md
