@@ -27,14 +27,28 @@ class TorqueDerivatives:
     ----------
     tau : ndarray, shape (T, n)
         N m (N for prismatic joints).
-    d_q, d_velocity, d_acceleration : ndarray, shape (T, n, n)
-        ``d tau_i / d q_j``, ``d tau_i / d q'_j``, ``d tau_i / d q''_j`` (normalized-time samples).
+    jacobian : ndarray, shape (T, n, 3, n)
+        ``jacobian[j, i, k, l] = d tau_i(t_j) / d q^(k)_l(t_j)`` for the orders k = 0 (position), 1, 2
+        (normalized-time samples).
     """
 
     tau: np.ndarray
-    d_q: np.ndarray
-    d_velocity: np.ndarray
-    d_acceleration: np.ndarray
+    jacobian: np.ndarray
+
+    @property
+    def d_q(self) -> np.ndarray:
+        """``d tau_i / d q_j`` (T, n, n)."""
+        return self.jacobian[:, :, 0]
+
+    @property
+    def d_velocity(self) -> np.ndarray:
+        """``d tau_i / d q'_j`` (T, n, n)."""
+        return self.jacobian[:, :, 1]
+
+    @property
+    def d_acceleration(self) -> np.ndarray:
+        """``d tau_i / d q''_j`` (T, n, n): the mass matrix, its columns scaled to the samples."""
+        return self.jacobian[:, :, 2]
 
 
 @dataclass
@@ -95,28 +109,38 @@ class InverseDynamics:
         return tau
 
     def derivatives(self, q: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) -> TorqueDerivatives:
-        """Torques (T, n) and their derivatives (T, n, n) with respect to the normalized-time samples."""
+        """Torques (T, n) and their derivatives (T, n, 3, n) with respect to the normalized-time samples."""
         import pinocchio as pin
 
         position, speed, accel = self.physical(q, velocity, acceleration)
         count, n = q.shape
         tau = np.empty((count, n))
-        d_q, d_v, d_a = np.empty((3, count, n, n))
+        jacobian = np.empty((count, n, 3, n))
         for index in range(count):
-            dq, dv, da = pin.computeRNEADerivatives(
+            jacobian[index, :, 0], jacobian[index, :, 1], jacobian[index, :, 2] = pin.computeRNEADerivatives(
                 self.pin_model, self._data, position[index], speed[index], accel[index]
             )
-            tau[index], d_q[index], d_v[index], d_a[index] = self._data.tau, dq, dv, da
-        d_a = np.where(self._upper, d_a, d_a.swapaxes(1, 2))  # Pinocchio fills the upper triangle of M
-        d_q *= self._si
-        d_v *= self._si / self.duration
-        d_a *= self._si / self.duration**2
+            tau[index] = self._data.tau
+        d_a = jacobian[:, :, 2]
+        d_a[...] = np.where(self._upper, d_a, d_a.swapaxes(1, 2))  # Pinocchio fills the upper triangle of M
+        jacobian *= self._si * np.array([1.0, 1.0 / self.duration, 1.0 / self.duration**2])[:, None]
         if self._has_force:
             force = self.load.force_n
-            _, jacobian = self.model.fk_jacobian(q)
-            tau -= self._arm * np.einsum("tan,a->tn", jacobian, force)
-            d_q -= self._arm[:, None] * self.model.fk_hessian(q, np.broadcast_to(force, (count, 3)))
-        return TorqueDerivatives(tau=tau, d_q=d_q, d_velocity=d_v, d_acceleration=d_a)
+            _, hand_jacobian = self.model.fk_jacobian(q)
+            tau -= self._arm * np.einsum("tan,a->tn", hand_jacobian, force)
+            jacobian[:, :, 0] -= self._arm[:, None] * self.model.fk_hessian(q, np.broadcast_to(force, (count, 3)))
+        return TorqueDerivatives(tau=tau, jacobian=jacobian)
+
+    def mass_matrices(self, q: np.ndarray) -> np.ndarray:
+        """``d tau_i / d q''_j`` (T, n, n) at postures ``q`` (T, n): the mass matrix (Pinocchio's CRBA), its
+        columns scaled to the normalized-time samples as in :meth:`derivatives`."""
+        import pinocchio as pin
+
+        mass = np.empty((q.shape[0], q.shape[1], q.shape[1]))
+        for index, position in enumerate(q * self._si):
+            mass[index] = pin.crba(self.pin_model, self._data, position)
+        mass = np.where(self._upper, mass, mass.swapaxes(1, 2))
+        return mass * (self._si / self.duration**2)
 
     @property
     def _has_force(self) -> bool:

@@ -28,9 +28,8 @@ def torque_jacobians(samples: Samples, term: str) -> tuple[InverseDynamics, np.n
     if cached is not None and cached[0].shape == q[:3].shape and np.array_equal(cached[0], q[:3]):
         return dynamics, cached[1], cached[2]
     result = dynamics.derivatives(q[0], q[1], q[2])
-    jac = np.stack([result.d_q, result.d_velocity, result.d_acceleration], axis=2)
-    dynamics._sampled = (q[:3].copy(), result.tau, jac)
-    return dynamics, result.tau, jac
+    dynamics._sampled = (q[:3].copy(), result.tau, result.jacobian)
+    return dynamics, result.tau, result.jacobian
 
 
 def time_weights(times: np.ndarray, duration: float) -> np.ndarray:

@@ -3,10 +3,16 @@
 from __future__ import annotations
 
 import numpy as np
+from motionpred.framework.dynamics.inverse import InverseDynamics
 from motionpred.framework.dynamics.sampled import torque_jacobians
+from motionpred.framework.dynamics.segments import CM
 from motionpred.framework.errors import UserError
 from motionpred.framework.objective import Objective, SampleGradient, SampleHessian, Samples
 from motionpred.framework.registry import register
+
+
+#: Central-difference step of the mass matrix along the torque weights: the largest joint's move, rad (cm).
+MASS_STEP = 1e-4
 
 
 def _sample_gradient(samples: Samples, jac: np.ndarray, weights: np.ndarray) -> SampleGradient:
@@ -61,23 +67,48 @@ class Torque(Objective):
         residuals = np.sqrt(2.0) * jac / dynamics.strength[None, :, None, None]
         if not self.exact_hessian:
             return SampleHessian(q=np.zeros_like(samples.q), gauss_newton=residuals)
-        weights = 2.0 * tau / dynamics.strength**2  # d f / d tau
-        base = np.einsum("ti,tikl->tkl", weights, jac)  # (T, 3, n)
-        count, n = tau.shape
-        blocks = np.zeros((count, 3, n, 3, n))
-        q = samples.q[:3]
-        for order in (0, 1):
-            for joint in range(n):
-                shifted = q.copy()
-                shifted[order, :, joint] += self.STEP
-                moved = dynamics.derivatives(shifted[0], shifted[1], shifted[2])
-                jac_moved = np.stack([moved.d_q, moved.d_velocity, moved.d_acceleration], axis=2)
-                blocks[:, :, :, order, joint] = (np.einsum("ti,tikl->tkl", weights, jac_moved) - base) / self.STEP
-        blocks[:, 2, :, 2, :] = 0.0  # linear in the accelerations
-        blocks[:, :2, :, 2, :] = blocks[:, 2, :, :2, :].transpose(0, 2, 3, 1)  # from the q, q' columns
-        blocks = 0.5 * (blocks + blocks.transpose(0, 3, 4, 1, 2))
-        blocks += np.einsum("trki,trlp->tkilp", residuals, residuals)  # the Gauss-Newton part, per instant
+        blocks = _second_order_blocks(dynamics, samples.q[:3], 2.0 * tau / dynamics.strength**2, jac, self.STEP)
+        flat = residuals.reshape(tau.shape[0], tau.shape[1], -1)
+        blocks += np.matmul(flat.transpose(0, 2, 1), flat).reshape(blocks.shape)  # the Gauss-Newton part
         return SampleHessian(q=np.zeros_like(samples.q), blocks=blocks)
+
+
+def _second_order_blocks(
+    dynamics: InverseDynamics, q: np.ndarray, weights: np.ndarray, jac: np.ndarray, step: float
+) -> np.ndarray:
+    """``sum_i w_i d^2 tau_i`` per instant in its samples (q, q', q''), shape (T, 3, n, 3, n).
+
+    ``weights`` (T, n) are the w_i, ``jac`` (T, n, 3, n) the torques' Jacobians at the samples ``q``
+    (3, T, n). The torques are linear in q'' and quadratic in q'; with the mass matrix M (the
+    Jacobian in q'', in the samples' units), Christoffel's symbols give the q'-q' block from
+    derivatives of M alone::
+
+        d^2 (w.tau) / dq'_j dq'_k = A_jk + A_kj - D_j (d M_jk / d q along w / D),
+
+    ``A_jk = d (M^T w)_j / d q_k`` (the q''-q block) and D the model-to-SI unit of each joint.
+    So forward differences of the first derivatives in each joint's position (step ``step``)
+    give the q columns (the q-q, q'-q and q''-q blocks), a central difference of M along
+    w / D gives the rest: n + 2 evaluations, where differences in q and q' would take 2 n.
+    """
+    count, n = weights.shape
+    gradient = np.matmul(weights[:, None, :], jac.reshape(count, n, 3 * n))  # (T, 1, 3n)
+    blocks = np.zeros((count, 3, n, 3, n))
+    for joint in range(n):
+        shifted = q.copy()
+        shifted[0, :, joint] += step
+        moved = dynamics.derivatives(shifted[0], shifted[1], shifted[2]).jacobian.reshape(count, n, 3 * n)
+        blocks[:, :, :, 0, joint] = ((np.matmul(weights[:, None, :], moved) - gradient) / step).reshape(count, 3, n)
+    blocks[:, 0, :, 1:, :] = blocks[:, 1:, :, 0, :].transpose(0, 3, 1, 2)  # the q'-q and q''-q blocks mirrored
+    unit = np.where(dynamics.model.revolute, 1.0, CM)
+    direction = weights / unit  # (T, n): w / D, per unit of the samples
+    largest = np.abs(direction).max(axis=1, keepdims=True)
+    spacing = np.divide(MASS_STEP, largest, out=np.zeros_like(largest), where=largest > 0.0)  # (T, 1)
+    moved_mass = dynamics.mass_matrices(np.concatenate([q[0] + spacing * direction, q[0] - spacing * direction]))
+    spacing = np.where(spacing > 0.0, spacing, 1.0)[:, :, None]
+    along = (moved_mass[:count] - moved_mass[count:]) / (2.0 * spacing)  # d M / d q along w / D, (T, n, n)
+    mixed = blocks[:, 2, :, 0, :]  # A
+    blocks[:, 1, :, 1, :] = mixed + mixed.transpose(0, 2, 1) - unit[None, :, None] * along
+    return 0.5 * (blocks + blocks.transpose(0, 3, 4, 1, 2))
 
 
 @register("objective", "torque_change")
