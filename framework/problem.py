@@ -113,10 +113,7 @@ class MotionProblem:
             if curvature.gauss_newton is not None:
                 total += term.weight * self._gauss_newton(curvature.gauss_newton, curvature.gauss_newton_mix)
             if curvature.blocks is not None:
-                basis = self.maps.basis[: curvature.blocks.shape[1]]
-                half = np.einsum("ktm,tkilp->tmilp", basis, curvature.blocks)
-                pulled = np.einsum("tmilp,ltr->impr", half, basis)
-                total += term.weight * pulled.reshape(self.n_design, self.n_design)
+                total += term.weight * self._pulled_back_blocks(curvature.blocks)
         for joint in range(n):
             total[joint * m : (joint + 1) * m, joint * m : (joint + 1) * m] += blocks[joint]
         if np.any(hand):
@@ -124,6 +121,17 @@ class MotionProblem:
             flat = jz.reshape(-1, self.n_design)
             total += flat.T @ flat
         return total
+
+    def _pulled_back_blocks(self, blocks: np.ndarray) -> np.ndarray:
+        """``sum_j B_j^T H_j B_j`` (N, N) for per-instant blocks (T, K, n, K, n) of :class:`SampleHessian`, B_j the
+        samples' (K orders) basis at instant j; two batched matrix products (joint i's samples depend on its own
+        m coefficients only)."""
+        count, orders, n = blocks.shape[:3]
+        m = self.maps.n_free
+        basis = self.maps.basis[:orders].transpose(1, 0, 2)  # (T, K, m)
+        half = np.matmul(basis.transpose(0, 2, 1), blocks.reshape(count, orders, -1))  # (T, m, n K n)
+        half = half.reshape(count, m, n, orders, n).transpose(2, 1, 4, 0, 3).reshape(n * m * n, count * orders)
+        return (half @ basis.reshape(count * orders, m)).reshape(n, m, n, m).reshape(self.n_design, self.n_design)
 
     def _gauss_newton(self, residuals: np.ndarray, mix: np.ndarray | None) -> np.ndarray:
         """``J^T J`` (N, N) for residual Jacobians in sample space (T, r, 4, n), mixed over instants by ``mix`` (R, T)."""

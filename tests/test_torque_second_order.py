@@ -49,8 +49,7 @@ def test_second_order_blocks_match_differences(name: str, load: Load) -> None:
     model = load_model(name)
     dynamics = body_dynamics(model, DEFAULT_SUBJECT, load, 0.9)
     samples, weights = _random_state(model, 3, seed=7)
-    jacobian = dynamics.derivatives(*samples).jacobian
-    blocks = _second_order_blocks(dynamics, samples, weights, jacobian, step=1e-7)
+    blocks = _second_order_blocks(dynamics, samples, weights, step=1e-7)
     reference = _reference_blocks(dynamics, samples, weights)
     scale = np.abs(reference).max()
     # the q'-q' block comes from the mass matrix alone (Christoffel's symbols): compare it on its own

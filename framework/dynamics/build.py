@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 from motionpred.framework.dynamics.anthropometry import DEFAULT_SUBJECT, MODEL_REFERENCE_STATURE_CM, Subject
+from motionpred.framework.dynamics.dh_rnea import CompiledDHDynamics
 from motionpred.framework.dynamics.inverse import InverseDynamics
 from motionpred.framework.dynamics.load import Load
-from motionpred.framework.dynamics.pin_models import dh_pin_model, urdf_pin_model
+from motionpred.framework.dynamics.pin_models import GRAVITY, dh_pin_model, urdf_pin_model
+from motionpred.framework.dynamics.segments import loaded_inertials
 from motionpred.framework.dynamics.strength import joint_strength
 from motionpred.framework.errors import UserError
 from motionpred.framework.kinematics.dh import DHTable
@@ -17,6 +19,9 @@ def body_dynamics(
     model: KinematicModel, subject: Subject = DEFAULT_SUBJECT, load: Load | None = None, duration: float = 1.0
 ) -> InverseDynamics:
     """The inverse dynamics of ``model``: de Leva's segments of ``subject`` on a DH chain, a URDF's own inertials.
+
+    A DH chain's dynamics also carry the compiled Newton-Euler kernel
+    (:mod:`motionpred.framework.dynamics.dh_rnea`) for its torques and weighted gradients.
 
     A DH model's link lengths are taken as they are: :func:`scaled_to_stature`
     scales them to the subject first.
@@ -32,7 +37,9 @@ def body_dynamics(
     strength = joint_strength(model.parts, ~model.revolute, subject.sex)
     if isinstance(table, DHTable):
         pin_model, segments = dh_pin_model(model, table, subject, load.mass_kg)
-        return InverseDynamics(model, pin_model, subject, load, duration, strength, segments)
+        bodies = loaded_inertials(model, table, subject, segments, load.mass_kg)
+        compiled = CompiledDHDynamics(table, bodies, load.force_n, GRAVITY)
+        return InverseDynamics(model, pin_model, subject, load, duration, strength, segments, compiled)
     if hasattr(model, "urdf_text"):
         return InverseDynamics(model, urdf_pin_model(model, load.mass_kg), None, load, duration, strength)
     raise UserError(f"model {model.label}: the dynamics need a DH chain or a URDF file; this model has neither")

@@ -74,9 +74,29 @@ def _frames(theta, d, a, cos_alpha, sin_alpha, prismatic, base, q, rotations, or
 
 @njit(cache=True)
 def rnea_gradients(
-    theta, d, a, cos_alpha, sin_alpha, prismatic, tool, base, mass, com, inertia, force, gravity, q, qd, qdd, weights
+    theta,
+    d,
+    a,
+    cos_alpha,
+    sin_alpha,
+    prismatic,
+    tool,
+    base,
+    mass,
+    com,
+    inertia,
+    force,
+    gravity,
+    q,
+    qd,
+    qdd,
+    weights,
+    tau_scale,
 ):  # pragma: no cover - compiled
     """Torques (T, n) and ``d (w . tau) / d (q, qd, qdd)`` (T, 3, n) for instants q, qd, qdd (T, n) in SI units.
+
+    The weights of instant t are ``w = weights[t] + tau_scale * tau(t)`` (``tau_scale`` (n,)): with zero
+    weights and ``tau_scale = 2 / S^2`` the gradient is that of ``sum_i (tau_i / S_i)^2``.
 
     ``mass`` (n,), ``com`` (n, 3) and ``inertia`` (n, 3, 3) are body k's in DH frame k+1 (kg, m, kg m^2),
     ``force`` (3,) the external force at the hand point ``tool`` (m, last frame), N, ``gravity`` m/s^2.
@@ -89,6 +109,7 @@ def rnea_gradients(
     z = np.empty((n, 3))
     c = np.empty((n, 3))
     inertia_w = np.empty((n, 3, 3))
+    turned = np.empty((3, 3))
     omega = np.zeros((n + 1, 3))  # omega[k + 1]: body k's; omega[0]: the base's
     alpha = np.zeros((n + 1, 3))
     accel_o = np.zeros((n, 3))  # a(o_k) as a point of body k-1
@@ -132,13 +153,22 @@ def rnea_gradients(
                 c[k, i] = origins[k + 1, i]
                 for j in range(3):
                     c[k, i] += rotations[k + 1, i, j] * com[k, j]
+            if mass[k] == 0.0:  # a frame that carries no segment
+                continue
+            for i in range(3):
+                for m in range(3):
+                    turned[i, m] = (
+                        rotations[k + 1, i, 0] * inertia[k, 0, m]
+                        + rotations[k + 1, i, 1] * inertia[k, 1, m]
+                        + rotations[k + 1, i, 2] * inertia[k, 2, m]
+                    )
             for i in range(3):
                 for j in range(3):
-                    value = 0.0
-                    for p in range(3):
-                        for m in range(3):
-                            value += rotations[k + 1, i, p] * inertia[k, p, m] * rotations[k + 1, j, m]
-                    inertia_w[k, i, j] = value
+                    inertia_w[k, i, j] = (
+                        turned[i, 0] * rotations[k + 1, j, 0]
+                        + turned[i, 1] * rotations[k + 1, j, 1]
+                        + turned[i, 2] * rotations[k + 1, j, 2]
+                    )
         for i in range(3):
             hand[i] = origins[n, i]
             for j in range(3):
@@ -178,6 +208,9 @@ def rnea_gradients(
                 big_f[k, i] = mass[k] * accel_c[k, i]
                 momentum[k, i] = 0.0
                 big_n[k, i] = 0.0
+            if mass[k] == 0.0:
+                continue
+            for i in range(3):
                 for j in range(3):
                     momentum[k, i] += inertia_w[k, i, j] * omega[k + 1, j]
                     big_n[k, i] += inertia_w[k, i, j] * alpha[k + 1, j]
@@ -209,7 +242,7 @@ def rnea_gradients(
         accel_o_bar[:] = 0.0
         hand_bar[:] = 0.0
         for k in range(n):
-            w = weights[t, k]
+            w = weights[t, k] + tau_scale[k] * tau_out[t, k]
             source = f[k] if prismatic[k] else mom[k]
             target = f_bar[k] if prismatic[k] else mom_bar[k]
             for i in range(3):
@@ -231,6 +264,8 @@ def rnea_gradients(
         # adjoint of the forward sweep, k descending
         for k in range(n - 1, -1, -1):
             v, acc = qd[t, k], qdd[t, k]
+            for i in range(3):
+                beta_bar[i] = 0.0
             # F_k = m a(c_k): a_bar(c_k) = m (F_bar + mom_bar x r)
             for i in range(3):
                 big_f_bar[i] = f_bar[k, i]
@@ -239,30 +274,31 @@ def rnea_gradients(
                 ac_bar[i] = mass[k] * big_f_bar[i]
                 n_bar_big[i] = mom_bar[k, i]
             # N = I alpha + omega x L, L = I omega
-            _cross(n_bar_big, omega[k + 1], l_bar)  # L_bar = N_bar x omega
-            _cross_add(momentum[k], n_bar_big, 1.0, omega_bar[k + 1])
-            for i in range(3):
-                for j in range(3):
-                    alpha_bar[k + 1, i] += inertia_w[k, j, i] * n_bar_big[j]
-                    omega_bar[k + 1, i] += inertia_w[k, j, i] * l_bar[j]
-            # iota_k: the inertia's adjoint turned, (I y) x x + (I x) x y for each outer product x (x) y
             iota[k, :] = 0.0
-            for pair in range(2):
-                x_vec = n_bar_big if pair == 0 else l_bar
-                y_vec = alpha[k + 1] if pair == 0 else omega[k + 1]
+            if mass[k] != 0.0:
+                _cross(n_bar_big, omega[k + 1], l_bar)  # L_bar = N_bar x omega
+                _cross_add(momentum[k], n_bar_big, 1.0, omega_bar[k + 1])
                 for i in range(3):
-                    tmp[i] = 0.0
-                    tmp2[i] = 0.0
                     for j in range(3):
-                        tmp[i] += inertia_w[k, i, j] * y_vec[j]
-                        tmp2[i] += inertia_w[k, i, j] * x_vec[j]
-                _cross_add(tmp, x_vec, 1.0, iota[k])
-                _cross_add(tmp2, y_vec, 1.0, iota[k])
+                        alpha_bar[k + 1, i] += inertia_w[k, j, i] * n_bar_big[j]
+                        omega_bar[k + 1, i] += inertia_w[k, j, i] * l_bar[j]
+                # iota_k: the inertia's adjoint turned, (I y) x x + (I x) x y for each outer product x (x) y
+                for pair in range(2):
+                    x_vec = n_bar_big if pair == 0 else l_bar
+                    y_vec = alpha[k + 1] if pair == 0 else omega[k + 1]
+                    for i in range(3):
+                        tmp[i] = 0.0
+                        tmp2[i] = 0.0
+                        for j in range(3):
+                            tmp[i] += inertia_w[k, i, j] * y_vec[j]
+                            tmp2[i] += inertia_w[k, i, j] * x_vec[j]
+                    _cross_add(tmp, x_vec, 1.0, iota[k])
+                    _cross_add(tmp2, y_vec, 1.0, iota[k])
             # a(p) = beta + alpha x e + omega x (omega x e), for (p, e) = (c_k, r_k) and (o_{k+1}, s_k)
-            for i in range(3):
-                beta_bar[i] = 0.0
             for point in range(2):
                 if point == 0:
+                    if mass[k] == 0.0:
+                        continue
                     e, e_bar, out_bar = r[k], r_bar[k], ac_bar
                 else:
                     if k + 1 >= n:
@@ -377,8 +413,9 @@ class CompiledDHDynamics:
         )
 
     def gradients(
-        self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, weights: np.ndarray
+        self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, weights: np.ndarray, tau_scale: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Torques (T, n), N m (N), and ``d (weights . tau) / d (q, qd, qdd)`` (T, 3, n) for SI samples (T, n)."""
-        contiguous = [np.ascontiguousarray(x, dtype=np.float64) for x in (q, qd, qdd, weights)]
+        """Torques (T, n), N m (N), and ``d (w . tau) / d (q, qd, qdd)`` (T, 3, n) for SI samples (T, n),
+        ``w = weights + tau_scale * tau`` (weights (T, n), tau_scale (n,))."""
+        contiguous = [np.ascontiguousarray(x, dtype=np.float64) for x in (q, qd, qdd, weights, tau_scale)]
         return rnea_gradients(*self._arrays, *contiguous)

@@ -1,4 +1,8 @@
-"""Joint torques along a sampled trajectory and their derivatives (Pinocchio's RNEA and its analytical derivatives).
+"""Joint torques along a sampled trajectory and their derivatives.
+
+Pinocchio's RNEA and its analytical derivatives give the Jacobians; a DH chain's
+torques and weighted gradients come from the compiled Newton-Euler kernel
+(:mod:`motionpred.framework.dynamics.dh_rnea`), which equals Pinocchio to rounding.
 
 The trajectory's samples are per unit normalized time; a movement lasting
 ``duration`` seconds has joint velocities ``q' / duration`` and accelerations
@@ -14,6 +18,7 @@ from typing import Any
 
 import numpy as np
 from motionpred.framework.dynamics.anthropometry import Subject
+from motionpred.framework.dynamics.dh_rnea import CompiledDHDynamics
 from motionpred.framework.dynamics.load import Load
 from motionpred.framework.dynamics.segments import CM, PlacedSegment
 from motionpred.framework.model import KinematicModel
@@ -69,6 +74,9 @@ class InverseDynamics:
         Joint strength, N m (N for prismatic joints).
     segments : list of PlacedSegment
         The segments a DH model carries (empty for a URDF model).
+    compiled : CompiledDHDynamics or None
+        A DH chain's compiled Newton-Euler (torques and weighted gradients); None for a URDF model, whose
+        torques and gradients come from Pinocchio.
     """
 
     model: KinematicModel
@@ -78,6 +86,7 @@ class InverseDynamics:
     duration: float
     strength: np.ndarray
     segments: list[PlacedSegment] = field(default_factory=list)
+    compiled: CompiledDHDynamics | None = None
     _data: Any = field(default=None, init=False, repr=False)
     #: The last samples' torques and Jacobians (framework.dynamics.sampled.torque_jacobians).
     _sampled: tuple | None = field(default=None, init=False, repr=False)
@@ -99,6 +108,12 @@ class InverseDynamics:
 
     def torques(self, q: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) -> np.ndarray:
         """Joint torques (T, n) for samples (T, n) of position, velocity and acceleration (normalized time)."""
+        if self.compiled is not None:
+            return self.weighted_gradient(q, velocity, acceleration, np.zeros(q.shape))[0]
+        return self.pinocchio_torques(q, velocity, acceleration)
+
+    def pinocchio_torques(self, q: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) -> np.ndarray:
+        """:meth:`torques` by Pinocchio's RNEA, one call per instant (the reference of the compiled kernel)."""
         import pinocchio as pin
 
         position, speed, accel = self.physical(q, velocity, acceleration)
@@ -107,6 +122,31 @@ class InverseDynamics:
             _, jacobian = self.model.fk_jacobian(q)
             tau -= self._arm * np.einsum("tan,a->tn", jacobian, self.load.force_n)
         return tau
+
+    def weighted_gradient(
+        self,
+        q: np.ndarray,
+        velocity: np.ndarray,
+        acceleration: np.ndarray,
+        weights: np.ndarray,
+        tau_scale: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Torques (T, n) and the gradient (T, 3, n) of ``sum_i w_i tau_i`` in each instant's samples (q, q', q'').
+
+        ``w = weights + tau_scale * tau`` (weights (T, n), tau_scale (n,), default zero): with
+        ``tau_scale = 2 / S^2`` the gradient of ``sum_i (tau_i / S_i)^2``. The compiled kernel's one
+        reverse sweep for a DH chain; Pinocchio's full derivatives, contracted, for a URDF model.
+        """
+        scale = np.zeros(q.shape[1]) if tau_scale is None else tau_scale
+        units = self._si * np.array([1.0, 1.0 / self.duration, 1.0 / self.duration**2])[:, None]  # (3, n)
+        if self.compiled is not None:
+            tau, gradient = self.compiled.gradients(*self.physical(q, velocity, acceleration), weights, scale)
+            return tau, gradient * units
+        result = self.derivatives(q, velocity, acceleration)
+        total = weights + scale * result.tau
+        return result.tau, np.matmul(total[:, None, :], result.jacobian.reshape(q.shape[0], q.shape[1], -1)).reshape(
+            q.shape[0], 3, q.shape[1]
+        )
 
     def derivatives(self, q: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) -> TorqueDerivatives:
         """Torques (T, n) and their derivatives (T, n, 3, n) with respect to the normalized-time samples."""

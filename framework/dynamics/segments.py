@@ -91,6 +91,18 @@ def body_inertials(segments: list[PlacedSegment], dof: int) -> list[tuple[float,
     return bodies
 
 
+def loaded_inertials(
+    model: KinematicModel, table: DHTable, subject: Subject, segments: list[PlacedSegment], load_kg: float
+) -> list[tuple[float, np.ndarray, np.ndarray] | None]:
+    """:func:`body_inertials` with ``load_kg`` as a point mass at the grip (:func:`hand_grip`) lumped into the last
+    frame's body; the caller has checked that a loaded model has a hand frame."""
+    bodies = body_inertials(segments, table.dof)
+    if load_kg > 0.0:
+        parts = [(load_kg, hand_grip(model, table, subject), np.zeros((3, 3)))]
+        bodies[-1] = lumped(parts + ([bodies[-1]] if bodies[-1] is not None else []))
+    return bodies
+
+
 def hand_grip(model: KinematicModel, table: DHTable, subject: Subject) -> np.ndarray | None:
     """Where a DH model holds a load: the hand's centre of mass in the last frame, m; None without a wrist joint."""
     hand = [segment for segment in dh_segments(model, table, subject) if segment.name == "hand"]

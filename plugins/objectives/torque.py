@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 from motionpred.framework.dynamics.inverse import InverseDynamics
-from motionpred.framework.dynamics.sampled import torque_jacobians
+from motionpred.framework.dynamics.sampled import sample_dynamics, torque_jacobians
 from motionpred.framework.dynamics.segments import CM
 from motionpred.framework.errors import UserError
 from motionpred.framework.objective import Objective, SampleGradient, SampleHessian, Samples
 from motionpred.framework.registry import register
-
 
 #: Central-difference step of the mass matrix along the torque weights: the largest joint's move, rad (cm).
 MASS_STEP = 1e-4
@@ -58,46 +57,50 @@ class Torque(Objective):
         self.exact_hessian = exact_hessian
 
     def evaluate(self, samples: Samples) -> tuple[float, SampleGradient]:
-        dynamics, tau, jac = torque_jacobians(samples, self.plugin_name)
-        ratio = tau / dynamics.strength
-        return float(np.sum(ratio**2)), _sample_gradient(samples, jac, 2.0 * ratio / dynamics.strength)
+        dynamics = sample_dynamics(samples, self.plugin_name)
+        q = samples.q
+        tau, gradient = dynamics.weighted_gradient(q[0], q[1], q[2], np.zeros(q[0].shape), 2.0 / dynamics.strength**2)
+        grad = np.zeros_like(q)
+        grad[:3] = gradient.transpose(1, 0, 2)
+        return float(np.sum((tau / dynamics.strength) ** 2)), SampleGradient(q=grad)
 
     def hessian(self, samples: Samples) -> SampleHessian:
         dynamics, tau, jac = torque_jacobians(samples, self.plugin_name)
         residuals = np.sqrt(2.0) * jac / dynamics.strength[None, :, None, None]
         if not self.exact_hessian:
             return SampleHessian(q=np.zeros_like(samples.q), gauss_newton=residuals)
-        blocks = _second_order_blocks(dynamics, samples.q[:3], 2.0 * tau / dynamics.strength**2, jac, self.STEP)
+        blocks = _second_order_blocks(dynamics, samples.q[:3], 2.0 * tau / dynamics.strength**2, self.STEP)
         flat = residuals.reshape(tau.shape[0], tau.shape[1], -1)
         blocks += np.matmul(flat.transpose(0, 2, 1), flat).reshape(blocks.shape)  # the Gauss-Newton part
         return SampleHessian(q=np.zeros_like(samples.q), blocks=blocks)
 
 
-def _second_order_blocks(
-    dynamics: InverseDynamics, q: np.ndarray, weights: np.ndarray, jac: np.ndarray, step: float
-) -> np.ndarray:
+def _second_order_blocks(dynamics: InverseDynamics, q: np.ndarray, weights: np.ndarray, step: float) -> np.ndarray:
     """``sum_i w_i d^2 tau_i`` per instant in its samples (q, q', q''), shape (T, 3, n, 3, n).
 
-    ``weights`` (T, n) are the w_i, ``jac`` (T, n, 3, n) the torques' Jacobians at the samples ``q``
-    (3, T, n). The torques are linear in q'' and quadratic in q'; with the mass matrix M (the
+    ``weights`` (T, n) are the w_i, ``q`` (3, T, n) the samples. The torques are linear in q'' and quadratic in q'; with the mass matrix M (the
     Jacobian in q'', in the samples' units), Christoffel's symbols give the q'-q' block from
     derivatives of M alone::
 
         d^2 (w.tau) / dq'_j dq'_k = A_jk + A_kj - D_j (d M_jk / d q along w / D),
 
     ``A_jk = d (M^T w)_j / d q_k`` (the q''-q block) and D the model-to-SI unit of each joint.
-    So forward differences of the first derivatives in each joint's position (step ``step``)
-    give the q columns (the q-q, q'-q and q''-q blocks), a central difference of M along
-    w / D gives the rest: n + 2 evaluations, where differences in q and q' would take 2 n.
+    So forward differences of the gradient of w.tau (:meth:`InverseDynamics.weighted_gradient`, one
+    reverse sweep) in each joint's position (step ``step``) give the q columns (the q-q, q'-q and
+    q''-q blocks), a central difference of M along w / D the rest: n + 1 gradients and two mass
+    matrices, where differences of the full first derivatives in q and q' would take 2 n Jacobians.
     """
     count, n = weights.shape
-    gradient = np.matmul(weights[:, None, :], jac.reshape(count, n, 3 * n))  # (T, 1, 3n)
+    _, gradient = dynamics.weighted_gradient(q[0], q[1], q[2], weights)  # (T, 3, n)
+    shifted = np.broadcast_to(q[0], (n, count, n)).copy()
+    shifted[np.arange(n), :, np.arange(n)] += step  # batch j: joint j moved at every instant
+    _, moved = dynamics.weighted_gradient(
+        shifted.reshape(n * count, n), *(np.tile(x, (n, 1)) for x in (q[1], q[2], weights))
+    )
     blocks = np.zeros((count, 3, n, 3, n))
-    for joint in range(n):
-        shifted = q.copy()
-        shifted[0, :, joint] += step
-        moved = dynamics.derivatives(shifted[0], shifted[1], shifted[2]).jacobian.reshape(count, n, 3 * n)
-        blocks[:, :, :, 0, joint] = ((np.matmul(weights[:, None, :], moved) - gradient) / step).reshape(count, 3, n)
+    blocks[:, :, :, 0, :] = ((moved.reshape(n, count, 3, n) - gradient) / step).transpose(1, 2, 3, 0)
+    position = blocks[:, 0, :, 0, :]
+    position[...] = 0.5 * (position + position.transpose(0, 2, 1))
     blocks[:, 0, :, 1:, :] = blocks[:, 1:, :, 0, :].transpose(0, 3, 1, 2)  # the q'-q and q''-q blocks mirrored
     unit = np.where(dynamics.model.revolute, 1.0, CM)
     direction = weights / unit  # (T, n): w / D, per unit of the samples
@@ -107,8 +110,9 @@ def _second_order_blocks(
     spacing = np.where(spacing > 0.0, spacing, 1.0)[:, :, None]
     along = (moved_mass[:count] - moved_mass[count:]) / (2.0 * spacing)  # d M / d q along w / D, (T, n, n)
     mixed = blocks[:, 2, :, 0, :]  # A
-    blocks[:, 1, :, 1, :] = mixed + mixed.transpose(0, 2, 1) - unit[None, :, None] * along
-    return 0.5 * (blocks + blocks.transpose(0, 3, 4, 1, 2))
+    velocity = mixed + mixed.transpose(0, 2, 1) - unit[None, :, None] * along
+    blocks[:, 1, :, 1, :] = 0.5 * (velocity + velocity.transpose(0, 2, 1))
+    return blocks
 
 
 @register("objective", "torque_change")
