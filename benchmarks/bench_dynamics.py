@@ -1,15 +1,18 @@
 """The torque objective's cost: the seed's 21-DOF solve with the torque objective against the displacement one.
 
 Both solve the seed example (santos21 from the all-zero posture toward (41, -55, 32) cm, minimum-jerk
-path, 43 instants, 8 B-spline coefficients with zero end velocities, SQP) in one process, each once
-before the timed repeats (imports, compiled kernels, caches); the figures are the medians of
-``--repeat`` solves, with the iteration counts, and their ratio. It also times one evaluation of the
-torques with their derivatives at the 43 instants (Pinocchio's RNEA and computeRNEADerivatives, one
-call per instant) and one Hessian of the torque term in the design variables.
+path, 43 instants, 8 B-spline coefficients with zero end velocities, interior point) in one process,
+each once before the timed repeats (imports, compiled kernels, caches); the figures are the medians
+of ``--repeat`` solves, with the iteration counts, the objective values and their ratio. It also
+times, at the 43 instants of the torque solution, one evaluation of the compiled Newton-Euler kernel
+(torques; torques with the gradient of ``sum_i w_i tau_i``) against Pinocchio's (RNEA, one call per
+instant; computeRNEADerivatives contracted with w), and one Hessian of the torque term in the
+design variables. ``--load-effect`` also times the solves of ``+experiment=load_effect``'s 12 jobs
+(each once before its timed solve).
 
 Run (one BLAS thread)::
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_dynamics.py [--repeat 3] [--n-time 43]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_dynamics.py [--repeat 3] [--n-time 43] [--load-effect]
 """
 
 from __future__ import annotations
@@ -20,50 +23,92 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
+import itertools  # noqa: E402
 import statistics  # noqa: E402
 import time  # noqa: E402
+from typing import Callable  # noqa: E402
 
+import numpy as np  # noqa: E402
 from motionpred.framework.run.pipeline import run  # noqa: E402
 from motionpred.framework.testing import composed_config  # noqa: E402
 
 
-def solve_seconds(overrides: list[str], repeat: int) -> tuple[float, int, object]:
-    """The median solve time (s) of ``repeat`` runs after a first, the last run's iterations and the run."""
+def solve_seconds(overrides: list[str], repeat: int) -> tuple[float, object]:
+    """The median solve time (s) of ``repeat`` runs after a first, and the last run."""
     config = composed_config(overrides + ["plots=false"])
     run(config)
     times, solved = [], None
     for _ in range(repeat):
         solved = run(config)
         times.append(solved.result.solve_seconds)
-    return statistics.median(times), solved.result.iterations, solved
+    return statistics.median(times), solved
+
+
+def milliseconds(call: Callable[[], object], count: int) -> float:
+    """The mean time of ``count`` calls, ms."""
+    began = time.perf_counter()
+    for _ in range(count):
+        call()
+    return 1000 * (time.perf_counter() - began) / count
+
+
+def contracted_pinocchio(dynamics, q: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """The weighted gradient (T, 3, n) from Pinocchio's full derivatives, as a URDF model takes it."""
+    jacobian = dynamics.derivatives(q[0], q[1], q[2]).jacobian
+    return np.einsum("ti,tikl->tkl", weights, jacobian)
+
+
+def load_effect_seconds() -> list[tuple[str, float, int]]:
+    """Each job of ``+experiment=load_effect``: its overrides, solve time (s, after a first solve) and iterations."""
+    rows = []
+    for mass, reach in itertools.product((0, 2, 5, 10), ("seed_066", "ahead_080", "ahead_110")):
+        overrides = ["+experiment=load_effect", f"load.mass_kg={mass}", f"reach={reach}"]
+        seconds, solved = solve_seconds(overrides, 1)
+        rows.append((f"load.mass_kg={mass} reach={reach}", seconds, solved.result.iterations))
+    return rows
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--n-time", type=int, default=43)
+    parser.add_argument("--load-effect", action="store_true", help="also time the load study's 12 solves")
     args = parser.parse_args()
     common = [f"n_time={args.n_time}"]
-    displacement, displacement_iterations, _ = solve_seconds(common + ["objective=[displacement]"], args.repeat)
-    torque, torque_iterations, solved = solve_seconds(common + ["objective=[torque]"], args.repeat)
+    displacement, moved = solve_seconds(common + ["objective=[displacement]"], args.repeat)
+    torque, solved = solve_seconds(common + ["objective=[torque]"], args.repeat)
     problem = solved.problem
-    samples = problem.samples(solved.result.z)
+    z = solved.result.z
+    q = problem.samples(z).q
     dynamics = problem.context.dynamics
+    weights = 2.0 * dynamics.torques(q[0], q[1], q[2]) / dynamics.strength**2
     count = 50
-    began = time.perf_counter()
-    for _ in range(count):
-        dynamics.derivatives(samples.q[0], samples.q[1], samples.q[2])
-    derivatives_ms = 1000 * (time.perf_counter() - began) / count
-    began = time.perf_counter()
-    for _ in range(count):
-        problem.objective_hessian(solved.result.z)
-    hessian_ms = 1000 * (time.perf_counter() - began) / count
+    kernel_torques = milliseconds(lambda: dynamics.torques(q[0], q[1], q[2]), count)
+    pin_torques = milliseconds(lambda: dynamics.pinocchio_torques(q[0], q[1], q[2]), count)
+    kernel_gradient = milliseconds(lambda: dynamics.weighted_gradient(q[0], q[1], q[2], weights), count)
+    pin_gradient = milliseconds(lambda: contracted_pinocchio(dynamics, q, weights), count)
+    problem.objective_hessian(z)
+    hessian = milliseconds(lambda: problem.objective_hessian(z), count)
     print(f"seed 21-DOF example, {args.n_time} instants, median of {args.repeat} solves after a first:")
-    print(f"  displacement objective  {1000 * displacement:9.1f} ms  {displacement_iterations:5d} iterations")
-    print(f"  torque objective        {1000 * torque:9.1f} ms  {torque_iterations:5d} iterations")
+    print(
+        f"  displacement objective  {1000 * displacement:9.1f} ms  {moved.result.iterations:5d} iterations"
+        f"  (objective {moved.result.objective:.10g})"
+    )
+    print(
+        f"  torque objective        {1000 * torque:9.1f} ms  {solved.result.iterations:5d} iterations"
+        f"  (objective {solved.result.objective:.10g})"
+    )
     print(f"  ratio torque / displacement: {torque / displacement:.1f}")
-    print(f"  torques and derivatives at {args.n_time} instants: {derivatives_ms:.2f} ms")
-    print(f"  Hessian of the torque term (exact_hessian: true; torques cached): {hessian_ms:.2f} ms")
+    print(f"per evaluation at the {args.n_time} instants of the torque solution, ms (compiled kernel / Pinocchio):")
+    print(f"  torques                                  {kernel_torques:7.3f} / {pin_torques:7.3f}")
+    print(f"  torques and gradient of w . tau          {kernel_gradient:7.3f} / {pin_gradient:7.3f}")
+    print(f"  Hessian of the torque term in z (exact): {hessian:7.2f}")
+    if args.load_effect:
+        rows = load_effect_seconds()
+        print("+experiment=load_effect, each solve after a first:")
+        for name, seconds, iterations in rows:
+            print(f"  {name:34s} {1000 * seconds:9.1f} ms  {iterations:5d} iterations")
+        print(f"  mean {1000 * statistics.mean(row[1] for row in rows):.1f} ms per run")
 
 
 if __name__ == "__main__":

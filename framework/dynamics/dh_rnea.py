@@ -92,11 +92,13 @@ def rnea_gradients(
     qdd,
     weights,
     tau_scale,
+    with_gradient,
 ):  # pragma: no cover - compiled
     """Torques (T, n) and ``d (w . tau) / d (q, qd, qdd)`` (T, 3, n) for instants q, qd, qdd (T, n) in SI units.
 
     The weights of instant t are ``w = weights[t] + tau_scale * tau(t)`` (``tau_scale`` (n,)): with zero
-    weights and ``tau_scale = 2 / S^2`` the gradient is that of ``sum_i (tau_i / S_i)^2``.
+    weights and ``tau_scale = 2 / S^2`` the gradient is that of ``sum_i (tau_i / S_i)^2``. Without
+    ``with_gradient`` the sweeps stop at the torques (the gradient is left unset).
 
     ``mass`` (n,), ``com`` (n, 3) and ``inertia`` (n, 3, 3) are body k's in DH frame k+1 (kg, m, kg m^2),
     ``force`` (3,) the external force at the hand point ``tool`` (m, last frame), N, ``gravity`` m/s^2.
@@ -229,6 +231,8 @@ def rnea_gradients(
             _cross_add(s[k], f[k + 1], 1.0, mom[k])
             source = f[k] if prismatic[k] else mom[k]
             tau_out[t, k] = z[k, 0] * source[0] + z[k, 1] * source[1] + z[k, 2] * source[2]
+        if not with_gradient:
+            continue
         # adjoint of the backward sweep, k ascending
         f_bar[:] = 0.0
         mom_bar[:] = 0.0
@@ -418,4 +422,9 @@ class CompiledDHDynamics:
         """Torques (T, n), N m (N), and ``d (w . tau) / d (q, qd, qdd)`` (T, 3, n) for SI samples (T, n),
         ``w = weights + tau_scale * tau`` (weights (T, n), tau_scale (n,))."""
         contiguous = [np.ascontiguousarray(x, dtype=np.float64) for x in (q, qd, qdd, weights, tau_scale)]
-        return rnea_gradients(*self._arrays, *contiguous)
+        return rnea_gradients(*self._arrays, *contiguous, True)
+
+    def torques(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+        """Torques (T, n), N m (N), for SI samples (T, n): the sweeps without their adjoint."""
+        contiguous = [np.ascontiguousarray(x, dtype=np.float64) for x in (q, qd, qdd)]
+        return rnea_gradients(*self._arrays, *contiguous, np.zeros(q.shape), np.zeros(q.shape[1]), False)[0]

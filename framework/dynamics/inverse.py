@@ -109,7 +109,7 @@ class InverseDynamics:
     def torques(self, q: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) -> np.ndarray:
         """Joint torques (T, n) for samples (T, n) of position, velocity and acceleration (normalized time)."""
         if self.compiled is not None:
-            return self.weighted_gradient(q, velocity, acceleration, np.zeros(q.shape))[0]
+            return self.compiled.torques(*self.physical(q, velocity, acceleration))
         return self.pinocchio_torques(q, velocity, acceleration)
 
     def pinocchio_torques(self, q: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) -> np.ndarray:
