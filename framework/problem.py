@@ -129,9 +129,9 @@ class MotionProblem:
         count, orders, n = blocks.shape[:3]
         m = self.maps.n_free
         basis = self.maps.basis[:orders].transpose(1, 0, 2)  # (T, K, m)
-        half = np.matmul(basis.transpose(0, 2, 1), blocks.reshape(count, orders, -1))  # (T, m, n K n)
-        half = half.reshape(count, m, n, orders, n).transpose(2, 1, 4, 0, 3).reshape(n * m * n, count * orders)
-        return (half @ basis.reshape(count * orders, m)).reshape(n, m, n, m).reshape(self.n_design, self.n_design)
+        right = np.matmul(blocks.transpose(0, 1, 2, 4, 3).reshape(count, orders * n * n, orders), basis)
+        left = np.matmul(basis.transpose(0, 2, 1), right.reshape(count, orders, n * n * m))  # (T, m, n n m)
+        return left.sum(axis=0).reshape(m, n, n, m).transpose(1, 0, 2, 3).reshape(self.n_design, self.n_design)
 
     def _gauss_newton(self, residuals: np.ndarray, mix: np.ndarray | None) -> np.ndarray:
         """``J^T J`` (N, N) for residual Jacobians in sample space (T, r, 4, n), mixed over instants by ``mix`` (R, T)."""
