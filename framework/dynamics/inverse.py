@@ -1,4 +1,8 @@
-"""Joint torques along a sampled trajectory and their derivatives (Pinocchio's RNEA and its analytical derivatives).
+"""Joint torques along a sampled trajectory and their derivatives.
+
+Pinocchio's RNEA and its analytical derivatives give the Jacobians; a DH chain's
+torques and weighted gradients come from the compiled Newton-Euler kernel
+(:mod:`motionpred.framework.dynamics.dh_rnea`), which equals Pinocchio to rounding.
 
 The trajectory's samples are per unit normalized time; a movement lasting
 ``duration`` seconds has joint velocities ``q' / duration`` and accelerations
@@ -14,6 +18,7 @@ from typing import Any
 
 import numpy as np
 from motionpred.framework.dynamics.anthropometry import Subject
+from motionpred.framework.dynamics.dh_rnea import CompiledDHDynamics
 from motionpred.framework.dynamics.load import Load
 from motionpred.framework.dynamics.segments import CM, PlacedSegment, lumped
 from motionpred.framework.model import KinematicModel
@@ -27,14 +32,28 @@ class TorqueDerivatives:
     ----------
     tau : ndarray, shape (T, n)
         N m (N for prismatic joints).
-    d_q, d_velocity, d_acceleration : ndarray, shape (T, n, n)
-        ``d tau_i / d q_j``, ``d tau_i / d q'_j``, ``d tau_i / d q''_j`` (normalized-time samples).
+    jacobian : ndarray, shape (T, n, 3, n)
+        ``jacobian[j, i, k, l] = d tau_i(t_j) / d q^(k)_l(t_j)`` for the orders k = 0 (position), 1, 2
+        (normalized-time samples).
     """
 
     tau: np.ndarray
-    d_q: np.ndarray
-    d_velocity: np.ndarray
-    d_acceleration: np.ndarray
+    jacobian: np.ndarray
+
+    @property
+    def d_q(self) -> np.ndarray:
+        """``d tau_i / d q_j`` (T, n, n)."""
+        return self.jacobian[:, :, 0]
+
+    @property
+    def d_velocity(self) -> np.ndarray:
+        """``d tau_i / d q'_j`` (T, n, n)."""
+        return self.jacobian[:, :, 1]
+
+    @property
+    def d_acceleration(self) -> np.ndarray:
+        """``d tau_i / d q''_j`` (T, n, n): the mass matrix, its columns scaled to the samples."""
+        return self.jacobian[:, :, 2]
 
 
 @dataclass
@@ -55,6 +74,9 @@ class InverseDynamics:
         Joint strength, N m (N for prismatic joints).
     segments : list of PlacedSegment
         The segments a DH model carries (empty for a URDF model).
+    compiled : CompiledDHDynamics or None
+        A DH chain's compiled Newton-Euler (torques and weighted gradients); None for a URDF model, whose
+        torques and gradients come from Pinocchio.
     """
 
     model: KinematicModel
@@ -64,6 +86,7 @@ class InverseDynamics:
     duration: float
     strength: np.ndarray
     segments: list[PlacedSegment] = field(default_factory=list)
+    compiled: CompiledDHDynamics | None = None
     _data: Any = field(default=None, init=False, repr=False)
     #: The last samples' torques and Jacobians (framework.dynamics.sampled.torque_jacobians).
     _sampled: tuple | None = field(default=None, init=False, repr=False)
@@ -85,6 +108,12 @@ class InverseDynamics:
 
     def torques(self, q: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) -> np.ndarray:
         """Joint torques (T, n) for samples (T, n) of position, velocity and acceleration (normalized time)."""
+        if self.compiled is not None:
+            return self.compiled.torques(*self.physical(q, velocity, acceleration))
+        return self.pinocchio_torques(q, velocity, acceleration)
+
+    def pinocchio_torques(self, q: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) -> np.ndarray:
+        """:meth:`torques` by Pinocchio's RNEA, one call per instant (the reference of the compiled kernel)."""
         import pinocchio as pin
 
         position, speed, accel = self.physical(q, velocity, acceleration)
@@ -94,29 +123,64 @@ class InverseDynamics:
             tau -= self._arm * np.einsum("tan,a->tn", jacobian, self.load.force_n)
         return tau
 
+    def weighted_gradient(
+        self,
+        q: np.ndarray,
+        velocity: np.ndarray,
+        acceleration: np.ndarray,
+        weights: np.ndarray,
+        tau_scale: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Torques (T, n) and the gradient (T, 3, n) of ``sum_i w_i tau_i`` in each instant's samples (q, q', q'').
+
+        ``w = weights + tau_scale * tau`` (weights (T, n), tau_scale (n,), default zero): with
+        ``tau_scale = 2 / S^2`` the gradient of ``sum_i (tau_i / S_i)^2``. The compiled kernel's one
+        reverse sweep for a DH chain; Pinocchio's full derivatives, contracted, for a URDF model.
+        """
+        scale = np.zeros(q.shape[1]) if tau_scale is None else tau_scale
+        units = self._si * np.array([1.0, 1.0 / self.duration, 1.0 / self.duration**2])[:, None]  # (3, n)
+        if self.compiled is not None:
+            tau, gradient = self.compiled.gradients(*self.physical(q, velocity, acceleration), weights, scale)
+            return tau, gradient * units
+        result = self.derivatives(q, velocity, acceleration)
+        total = weights + scale * result.tau
+        return result.tau, np.matmul(total[:, None, :], result.jacobian.reshape(q.shape[0], q.shape[1], -1)).reshape(
+            q.shape[0], 3, q.shape[1]
+        )
+
     def derivatives(self, q: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) -> TorqueDerivatives:
-        """Torques (T, n) and their derivatives (T, n, n) with respect to the normalized-time samples."""
+        """Torques (T, n) and their derivatives (T, n, 3, n) with respect to the normalized-time samples."""
         import pinocchio as pin
 
         position, speed, accel = self.physical(q, velocity, acceleration)
         count, n = q.shape
         tau = np.empty((count, n))
-        d_q, d_v, d_a = np.empty((3, count, n, n))
+        jacobian = np.empty((count, n, 3, n))
         for index in range(count):
-            dq, dv, da = pin.computeRNEADerivatives(
+            jacobian[index, :, 0], jacobian[index, :, 1], jacobian[index, :, 2] = pin.computeRNEADerivatives(
                 self.pin_model, self._data, position[index], speed[index], accel[index]
             )
-            tau[index], d_q[index], d_v[index], d_a[index] = self._data.tau, dq, dv, da
-        d_a = np.where(self._upper, d_a, d_a.swapaxes(1, 2))  # Pinocchio fills the upper triangle of M
-        d_q *= self._si
-        d_v *= self._si / self.duration
-        d_a *= self._si / self.duration**2
+            tau[index] = self._data.tau
+        d_a = jacobian[:, :, 2]
+        d_a[...] = np.where(self._upper, d_a, d_a.swapaxes(1, 2))  # Pinocchio fills the upper triangle of M
+        jacobian *= self._si * np.array([1.0, 1.0 / self.duration, 1.0 / self.duration**2])[:, None]
         if self._has_force:
             force = self.load.force_n
-            _, jacobian = self.model.fk_jacobian(q)
-            tau -= self._arm * np.einsum("tan,a->tn", jacobian, force)
-            d_q -= self._arm[:, None] * self.model.fk_hessian(q, np.broadcast_to(force, (count, 3)))
-        return TorqueDerivatives(tau=tau, d_q=d_q, d_velocity=d_v, d_acceleration=d_a)
+            _, hand_jacobian = self.model.fk_jacobian(q)
+            tau -= self._arm * np.einsum("tan,a->tn", hand_jacobian, force)
+            jacobian[:, :, 0] -= self._arm[:, None] * self.model.fk_hessian(q, np.broadcast_to(force, (count, 3)))
+        return TorqueDerivatives(tau=tau, jacobian=jacobian)
+
+    def mass_matrices(self, q: np.ndarray) -> np.ndarray:
+        """``d tau_i / d q''_j`` (T, n, n) at postures ``q`` (T, n): the mass matrix (Pinocchio's CRBA), its
+        columns scaled to the normalized-time samples as in :meth:`derivatives`."""
+        import pinocchio as pin
+
+        mass = np.empty((q.shape[0], q.shape[1], q.shape[1]))
+        for index, position in enumerate(q * self._si):
+            mass[index] = pin.crba(self.pin_model, self._data, position)
+        mass = np.where(self._upper, mass, mass.swapaxes(1, 2))
+        return mass * (self._si / self.duration**2)
 
     @property
     def _has_force(self) -> bool:
