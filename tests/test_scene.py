@@ -11,11 +11,11 @@ import yaml
 from motionpred.framework.config.loading import CONF_DIR, load_model
 from motionpred.framework.errors import UserError
 from motionpred.framework.registry import REGISTRY
-from motionpred.framework.report import scene
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory
+from motionpred.framework.run.clear_posture import CLEARANCE_AIM, cleared_posture
 from motionpred.framework.run.pipeline import build_plugins, run
 from motionpred.framework.run.posture import predict_posture
-from motionpred.framework.scene.clear_posture import CLEARANCE_AIM, cleared_posture
+from motionpred.framework.scene import obstacles as scene
 from motionpred.framework.scene.clearance import ClearanceGeometry
 from motionpred.framework.scene.collision_body import collision_body
 from motionpred.framework.testing import composed_config, random_design, small_model, small_problem

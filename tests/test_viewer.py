@@ -10,9 +10,11 @@ import pytest
 from motionpred.framework.cli.view import main as view_main
 from motionpred.framework.errors import UserError
 from motionpred.framework.registry import REGISTRY
-from motionpred.framework.report import scene, viewer
-from motionpred.framework.report.body_shape import HEAD_RADIUS, SEGMENT_RADIUS, body_shape
+from motionpred.framework.report import viewer
+from motionpred.framework.report.body_shape import body_shape
 from motionpred.framework.report.profiles import hand_speed, joint_velocities, peak
+from motionpred.framework.scene import obstacles as scene
+from motionpred.framework.scene.body_dimensions import HEAD_RADIUS, SEGMENT_RADIUS
 from motionpred.framework.testing import composed_config
 from motionpred.plugins.models.dh import DHModel
 

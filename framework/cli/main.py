@@ -51,10 +51,10 @@ def predict(config: dict[str, Any], directory: Path, settings: Settings | None =
     The plots and the exports (``settings.export``, checked with the settings before the solve) come first and
     result.json last, so a folder with a complete result.json holds the whole run.
     """
-    from motionpred.framework.report.scene import scene_of
     from motionpred.framework.results.files import write_run
     from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings
     from motionpred.framework.run.pipeline import run
+    from motionpred.framework.scene.obstacles import scene_of
 
     settings = Settings.parse(config) if settings is None else settings
     obstacles, load = scene_of(config)  # checked before the solve: a bad entry costs no solve

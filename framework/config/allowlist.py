@@ -188,7 +188,7 @@ def check_hydra(full: DictConfig, baseline: DictConfig, keys: Sequence[str], dec
 #: (:class:`motionpred.framework.solve_strategy.StrategySettings`; its ``fallback`` names a solver plugin, not
 #: code), the subject's body (:func:`motionpred.framework.dynamics.anthropometry.subject_from_config`) and the
 #: obstacles the arm avoids and the viewer draws, which ``scene=table|shelf`` sets
-#: (:func:`motionpred.framework.report.scene.checked_obstacles`).
+#: (:func:`motionpred.framework.scene.obstacles.checked_obstacles`).
 DATA_GROUPS = ("strategy", "subject", "obstacles")
 
 

@@ -26,28 +26,22 @@ from motionpred.framework.kinematics.body_frames import arm_length, first_of_par
 from motionpred.framework.kinematics.dh import DHTable, frame_pose
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.report.drawing import SEGMENT_COLORS, segment_kinds
+from motionpred.framework.scene.body_dimensions import (
+    CHEST_DROP,
+    CHEST_HALF_WIDTH,
+    CHEST_RADIUS,
+    HAND_SPHERE,
+    HEAD_RADIUS,
+    JOINT_SPHERE,
+    NECK_LENGTH,
+    NECK_RADIUS,
+    PELVIS_HALF_WIDTH,
+    PELVIS_RADIUS,
+    SEGMENT_RADIUS,
+)
 
-#: Capsule radius of each segment kind of the chain, as a share of the arm length.
-SEGMENT_RADIUS: dict[str, float] = {
-    "spine": 0.13,
-    "clavicle": 0.035,
-    "upper arm": 0.055,
-    "forearm": 0.045,
-    "hand": 0.035,
-    "other": 0.04,
-}
 #: Colour of the parts of the body that the chain does not move itself (head, chest, other arm, pelvis).
 BODY_COLOR = "#b9b4ad"
-HEAD_RADIUS = 0.12
-NECK_LENGTH = 0.08
-NECK_RADIUS = 0.055
-CHEST_RADIUS = 0.11
-CHEST_HALF_WIDTH = 0.1
-CHEST_DROP = 0.14
-PELVIS_RADIUS = 0.12
-PELVIS_HALF_WIDTH = 0.12
-JOINT_SPHERE = 0.065
-HAND_SPHERE = 0.045
 
 
 @dataclass

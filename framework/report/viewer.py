@@ -29,9 +29,9 @@ from motionpred.framework.errors import UserError
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.report.body_shape import body_shape
 from motionpred.framework.report.profiles import hand_speed, peak
-from motionpred.framework.report.scene import checked_load, checked_obstacles
 from motionpred.framework.results.aggregate import job_folders
 from motionpred.framework.results.atomic import write_atomic
+from motionpred.framework.scene.obstacles import checked_load, checked_obstacles
 
 VIEWER_FILE = "viewer.html"
 TEMPLATE = "viewer_page.html"
@@ -72,7 +72,7 @@ def viewer_job(
     title : str, optional
         Shown above the view; the model's label by default.
     obstacles : mapping, optional
-        Lists under the keys of :data:`~motionpred.framework.report.scene.OBSTACLE_FIELDS` (cm; a box's ``rotation``, a 3x3 matrix whose
+        Lists under the keys of :data:`~motionpred.framework.scene.obstacles.OBSTACLE_FIELDS` (cm; a box's ``rotation``, a 3x3 matrix whose
         columns are its axes, is optional; a half-space holds the points x with ``normal . x <= offset``).
     load : mapping, optional
         A load at the hand: ``mass_kg`` and/or ``force_n`` (3 numbers), and an optional ``label``.

@@ -21,13 +21,13 @@ from motionpred.framework.objective import MotionContext
 from motionpred.framework.part_weights import checked_part_weights, weights_by_part
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import REGISTRY
-from motionpred.framework.report.scene import checked_obstacles
+from motionpred.framework.run.clear_posture import cleared_posture
 from motionpred.framework.run.end_velocity import check_end_velocities
 from motionpred.framework.run.posture import predict_posture
 from motionpred.framework.run.threads import limited_threads
 from motionpred.framework.run_record import Plugins, Run
-from motionpred.framework.scene.clear_posture import cleared_posture
 from motionpred.framework.scene.clearance import ClearanceGeometry
+from motionpred.framework.scene.obstacles import checked_obstacles
 from motionpred.framework.solve_strategy import SolveStrategy
 from motionpred.framework.solver import SolveResult
 

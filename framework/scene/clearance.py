@@ -24,8 +24,8 @@ from typing import Any, Callable, Mapping, cast
 
 import numpy as np
 from motionpred.framework.model import KinematicModel
-from motionpred.framework.report.scene import checked_obstacles
 from motionpred.framework.scene.collision_body import CollisionBody, collision_body
+from motionpred.framework.scene.obstacles import checked_obstacles
 from motionpred.framework.scene.segment_bounds import (
     segment_box_bound,
     segment_half_space_distance,
@@ -85,7 +85,7 @@ class ClearanceGeometry:
     ----------
     body : CollisionBody
     obstacles : mapping
-        Checked obstacle lists (:func:`~motionpred.framework.report.scene.checked_obstacles`).
+        Checked obstacle lists (:func:`~motionpred.framework.scene.obstacles.checked_obstacles`).
     """
 
     def __init__(self, body: CollisionBody, obstacles: Mapping[str, list[dict[str, Any]]]) -> None:

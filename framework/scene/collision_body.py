@@ -2,7 +2,7 @@
 
 Built from a DH model's frames (the frames :func:`~motionpred.framework.kinematics.body_frames.shoulder_frame`
 and the first ``elbow`` and ``wrist`` joints name), with the radii the viewer draws
-(:mod:`motionpred.framework.report.body_shape`: a share of the arm length ``L``, 77.2 cm for santos21):
+(:mod:`motionpred.framework.scene.body_dimensions`: a share of the arm length ``L``, 77.2 cm for santos21):
 
 * the arm: the **upper arm** from the shoulder centre to the elbow centre (radius 0.055 L), the
   **forearm** from the elbow to the wrist centre (0.045 L) and the **hand** from the wrist to the hand
@@ -26,7 +26,7 @@ from motionpred.framework.errors import UserError
 from motionpred.framework.kinematics.body_frames import arm_length, first_of_part, last_of_part, shoulder_frame
 from motionpred.framework.kinematics.dh import DHTable, frame_poses
 from motionpred.framework.model import KinematicModel
-from motionpred.framework.report.body_shape import (
+from motionpred.framework.scene.body_dimensions import (
     CHEST_DROP,
     CHEST_HALF_WIDTH,
     PELVIS_RADIUS,
