@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from motionpred.framework.dynamics.anthropometry import DEFAULT_SUBJECT, MODEL_REFERENCE_STATURE_CM, Subject
 from motionpred.framework.dynamics.dh_rnea import CompiledDHDynamics
@@ -72,7 +74,7 @@ def scaled_to_stature(model: KinematicModel, subject: Subject) -> KinematicModel
         tool=table.tool * factor,
         base=base,
     )
-    scaled = copy.copy(model)
+    scaled: Any = copy.copy(model)  # a DH model: its table and kinematics are replaced below
     lengths = np.where(model.revolute, 1.0, factor)
     scaled.lower, scaled.upper, scaled.neutral = model.lower * lengths, model.upper * lengths, model.neutral * lengths
     scaled.tool = scaled_table.tool

@@ -422,9 +422,11 @@ class CompiledDHDynamics:
         """Torques (T, n), N m (N), and ``d (w . tau) / d (q, qd, qdd)`` (T, 3, n) for SI samples (T, n),
         ``w = weights + tau_scale * tau`` (weights (T, n), tau_scale (n,))."""
         contiguous = [np.ascontiguousarray(x, dtype=np.float64) for x in (q, qd, qdd, weights, tau_scale)]
-        return rnea_gradients(*self._arrays, *contiguous, True)
+        return rnea_gradients(*self._arrays, *contiguous, True)  # type: ignore[call-arg]  # numba's Dispatcher stub
 
     def torques(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
         """Torques (T, n), N m (N), for SI samples (T, n): the sweeps without their adjoint."""
         contiguous = [np.ascontiguousarray(x, dtype=np.float64) for x in (q, qd, qdd)]
-        return rnea_gradients(*self._arrays, *contiguous, np.zeros(q.shape), np.zeros(q.shape[1]), False)[0]
+        return rnea_gradients(  # type: ignore[call-arg]  # numba's Dispatcher stub
+            *self._arrays, *contiguous, np.zeros(q.shape), np.zeros(q.shape[1]), False
+        )[0]

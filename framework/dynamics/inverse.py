@@ -118,9 +118,10 @@ class InverseDynamics:
 
         position, speed, accel = self.physical(q, velocity, acceleration)
         tau = np.array([pin.rnea(self.pin_model, self._data, *row) for row in zip(position, speed, accel)])
-        if self._has_force:
+        force = self._hand_force
+        if force is not None:
             _, jacobian = self.model.fk_jacobian(q)
-            tau -= self._arm * np.einsum("tan,a->tn", jacobian, self.load.force_n)
+            tau -= self._arm * np.einsum("tan,a->tn", jacobian, force)
         return tau
 
     def weighted_gradient(
@@ -140,7 +141,8 @@ class InverseDynamics:
         scale = np.zeros(q.shape[1]) if tau_scale is None else tau_scale
         units = self._si * np.array([1.0, 1.0 / self.duration, 1.0 / self.duration**2])[:, None]  # (3, n)
         if self.compiled is not None:
-            tau, gradient = self.compiled.gradients(*self.physical(q, velocity, acceleration), weights, scale)
+            position, speed, accel = self.physical(q, velocity, acceleration)
+            tau, gradient = self.compiled.gradients(position, speed, accel, weights, scale)
             return tau, gradient * units
         result = self.derivatives(q, velocity, acceleration)
         total = weights + scale * result.tau
@@ -164,8 +166,8 @@ class InverseDynamics:
         d_a = jacobian[:, :, 2]
         d_a[...] = np.where(self._upper, d_a, d_a.swapaxes(1, 2))  # Pinocchio fills the upper triangle of M
         jacobian *= self._si * np.array([1.0, 1.0 / self.duration, 1.0 / self.duration**2])[:, None]
-        if self._has_force:
-            force = self.load.force_n
+        force = self._hand_force
+        if force is not None:
             _, hand_jacobian = self.model.fk_jacobian(q)
             tau -= self._arm * np.einsum("tan,a->tn", hand_jacobian, force)
             jacobian[:, :, 0] -= self._arm[:, None] * self.model.fk_hessian(q, np.broadcast_to(force, (count, 3)))
@@ -183,8 +185,10 @@ class InverseDynamics:
         return mass * (self._si / self.duration**2)
 
     @property
-    def _has_force(self) -> bool:
-        return self.load.force_n is not None and bool(np.any(self.load.force_n))
+    def _hand_force(self) -> np.ndarray | None:
+        """The external force on the hand (3,), N in base coordinates; None where there is none."""
+        force = self.load.force_n
+        return force if force is not None and np.any(force) else None
 
     def frame_bodies(self) -> list[tuple[float, np.ndarray, np.ndarray] | None]:
         """The rigid body each DH frame 0..n carries: its segments lumped, and the load as a point mass at the

@@ -88,7 +88,7 @@ def urdf_pin_model(model: KinematicModel, load_kg: float) -> Any:
     pin = pinocchio()
     if getattr(model, "length_unit", "m") != "m":
         raise UserError(f"model {model.label}: the dynamics read URDF files in metres only (length_unit=m)")
-    full = pin.buildModelFromXML(model.urdf_text)
+    full = pin.buildModelFromXML(model.urdf_text)  # type: ignore[attr-defined]  # a URDF model's own file
     locked = [index for index in range(1, full.njoints) if full.names[index] not in model.joint_names]
     built = pin.buildReducedModel(full, locked, pin.neutral(full)) if locked else full
     if list(built.names)[1:] != list(model.joint_names):
@@ -98,7 +98,7 @@ def urdf_pin_model(model: KinematicModel, load_kg: float) -> Any:
         )
     built.gravity = pin.Motion(np.array([0.0, 0.0, -GRAVITY, 0.0, 0.0, 0.0]))
     if load_kg > 0.0:
-        tip = built.frames[built.getFrameId(model.tip_link)]
+        tip = built.frames[built.getFrameId(model.tip_link)]  # type: ignore[attr-defined]  # a URDF model's tool link
         point = tip.placement.act(np.asarray(model.tool, dtype=float) * CM)
         built.appendBodyToJoint(tip.parentJoint, pin.Inertia(load_kg, point, np.zeros((3, 3))), pin.SE3.Identity())
     return built

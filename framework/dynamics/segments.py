@@ -64,16 +64,16 @@ def dh_segments(model: KinematicModel, table: DHTable, subject: Subject) -> list
     origins = poses[:, :3, 3]
     hand_point = (poses[-1] @ np.append(table.tool * CM, 1.0))[:3]
     first = {part: _first(model.parts, part) for part in ("shoulder", "elbow", "wrist")}
-    placed: list[tuple[str, float, int, np.ndarray, np.ndarray]] = []
+    placed: list[tuple[str, float, np.ndarray, np.ndarray, int]] = []
     shoulder = origins[first["shoulder"]] if first["shoulder"] is not None else None
     elbow = origins[first["elbow"]] if first["elbow"] is not None else None
     wrist = origins[first["wrist"]] if first["wrist"] is not None else None
     if shoulder is not None and elbow is not None:
-        body = _last(model.parts, "shoulder") + 1
+        body = (_last(model.parts, "shoulder") or 0) + 1
         placed.append(("upper_arm", *_limb(subject, "upper_arm", shoulder, elbow, None), body))
     if elbow is not None and wrist is not None:
         carrier = _last(model.parts, "forearm")
-        body = (carrier if carrier is not None else _last(model.parts, "elbow")) + 1
+        body = (carrier if carrier is not None else (_last(model.parts, "elbow") or 0)) + 1
         placed.append(("forearm", *_limb(subject, "forearm", elbow, wrist, None), body))
     if wrist is not None:
         placed.append(("hand", *_limb(subject, "hand", wrist, hand_point, subject.table_length("hand")), model.dof))
@@ -196,8 +196,8 @@ def _other_arm(
 
 def lumped(parts: list[tuple[float, np.ndarray, np.ndarray]]) -> tuple[float, np.ndarray, np.ndarray]:
     """One rigid body of several: total mass, centre of mass and inertia about it (parallel axes)."""
-    mass = sum(part[0] for part in parts)
-    com = sum(part[0] * part[1] for part in parts) / mass
+    mass = float(sum(part[0] for part in parts))
+    com = sum((part[0] * part[1] for part in parts), np.zeros(3)) / mass
     inertia = np.zeros((3, 3))
     for part_mass, part_com, part_inertia in parts:
         r = part_com - com
