@@ -139,7 +139,7 @@ def lagrangian_torques(dynamics, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray)
     mass_matrix, mixed = hessian[1][1], hessian[1][0]  # d2L/dqd2, d2L/dqd dq
     gradient_q = torch.autograd.functional.jacobian(lambda qq: energy(qq, qd_t), q_t)
     tau = mass_matrix @ torch.as_tensor(qdd) + mixed @ qd_t - gradient_q
-    if dynamics._has_force:
+    if dynamics.load.force_n is not None and np.any(dynamics.load.force_n):
         hand = torch.autograd.functional.jacobian(lambda qq: _hand(model, qq), q_t)  # m per SI joint unit
         tau = tau - hand.T @ torch.as_tensor(dynamics.load.force_n)
     return tau.detach().numpy()
