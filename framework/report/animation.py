@@ -9,6 +9,7 @@ from typing import Any, Sequence
 
 import numpy as np
 from matplotlib.animation import PillowWriter
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.transforms import Bbox
@@ -21,6 +22,7 @@ from motionpred.framework.report.drawing import (
     legend_handles,
     new_figure,
     posture_points,
+    view_extent,
 )
 
 #: Frames of a motion's animation, evenly spaced in time.
@@ -50,7 +52,11 @@ def frame_tightly(fig: Figure, ax: Any, rounds: int = 2) -> float:
     width), the zoom at which it spans the width (the same equal-aspect box, larger) and the
     axes' place that centres it. (Tick labels keep their size in points while the box grows,
     hence a second round.) Returns the zoom, for :func:`~motionpred.framework.report.drawing.draw_postures`.
+    ``fig`` is measured on its Agg canvas (:func:`~motionpred.framework.report.drawing.new_figure`).
     """
+    canvas = fig.canvas
+    if not isinstance(canvas, FigureCanvasAgg):
+        raise TypeError("frame_tightly measures the drawing on an Agg canvas: make the figure with new_figure")
     width = float(fig.get_size_inches()[0])
     ranges = [float(np.diff(limits)[0]) for limits in (ax.get_xlim(), ax.get_ylim(), ax.get_zlim())]
     zoom, view = BOX_ZOOM, float(fig.get_size_inches()[1]) - LEGEND_INCHES - TITLE_INCHES
@@ -60,7 +66,7 @@ def frame_tightly(fig: Figure, ax: Any, rounds: int = 2) -> float:
         _place(fig, width, view, centre)
         ax.set_box_aspect(ranges, zoom=zoom)
         fig.draw_without_rendering()  # lays out and projects everything, draws no pixel
-        renderer = fig.canvas.get_renderer()
+        renderer = canvas.get_renderer()
         axes = (ax.xaxis, ax.yaxis, ax.zaxis)
         drawn = Bbox.union(
             [axis.get_tightbbox(renderer) for axis in axes]
@@ -95,7 +101,7 @@ def write_animation(
     model: KinematicModel,
     postures: np.ndarray,
     times: np.ndarray,
-    target: Sequence[float] | None = None,
+    target: Sequence[float] | np.ndarray | None = None,
     hand_path: np.ndarray | None = None,
     duration: float = 1.0,
     fps: int = FPS,
@@ -128,10 +134,7 @@ def write_animation(
     path = Path(path)
     q = np.atleast_2d(np.asarray(postures, dtype=float))
     points = posture_points(model, q)
-    extent = [points.reshape(-1, 3)]
-    extent += [] if target is None else [np.asarray(target, dtype=float).reshape(1, 3)]
-    extent += [] if hand_path is None else [np.asarray(hand_path, dtype=float).reshape(-1, 3)]
-    extent = np.concatenate(extent)
+    extent = view_extent(points, target, hand_path)
     fig = new_figure(SIZE, PANEL_HEIGHT_SHARE * SIZE + LEGEND_INCHES + TITLE_INCHES)
     handles = legend_handles(model, target is not None, hand_path is not None)
     handles.append(Line2D([], [], color=TRACE_COLOR, linewidth=1.2, label="hand so far"))

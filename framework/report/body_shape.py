@@ -110,8 +110,8 @@ def body_shape(model: KinematicModel, postures: np.ndarray) -> BodyShape:
     # The other side: the clavicle's frames and the shoulder centre mirrored in the sagittal plane, carried
     # by the trunk from where the chain puts them, so that the other shoulder shrugs with this one.
     girdle = list(range(_girdle_start(model), shoulder + 1))
-    for index in girdle:
-        points[f"mirror {index}"] = trunk.carry(trunk.back(chain[:, index]) * np.array([1.0, -1.0, 1.0]))
+    for frame in girdle:
+        points[f"mirror {frame}"] = trunk.carry(trunk.back(chain[:, frame]) * np.array([1.0, -1.0, 1.0]))
     elbow = first_of_part(model, "elbow")
     upper = np.linalg.norm(zero_chain[elbow] - shoulder0) if elbow is not None else 0.4 * length
     fore = np.linalg.norm(zero_chain[-1] - zero_chain[elbow]) if elbow is not None else 0.6 * length

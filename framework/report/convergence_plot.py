@@ -77,7 +77,7 @@ def sweep_convergence_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[F
     """The convergence figure of the first :data:`MAX_TRACES` finished jobs with a trace, and its caption."""
     if "folder" not in finished.columns:
         return None
-    traces = []
+    traces: list[tuple[str, list[dict[str, Any]]]] = []
     for _, row in finished.iterrows():
         path = Path(sweep_dir) / str(row["folder"]) / RESULT_FILE
         try:

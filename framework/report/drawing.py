@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import TYPE_CHECKING, Mapping, Sequence, TypedDict
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -41,6 +41,9 @@ from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.results.atomic import write_atomic
+
+if TYPE_CHECKING:
+    from matplotlib.typing import ColorType, LineStyleType, MarkerType
 
 #: The segment kind drawn after a joint of each body part.
 SEGMENT_OF_PART: dict[str, str] = {
@@ -74,8 +77,20 @@ SNAPSHOT_TIMES = (0.0, 0.25, 0.5, 0.75, 1.0)
 PNG_COMPRESS_LEVEL = 1
 JOINT_COLOR = "#333333"
 TARGET_COLOR = "black"
+
+
+class MarkerOptions(TypedDict):
+    """Keyword arguments of a marker-only line (``ax.plot``, :class:`~matplotlib.lines.Line2D`)."""
+
+    linestyle: LineStyleType
+    marker: MarkerType
+    markerfacecolor: ColorType
+    markeredgecolor: ColorType
+    markeredgewidth: float
+
+
 #: The target's marker: an open black circle (on the figure and in its legend, in their own sizes).
-TARGET_MARKER = {
+TARGET_MARKER: MarkerOptions = {
     "linestyle": "",
     "marker": "o",
     "markerfacecolor": "none",
@@ -139,6 +154,11 @@ def posture_points(model: KinematicModel, postures: np.ndarray) -> np.ndarray:
     return np.concatenate([origins, hands[:, None, :]], axis=1)
 
 
+def view_extent(*parts: np.ndarray | Sequence[float] | None) -> np.ndarray:
+    """The points a view must hold, shape (m, 3) cm: each part (shape (..., 3)) in turn, the None ones left out."""
+    return np.concatenate([np.asarray(part, dtype=float).reshape(-1, 3) for part in parts if part is not None])
+
+
 def set_equal_limits(ax, points: np.ndarray, margin: float = 0.08, zoom: float = BOX_ZOOM) -> None:
     """Fit ``ax`` to all ``points`` (shape (..., 3)) with a margin, at equal scale on x, y and z.
 
@@ -165,7 +185,7 @@ def draw_postures(
     model: KinematicModel,
     postures: np.ndarray,
     target: Sequence[float] | np.ndarray | None = None,
-    alphas: Sequence[float] | float | None = None,
+    alphas: Sequence[float] | np.ndarray | float | None = None,
     colors: Mapping[str, str] | str | None = None,
     path: np.ndarray | None = None,
     extent: np.ndarray | None = None,
@@ -230,10 +250,7 @@ def draw_postures(
     point = None if target is None else np.asarray(target, dtype=float).reshape(3)
     path = None if path is None else np.asarray(path, dtype=float).reshape(-1, 3)
     if extent is None:
-        extent = [points.reshape(-1, 3)]
-        extent += [] if path is None else [path]
-        extent += [] if point is None else [point[None, :]]
-        extent = np.concatenate(extent)
+        extent = view_extent(points, path, point)
     set_equal_limits(ax, extent, zoom=zoom)
     floor = ax.get_zlim()[0]
     lines = []
@@ -369,12 +386,7 @@ def posture_figure(
     count = q.shape[0]
     if titles is not None and len(titles) != count:
         raise ValueError(f"titles must give one title per posture ({count}); got {len(titles)}")
-    extent = [posture_points(model, q).reshape(-1, 3)]
-    if target is not None:
-        extent.append(np.asarray(target, dtype=float).reshape(1, 3))
-    if path is not None:
-        extent.append(np.asarray(path, dtype=float).reshape(-1, 3))
-    extent = np.concatenate(extent)
+    extent = view_extent(posture_points(model, q), target, path)
     fig = new_figure(panel_size * count, PANEL_HEIGHT_SHARE * panel_size + 1.0)
     for k in range(count):
         ax = add_3d_axes(fig, 1, count, k + 1, view=view)

@@ -48,12 +48,18 @@ def unit_label(revolute: np.ndarray) -> str:
 def joint_colors(count: int) -> list[tuple[float, float, float, float]]:
     """``count`` distinct colours: tab10, the darkest then the middle shades of tab20b's five hues, the light
     hues of tab20, then samples of turbo."""
-    tab20b = colormaps["tab20b"].colors
-    palette = list(colormaps["tab10"].colors) + list(tab20b[0::4]) + list(tab20b[2::4])
-    palette += list(colormaps["tab20"].colors[1::2])
+    tab20b = _listed_colors("tab20b")
+    palette = _listed_colors("tab10") + tab20b[0::4] + tab20b[2::4] + _listed_colors("tab20")[1::2]
     if count > len(palette):
         palette += [colormaps["turbo"](x) for x in np.linspace(0.0, 1.0, count - len(palette))]
-    return [tuple(matplotlib.colors.to_rgba(colour)) for colour in palette[:count]]
+    return [matplotlib.colors.to_rgba(colour) for colour in palette[:count]]
+
+
+def _listed_colors(name: str) -> list[tuple[float, float, float, float]]:
+    """The colours of matplotlib's listed colormap ``name`` (``tab10``, ...) in order, RGBA (an integer picks
+    a colormap's colour by its index)."""
+    colormap = colormaps[name]
+    return [colormap(index) for index in range(colormap.N)]
 
 
 #: The panels of the velocity figure: a name and the body parts whose joints it draws.
@@ -196,7 +202,7 @@ def velocity_figure(model: KinematicModel, seconds: np.ndarray, q: np.ndarray, d
     return fig
 
 
-def snapshot_postures(run: Run, times: Sequence[float] = SNAPSHOT_TIMES) -> np.ndarray:
+def snapshot_postures(run: Run, times: Sequence[float] | np.ndarray = SNAPSHOT_TIMES) -> np.ndarray:
     """The postures at ``times`` (normalized), shape (k, n); :data:`SNAPSHOT_TIMES` by default."""
     ctx = run.problem.context
     maps = run.plugins.trajectory.maps(ctx.q_init, ctx.q_final, np.asarray(times, dtype=float), ctx.lower, ctx.upper)

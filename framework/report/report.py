@@ -194,8 +194,15 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame, pdf: bool = False) -> P
             lambda: draw_figures(sweep_dir, forked, keep=False), lambda: draw_figures(sweep_dir, here, keep=False)
         )
         outcomes = {**theirs, **mine}
-    figures = [(name, outcomes[name][0]) for name, _ in makers if outcomes[name] is not None]
-    drawn = [outcomes[name][1] for name, _ in makers if outcomes[name] is not None]
+    figures: list[tuple[str, str]] = []  # (file name, caption) of each figure drawn, in the makers' order
+    drawn: list[Figure] = []  # the figures themselves, where kept (for the PDF)
+    for name, _ in makers:
+        outcome = outcomes[name]
+        if outcome is not None:
+            caption, figure = outcome
+            figures.append((name, caption))
+            if figure is not None:
+                drawn.append(figure)
     setup = setup_table(sweep_dir, summary)
     page = report_html(sweep_dir, summary, figures, setup)
     if sweep_viewer_jobs(sweep_dir):
@@ -419,10 +426,9 @@ def joints_figure(sweep_dir: Path, finished: pd.DataFrame) -> tuple[Figure, str]
         len(rows), 1, left=left / width, right=1.0 - right / width, top=1.0 - top / height, bottom=bottom / height
     )
     grid.update(hspace=0.18)
-    first = None
+    first = fig.add_subplot(grid[0, 0])  # the rows share its time axis
     for line, part in enumerate(rows):
-        ax = fig.add_subplot(grid[line, 0], sharex=first)
-        first = first or ax
+        ax = fig.add_subplot(grid[line, 0], sharex=first) if line else first
         axes = {units[part][0]: ax}
         if len(units[part]) > 1:  # prismatic and revolute joints of one part (models differ): cm on the right
             axes[units[part][1]] = ax.twinx()

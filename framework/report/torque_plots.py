@@ -18,9 +18,12 @@ TORQUE_FILE = "torques.png"
 
 def torque_figure(run: Run) -> Figure:
     """One panel per body part: its joints' torques (N m; N for prismatic joints) against time (s), the dashed
-    lines at +- each joint's strength, the title naming the subject and the load."""
+    lines at +- each joint's strength, the title naming the subject and the load. The run's problem must carry the
+    body's dynamics (:func:`write_torque_plot` draws only such a run)."""
     problem = run.problem
     dynamics = problem.context.dynamics
+    if dynamics is None:
+        raise ValueError("torque_figure needs a run whose problem carries the body's dynamics (context.dynamics)")
     model = problem.model
     samples = problem.samples(run.result.z)
     tau = dynamics.torques(samples.q[0], samples.q[1], samples.q[2])

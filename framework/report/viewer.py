@@ -51,7 +51,7 @@ def viewer_job(
     q: np.ndarray,
     dq: np.ndarray,
     path: np.ndarray,
-    target: Sequence[float],
+    target: Sequence[float] | np.ndarray,
     title: str | None = None,
     obstacles: Mapping[str, Any] | None = None,
     load: Mapping[str, Any] | None = None,
@@ -190,7 +190,7 @@ def write_sweep_viewer(sweep_dir: str | Path) -> Path:
             f"{sweep_dir}: neither a run folder with a {VIEWER_FILE} nor a sweep folder with jobs that have one "
             "(run with plots=true)"
         )
-    jobs = []
+    jobs: list[dict[str, Any]] = []
     for folder in folders[:MAX_SWEEP_JOBS]:
         overrides = _overrides(folder)
         name = folder.name + (": " + " ".join(overrides) if overrides else "")

@@ -24,7 +24,7 @@ import sys
 from dataclasses import dataclass
 from multiprocessing.connection import Connection, wait
 from multiprocessing.process import BaseProcess
-from typing import Any, Iterator, Mapping
+from typing import Any, Iterator, Mapping, cast
 
 from motionpred.framework.errors import UserError
 from motionpred.framework.results.provenance import config_digest
@@ -105,8 +105,12 @@ def solve_in_processes(
                 break
             start(task)
         while live:
-            waitables = {**{w.connection: w for w in live}, **{w.process.sentinel: w for w in live}}
-            for ready in wait(list(waitables)):
+            waitables: dict[Connection | int, _Worker] = {
+                **{w.connection: w for w in live},
+                **{w.process.sentinel: w for w in live},
+            }
+            # wait returns some of the objects it was given, typed as any object it can wait on.
+            for ready in cast("list[Connection | int]", wait(list(waitables))):
                 worker = waitables[ready]
                 if worker not in live:
                     continue
@@ -183,10 +187,11 @@ def _exit_reason(exitcode: int | None) -> str:
     return f"its worker process exited with status {exitcode}"
 
 
-def _context() -> multiprocessing.context.BaseContext:
+def _context() -> multiprocessing.context.ForkContext | multiprocessing.context.SpawnContext:
     """fork where there is one (workers start in milliseconds, with everything imported), else spawn."""
-    methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("fork" if "fork" in methods and sys.platform != "darwin" else "spawn")
+    if "fork" in multiprocessing.get_all_start_methods() and sys.platform != "darwin":
+        return multiprocessing.get_context("fork")
+    return multiprocessing.get_context("spawn")
 
 
 # ------------------------------------------------------------------ Ray
@@ -250,19 +255,22 @@ def solve_on_ray(
         for number, handler in handlers.items():  # Ray's core aborts the process on SIGTERM otherwise
             signal.signal(number, handler)
     remote = ray.remote(max_retries=0, num_cpus=1)(_ray_task)
-    running: dict[Any, Task] = {}
+    running: dict[ray.ObjectRefGenerator, Task] = {}
     try:
-        config_ref = ray.put(dict(config))
+        config_ref: ray.ObjectRef[Mapping[str, Any]] = ray.put(dict(config))
         slots = RAY_TASKS_PER_CPU * max(1, int(ray.cluster_resources().get("CPU", workers)))
 
         def submit() -> None:
             while len(running) < slots and (task := schedule.next_task()) is not None:
-                running[remote.remote(config_ref, directory, task.items, warm)] = task
+                # A generator task's remote call returns an ObjectRefGenerator; Ray's stubs say ObjectRef.
+                generator = cast("ray.ObjectRefGenerator", remote.remote(config_ref, directory, task.items, warm))
+                running[generator] = task
 
         submit()
         while running:
             ready, _ = ray.wait(list(running), num_returns=1)
-            for generator in ready:
+            # ray.wait returns some of the references it was given (here generators), typed as any reference.
+            for generator in cast("list[ray.ObjectRefGenerator]", ready):
                 task = running[generator]
                 try:
                     reference = next(generator)

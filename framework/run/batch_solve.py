@@ -167,5 +167,5 @@ def solve_task(
     with limited_threads(Settings.parse(config).threads):
         for index, target, with_files in items:
             relative = f"{TARGETS_DIR}/{index}" if with_files and directory is not None else None
-            folder = Path(directory) / relative if relative is not None else None
+            folder = None if relative is None or directory is None else Path(directory) / relative
             yield target_row(index, solve_target(config, plugins, target, folder, starts), relative)
