@@ -6,6 +6,8 @@
 # targets: the seed's (41, -55, 32) cm at 66 % of arm length (77.2 cm) from the shoulder
 # centre at the zero posture, (4, -20, 24) cm; ahead at shoulder height at 80 % (within
 # reach) and at 110 % (beyond it: the trunk must lean). Each job's `reach` names its target.
+# The end posture weighs the static effort of holding it with the load (posture_effort: the
+# squared static joint torques over strength, docs/dynamics.md), so it changes with the load.
 # The movement lasts 1 s. Plots per job are off.
 #   motionpred -m +experiment=load_effect
 defaults:
@@ -16,6 +18,7 @@ defaults:
   - override /solver: interior_point
 
 initial_posture: zeros
+posture_effort: 3.0
 plots: false
 reach: seed_066
 target: ${load_effect_targets.${reach}}

@@ -29,6 +29,9 @@ from motionpred.framework.export.writers import checked_formats
 
 #: What the final posture's weighted displacement counts from (field ``final_posture_reference``).
 FINAL_POSTURE_REFERENCES = ("neutral", "initial")
+#: The static effort's weight in the end-posture prediction of a run with dynamics where ``posture_effort`` is
+#: null (docs/dynamics.md: at 10 kg it lowers the end posture's static effort, the seed's run builds no dynamics).
+DEFAULT_POSTURE_EFFORT = 3.0
 
 
 @dataclass(frozen=True)
@@ -49,6 +52,10 @@ class Settings:
     posture_weights : mapping or str or None
         Weights by body part of the predicted postures (checked by
         :func:`motionpred.framework.part_weights.checked_part_weights`).
+    posture_effort : float or None
+        Weight (>= 0, dimensionless) of the static effort ``sum_i (tau_i / S_i)^2`` in the final posture's
+        prediction (:mod:`motionpred.framework.run.static_effort`); None: :data:`DEFAULT_POSTURE_EFFORT`
+        where the run carries dynamics, else none; 0: the displacement alone.
     n_time : int
         Instants on the path, 2 to :data:`~motionpred.framework.config.limits.MAX_N_TIME`.
     eps : float
@@ -75,6 +82,7 @@ class Settings:
     initial_posture: Any = "zeros"
     final_posture_reference: str = "neutral"
     posture_weights: Any = None
+    posture_effort: float | None = None
     n_time: int = 43
     eps: float = 1.0e-4
     duration: float = 1.0
@@ -116,6 +124,7 @@ class Settings:
                 "final_posture_reference", values["final_posture_reference"], FINAL_POSTURE_REFERENCES
             ),
             posture_weights=values["posture_weights"],
+            posture_effort=effort_weight(values["posture_effort"]),
             n_time=n_time(values["n_time"]),
             eps=positive("eps", values["eps"]),
             duration=positive("duration", values["duration"]),
@@ -145,6 +154,18 @@ def position(field: str, value: Any) -> tuple[float, float, float]:
         )
     x, y, z = (float(coordinate) for coordinate in point)
     return (x, y, z)
+
+
+def effort_weight(value: Any) -> float | None:
+    """``posture_effort``: null or a finite number >= 0."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value) or value < 0:
+        raise UserError(
+            f"posture_effort must be a number >= 0 (the static effort's weight in the end posture) or null; "
+            f"got {value!r}"
+        )
+    return float(value)
 
 
 def n_time(value: Any) -> int:

@@ -19,11 +19,16 @@ Three equality rows model the point target far better than one linearized
 distance row, whose curvature near a tight tolerance is huge: from the neutral
 posture this converges in about ten iterations (quadratically at the end)
 where SLSQP needs about a hundred.
+
+A further smooth term ``g(q)`` may join the objective (:class:`PostureTerm`, e.g. the static effort of
+holding the posture): its gradient and Hessian join the KKT system, its value the merit, and the convex
+model then adds the term's own convex part (a Gauss-Newton matrix).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from motionpred.framework.model import KinematicModel
@@ -34,6 +39,19 @@ INITIAL_REACH = 10.0
 MIN_STEP = 1e-4
 #: After a step shorter than this, the next step uses the convex model ``H = 2 W``.
 CONVEX_AFTER = 1e-3
+
+
+class PostureTerm(Protocol):
+    """A smooth term ``g(q)`` added to the weighted displacement."""
+
+    def value(self, q: np.ndarray) -> float:
+        """g at posture ``q`` (n,)."""
+        ...
+
+    def newton_terms(self, q: np.ndarray, exact: bool) -> tuple[float, np.ndarray, np.ndarray]:
+        """g (float), its gradient (n,) and its Hessian (n, n) at ``q`` (n,); with ``exact`` false a convex
+        (positive semi-definite) model of the Hessian instead."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -65,8 +83,10 @@ def newton_posture(
     multipliers: np.ndarray | None = None,
     max_iter: int = 60,
     reference: np.ndarray | None = None,
+    term: PostureTerm | None = None,
 ) -> NewtonPosture:
-    """The posture of least weighted displacement from ``reference`` (neutral) with the hand at ``target``.
+    """The posture of least weighted displacement from ``reference`` (neutral), plus ``term`` where given, with
+    the hand at ``target``.
 
     Parameters
     ----------
@@ -85,6 +105,8 @@ def newton_posture(
     max_iter : int
     reference : ndarray, shape (n,), optional
         The posture displacement counts from; the model's neutral posture by default.
+    term : PostureTerm, optional
+        A further term of the objective; none by default.
 
     Returns
     -------
@@ -98,6 +120,7 @@ def newton_posture(
     multipliers = np.zeros(3) if multipliers is None else np.asarray(multipliers, dtype=float)
     reach, exact = INITIAL_REACH, True
     hand, jacobian, hessian = model.fk_derivatives(q, multipliers)
+    held = None if term is None else term.newton_terms(q, True)
     evaluations = 1
     diagonal = np.diag_indices(n)
     for _ in range(max_iter):
@@ -105,10 +128,15 @@ def newton_posture(
         distance = float(np.linalg.norm(residual))
         gradient = 2.0 * weights * (q - neutral)
         hessian[diagonal] += 2.0 * weights
+        if held is not None:
+            gradient += held[1]
+            hessian += held[2]
         aim = min(1.0, reach / max(distance, 1e-300))
         step, multipliers_new = _kkt_step(hessian, gradient, jacobian, aim * residual, at_upper, at_lower)
         penalty = 1.5 * float(np.abs(multipliers_new).max()) + 1e-3
         current = float(np.sum(weights * (q - neutral) ** 2)) + penalty * distance
+        if held is not None:
+            current += held[0]
         slope = float(gradient @ step) - penalty * aim * distance
         to_bound = np.full(n, np.inf)  # step length to each joint's bound in the step's direction
         np.divide(upper - q, step, out=to_bound, where=step > 0)
@@ -120,10 +148,10 @@ def newton_posture(
             trial_hand = model.fk(trial)
             evaluations += 1
             trial_distance = float(np.linalg.norm(trial_hand - target))
-            if (
-                float(np.sum(weights * (trial - neutral) ** 2)) + penalty * trial_distance
-                <= current + 1e-4 * alpha * min(slope, 0.0)
-            ) or alpha < MIN_STEP:
+            trial_merit = float(np.sum(weights * (trial - neutral) ** 2)) + penalty * trial_distance
+            if term is not None:
+                trial_merit += term.value(trial)
+            if trial_merit <= current + 1e-4 * alpha * min(slope, 0.0) or alpha < MIN_STEP:
                 break
             alpha *= 0.5
         exact = alpha >= CONVEX_AFTER
@@ -139,6 +167,8 @@ def newton_posture(
             hand, jacobian, hessian = model.fk_derivatives(q, multipliers)
         else:
             (hand, jacobian), hessian = model.fk_jacobian(q), np.zeros((n, n))
+        if term is not None:
+            held = term.newton_terms(q, exact)
         evaluations += 1
         if trial_distance <= tol and moved <= 1e-10 * (1.0 + float(np.max(np.abs(q)))):
             return NewtonPosture(q=q, multipliers=multipliers, converged=True, evaluations=evaluations)

@@ -9,7 +9,7 @@ from typing import Any, Callable, Mapping
 import numpy as np
 from motionpred.framework.config.limits import MAX_DESIGN_VARIABLES
 from motionpred.framework.config.loading import plain
-from motionpred.framework.config.settings import Settings
+from motionpred.framework.config.settings import DEFAULT_POSTURE_EFFORT, Settings
 from motionpred.framework.config.targets import check_targets
 from motionpred.framework.dynamics.anthropometry import subject_from_config
 from motionpred.framework.dynamics.build import body_dynamics, scaled_to_stature
@@ -24,6 +24,7 @@ from motionpred.framework.registry import REGISTRY
 from motionpred.framework.report.scene import checked_obstacles
 from motionpred.framework.run.end_velocity import check_end_velocities
 from motionpred.framework.run.posture import predict_posture
+from motionpred.framework.run.static_effort import StaticEffort
 from motionpred.framework.run.threads import limited_threads
 from motionpred.framework.run_record import Plugins, Run
 from motionpred.framework.scene.clear_posture import cleared_posture
@@ -143,6 +144,7 @@ def build_problem(
             f"initial_posture: the hand at the initial posture is {gap:.3g} cm from the path's first "
             f"point; set initial_posture=predict"
         )
+    dynamics = problem_dynamics(config, plugins, settings)
     q_final = predict_posture(
         model,
         points[-1],
@@ -151,6 +153,7 @@ def build_problem(
         aim=END_POSTURE_TIGHTENING,
         reference=q_init if settings.final_posture_reference == "initial" else None,
         orientation=plugins.path.orientation,
+        effort=posture_effort(settings, dynamics),
     ).q
     needs_scene = any(term.needs_scene for term in plugins.objectives)
     geometry = ClearanceGeometry.of_model(model, config.get("obstacles")) if needs_scene else None
@@ -180,7 +183,7 @@ def build_problem(
         points,
         q_init,
         q_final,
-        dynamics=problem_dynamics(config, plugins, settings),
+        dynamics=dynamics,
         constrained=constrained,
         clearance=geometry,
     )
@@ -199,6 +202,27 @@ def problem_dynamics(config: Mapping[str, Any], plugins: Plugins, settings: Sett
         return None
     subject = subject_from_config(config.get("subject"))
     return body_dynamics(plugins.model, subject, load, settings.duration)
+
+
+def posture_effort(settings: Settings, dynamics: InverseDynamics | None) -> StaticEffort | None:
+    """The static effort the final posture's prediction weighs (``posture_effort``), None for none.
+
+    Raises
+    ------
+    UserError
+        For a weight > 0 where the run carries no dynamics.
+    """
+    weight = settings.posture_effort
+    if weight is None:
+        return None if dynamics is None else StaticEffort(dynamics, DEFAULT_POSTURE_EFFORT)
+    if weight == 0.0:
+        return None
+    if dynamics is None:
+        raise UserError(
+            f"posture_effort={weight:g} needs the body's dynamics, which this run does not carry: choose a "
+            f"subject (subject=male_p50), a load (load.mass_kg) or a torque objective, or leave posture_effort null"
+        )
+    return StaticEffort(dynamics, weight)
 
 
 #: How a run's problem is solved: (strategy, problem) -> (the problem solved, its result); the problem

@@ -16,6 +16,7 @@ from motionpred.framework.kinematics.hand_orientation import (
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.numerics.optimizers import Inequality, nlopt_minimize
 from motionpred.framework.numerics.posture_newton import newton_posture
+from motionpred.framework.run.static_effort import StaticEffort
 
 #: Newton's method puts the hand this fraction of eps (squared) inside the tolerance ball.
 BALL_AIM = 0.98
@@ -43,7 +44,8 @@ class PostureResult:
     distance : float
         Hand-to-target distance, cm.
     objective : float
-        Weighted displacement from the reference posture, sum_i w_i (q_i - qR_i)^2.
+        Weighted displacement from the reference posture, sum_i w_i (q_i - qR_i)^2, plus the static
+        effort where the prediction weighs it (:class:`~motionpred.framework.run.static_effort.StaticEffort`).
     evaluations : int
         Objective evaluations over all attempts.
     seconds : float
@@ -68,6 +70,7 @@ def predict_posture(
     reference: np.ndarray | None = None,
     orientation: HandOrientation | None = None,
     screen_cm: float | None = None,
+    effort: StaticEffort | None = None,
 ) -> PostureResult:
     """The posture of least weighted displacement from ``reference`` with the hand within ``eps`` of ``target``.
 
@@ -112,6 +115,11 @@ def predict_posture(
         out of reach at once (the gap found is an upper bound of the closest distance) instead of
         trying Newton's method, SLSQP and L-BFGS from every start. Default None: no screening. Used by
         the reach envelope, where targets out of reach are many.
+    effort : StaticEffort, optional
+        Also weigh the static effort of holding the posture: solve
+        ``min sum_i w_i (q_i - qR_i)^2 + effort(q)`` with the hand within eps of the target by nlopt's
+        from the posture of least displacement: by Newton's method with the effort's exact gradient and
+        Hessian, else by nlopt's LD_SLSQP; keeping that posture where the solve ends outside eps or higher. Default None: displacement alone (the seed's).
 
     Returns
     -------
@@ -168,13 +176,18 @@ def predict_posture(
         evaluations += used
         if _squared_distance(model, best, target) > eps:
             best = closest
+    if effort is not None:
+        best, used = _effortless(model, target, eps, tight, best, w, max_evaluations, origin, effort)
+        evaluations += used
     if orientation is not None and not _oriented(model, best, orientation):
-        best, used = _oriented_posture(model, target, tight, [best, *starts], w, max_evaluations, origin, orientation)
+        best, used = _oriented_posture(
+            model, target, tight, [best, *starts], w, max_evaluations, origin, orientation, effort
+        )
         evaluations += used
     return PostureResult(
         q=best,
         distance=float(np.sqrt(_squared_distance(model, best, target))),
-        objective=_weighted(best, origin, w),
+        objective=_weighted(best, origin, w) + (0.0 if effort is None else effort.value(best)),
         evaluations=evaluations,
         seconds=time.perf_counter() - began,
     )
@@ -189,9 +202,16 @@ def _out_of_reach(model: KinematicModel, target: np.ndarray, gap: float, eps: fl
 
 
 def _newton(
-    model: KinematicModel, target: np.ndarray, eps: float, start: np.ndarray, w: np.ndarray, reference: np.ndarray
+    model: KinematicModel,
+    target: np.ndarray,
+    eps: float,
+    start: np.ndarray,
+    w: np.ndarray,
+    reference: np.ndarray,
+    effort: StaticEffort | None = None,
 ) -> tuple[np.ndarray | None, int]:
-    """Newton's posture within ``eps`` of ``target`` (None where it does not converge) and the evaluations used.
+    """Newton's posture within ``eps`` of ``target`` (None where it does not converge) and the evaluations used;
+    with ``effort``, of least displacement plus static effort.
 
     The optimum of the ball constraint puts the hand on the ball's surface where
     the target's multipliers point (moving the target by ``delta`` changes the
@@ -199,7 +219,7 @@ def _newton(
     surface point, slightly inside.
     """
     tol = 1e-6 * np.sqrt(eps)
-    point = newton_posture(model, target, start, w, tol, reference=reference)
+    point = newton_posture(model, target, start, w, tol, reference=reference, term=effort)
     evaluations = point.evaluations
     if not point.converged:
         return None, evaluations
@@ -207,7 +227,7 @@ def _newton(
     size = float(np.linalg.norm(point.multipliers))
     if size > 0.0:
         surface = target + np.sqrt(BALL_AIM * eps) * point.multipliers / size
-        refined = newton_posture(model, surface, point.q, w, tol, point.multipliers, reference=reference)
+        refined = newton_posture(model, surface, point.q, w, tol, point.multipliers, reference=reference, term=effort)
         evaluations += refined.evaluations
         if refined.converged:
             best = refined.q
@@ -239,6 +259,33 @@ def _slsqp_attempts(
     return best, evaluations
 
 
+def _effortless(
+    model: KinematicModel,
+    target: np.ndarray,
+    eps: float,
+    tight: float,
+    start: np.ndarray,
+    w: np.ndarray,
+    limit: int,
+    reference: np.ndarray,
+    effort: StaticEffort,
+) -> tuple[np.ndarray, int]:
+    """The posture of least displacement plus static effort from ``start`` (the least-displacement posture):
+    by Newton's method (:func:`_newton`, within ``tight``), else by LD_SLSQP; the result where the hand ends within
+    ``eps`` and the sum is lower, else ``start``."""
+    q, evaluations = _newton(model, target, tight, start, w, reference, effort)
+    if q is None:
+        q, used = least_displacement(model, target, tight, start, w, limit, reference, effort=effort)
+        evaluations += used
+
+    def total(posture: np.ndarray) -> float:
+        return _weighted(posture, reference, w) + effort.value(posture)
+
+    if _squared_distance(model, q, target) <= eps and total(q) < total(start):
+        return q, evaluations
+    return start, evaluations
+
+
 def _oriented(model: KinematicModel, q: np.ndarray, orientation: HandOrientation) -> bool:
     """Whether the hand axis at ``q`` is within the tolerance (to 1e-9 in cosine)."""
     return float(orientation_constraint(model, q, orientation)[0][0]) <= 1e-9
@@ -253,9 +300,10 @@ def _oriented_posture(
     limit: int,
     reference: np.ndarray,
     orientation: HandOrientation,
+    effort: StaticEffort | None = None,
 ) -> tuple[np.ndarray, int]:
     """SLSQP with the hand within ``eps`` of ``target`` and the hand axis within the tolerance, from each start
-    in turn: the first posture that meets both.
+    in turn: the first posture that meets both (least displacement, plus ``effort`` where given).
 
     Raises
     ------
@@ -269,7 +317,15 @@ def _oriented_posture(
 
     for guess in starts:
         q, used = least_displacement(
-            model, target, eps, np.clip(guess, model.lower, model.upper), w, limit, reference, [(aligned, 1e-10)]
+            model,
+            target,
+            eps,
+            np.clip(guess, model.lower, model.upper),
+            w,
+            limit,
+            reference,
+            [(aligned, 1e-10)],
+            effort,
         )
         evaluations += used
         if _squared_distance(model, q, target) <= eps:
@@ -302,13 +358,19 @@ def least_displacement(
     limit: int,
     reference: np.ndarray,
     inequalities: Sequence[tuple[Inequality, float]] = (),
+    effort: StaticEffort | None = None,
 ) -> tuple[np.ndarray, int]:
-    """nlopt's LD_SLSQP on ``min sum_i w_i (q_i - reference_i)^2`` with the hand within ``eps`` of ``target``
-    (and any further ``inequalities``, each ``c(q) -> (values, jacobian)`` with its tolerance: ``c <= tolerance``)."""
+    """nlopt's LD_SLSQP on ``min sum_i w_i (q_i - reference_i)^2`` (plus ``effort(q)`` where given) with the
+    hand within ``eps`` of ``target`` (and any further ``inequalities``, each ``c(q) -> (values, jacobian)``
+    with its tolerance: ``c <= tolerance``)."""
 
     def objective(q: np.ndarray) -> tuple[float, np.ndarray]:
         diff = q - reference
-        return float(np.sum(w * diff * diff)), 2.0 * w * diff
+        value, gradient = float(np.sum(w * diff * diff)), 2.0 * w * diff
+        if effort is None:
+            return value, gradient
+        held, held_gradient = effort.value_gradient(q)
+        return value + held, gradient + held_gradient
 
     def reach(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         x, jac = model.fk_jacobian(q)
