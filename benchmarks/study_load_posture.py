@@ -81,7 +81,9 @@ def main() -> None:
                 if args.motion:
                     began = time.perf_counter()
                     solved = run(config)
-                    metrics = compute_metrics(solved, dense_trajectory(solved), realism_settings(Settings.parse(config)))
+                    metrics = compute_metrics(
+                        solved, dense_trajectory(solved), realism_settings(Settings.parse(config))
+                    )
                     row.update(
                         success=solved.result.success,
                         iterations=solved.result.iterations,

@@ -7,7 +7,8 @@
 # rest, (-1.9, -17.2, 31.3) cm (as experiments/reach_distance.yaml): ahead at shoulder height within (70 %)
 # and beyond reach (110 %), ahead 30 deg above and 30 deg below shoulder height (70 %), 45 deg to the right
 # within and beyond reach, 90 deg to the right (to the side) within reach, and the seed's target (66 %). The
-# end postures are the posture prediction with the spine 200 / clavicle 5 weights. The report ranks the
+# end postures are the posture prediction with the spine 200 / clavicle 5 weights, the same for every
+# model (posture_effort: 0, also for the models that carry the dynamics). The report ranks the
 # models by the criteria met (docs/predictive.md). Plots per job are off. Sweep the scene too by adding a
 # line under params, e.g. `scene: null,table`.
 #   motionpred -m +experiment=motor_models
@@ -17,6 +18,7 @@ defaults:
 initial_posture: rest
 posture_weights: {torso: 200, clavicle: 5}
 final_posture_reference: neutral
+posture_effort: 0.0
 plots: false
 reach: ahead_070
 target: ${motor_targets.${reach}}

@@ -1,6 +1,7 @@
 # @package _global_
 # Body size against joint torques and posture: the load study's formulation (torque objective,
-# santos21 from the all-zero posture, experiments/load_effect.yaml) with 5 kg in the hand, for
+# santos21 from the all-zero posture, the end posture weighing its static effort,
+# experiments/load_effect.yaml) with 5 kg in the hand, for
 # the three subject presets (conf/subject/: ANSUR 1988 5th-percentile woman, 50th- and
 # 95th-percentile man; each DH link length scales with stature) at the same three targets.
 #   motionpred -m +experiment=subject_effect

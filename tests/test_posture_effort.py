@@ -25,10 +25,12 @@ def model() -> KinematicModel:
     return load_model("santos21")
 
 
-@pytest.fixture(scope="module")
-def loaded(model: KinematicModel) -> StaticEffort:
-    """santos21 (the default subject) holding 10 kg and pushed by a force, the effort weighed 3."""
-    return StaticEffort(body_dynamics(model, load=Load(mass_kg=10.0, force_n=np.array([5.0, -3.0, 8.0]))), 3.0)
+@pytest.fixture(scope="module", params=["santos21", "santos15"])
+def loaded(request: pytest.FixtureRequest) -> StaticEffort:
+    """santos21 or santos15 (prismatic girdle joints; the default subject) holding 10 kg and pushed by a force,
+    the effort weighed 3."""
+    arm = load_model(request.param)
+    return StaticEffort(body_dynamics(arm, load=Load(mass_kg=10.0, force_n=np.array([5.0, -3.0, 8.0]))), 3.0)
 
 
 def random_postures(model: KinematicModel, count: int, seed: int) -> np.ndarray:
@@ -36,8 +38,8 @@ def random_postures(model: KinematicModel, count: int, seed: int) -> np.ndarray:
     return model.lower + rng.uniform(0.2, 0.8, (count, model.dof)) * (model.upper - model.lower)
 
 
-def test_the_effort_gradient_equals_central_differences(model: KinematicModel, loaded: StaticEffort) -> None:
-    step = 1e-6
+def test_the_effort_gradient_equals_central_differences(loaded: StaticEffort) -> None:
+    model, step = loaded.dynamics.model, 1e-6
     for q in random_postures(model, 3, 0):
         value, gradient = loaded.value_gradient(q)
         assert value == pytest.approx(loaded.value(q), rel=1e-14)
@@ -47,8 +49,8 @@ def test_the_effort_gradient_equals_central_differences(model: KinematicModel, l
         assert np.allclose(gradient, differences, rtol=1e-6, atol=1e-8 * np.abs(differences).max())
 
 
-def test_the_newton_hessian_equals_differences_of_the_gradient(model: KinematicModel, loaded: StaticEffort) -> None:
-    step = 1e-5
+def test_the_newton_hessian_equals_differences_of_the_gradient(loaded: StaticEffort) -> None:
+    model, step = loaded.dynamics.model, 1e-5
     for q in random_postures(model, 2, 1):
         value, gradient, hessian = loaded.newton_terms(q, True)
         assert value == pytest.approx(loaded.value(q), rel=1e-14)
@@ -84,6 +86,13 @@ def test_at_10_kg_the_effort_lowers_the_static_shoulder_torque(model: KinematicM
     assert 45.0 < before < 60.0
     assert after < 0.85 * before
     assert held.objective < float(np.sum(model.weights * (plain.q - model.neutral) ** 2)) + effort.value(plain.q)
+    # A stationary point: on the joints off their limits the objective's gradient lies in the span of the hand
+    # Jacobian's rows (the ball constraint's gradient, 2 (x - target)^T J, is one of them).
+    free = (held.q > model.lower + 1e-9) & (held.q < model.upper - 1e-9)
+    gradient = 2.0 * model.weights * (held.q - model.neutral) + effort.value_gradient(held.q)[1]
+    jacobian = model.fk_jacobian(held.q)[1][:, free]
+    multipliers = np.linalg.lstsq(jacobian.T, gradient[free], rcond=None)[0]
+    assert np.abs(gradient[free] - jacobian.T @ multipliers).max() <= 1e-6 * np.abs(gradient[free]).max()
 
 
 def test_weight_zero_predicts_today_s_posture_bit_for_bit(model: KinematicModel) -> None:
