@@ -2,8 +2,10 @@
 
 The cases of ``+experiment=load_effect`` (0, 2, 5, 10 kg x 3 targets) and ``+experiment=subject_effect``
 (the three presets with 5 kg x 3 targets), each solved in process with ``--n-time`` instants (15 by
-default; the experiments use 43): peak shoulder and torso torques (N m), peak percent of strength,
-trunk range (deg), the final elbow angle (deg), effort (J), iterations and seconds.
+default; the experiments use 43) with the end posture of the displacement alone (``posture_effort=0``;
+benchmarks/study_load_posture.py measures the load study with the static effort): peak shoulder and torso
+torques (N m), peak percent of strength, trunk range (deg), the final elbow angle (deg), effort (J),
+iterations and seconds.
 
 Run::
 
@@ -22,6 +24,7 @@ import json  # noqa: E402
 import time  # noqa: E402
 
 import numpy as np  # noqa: E402
+from motionpred.framework.config.settings import Settings  # noqa: E402
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings  # noqa: E402
 from motionpred.framework.run.pipeline import run  # noqa: E402
 from motionpred.framework.testing import composed_config  # noqa: E402
@@ -40,11 +43,17 @@ def main() -> None:
     for study, settings in STUDIES.items():
         for reach in REACHES:
             for setting in settings:
-                overrides = ["+experiment=load_effect", f"reach={reach}", setting, f"n_time={args.n_time}"]
+                overrides = [
+                    "+experiment=load_effect",
+                    f"reach={reach}",
+                    setting,
+                    f"n_time={args.n_time}",
+                    "posture_effort=0",
+                ]
                 config = composed_config(overrides + (["load.mass_kg=5"] if study == "subject" else []))
                 began = time.perf_counter()
                 solved = run(config)
-                metrics = compute_metrics(solved, dense_trajectory(solved), realism_settings(config))
+                metrics = compute_metrics(solved, dense_trajectory(solved), realism_settings(Settings.parse(config)))
                 final = solved.problem.samples(solved.result.z).q[0][-1]
                 elbow = np.degrees(final[solved.problem.model.joint_names.index("elbow_flexion")])
                 row = {
