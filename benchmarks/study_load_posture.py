@@ -1,7 +1,8 @@
 """The end posture under a load: the load study's targets x loads, with and without the static effort.
 
-For each target of ``+experiment=load_effect`` and each load (0, 2, 5, 10 kg), the final posture predicted
-with ``posture_effort=0`` (the displacement alone) and with the experiment's weight, one line of JSON each:
+For each target of ``+experiment=load_effect`` and each load (0, 2, 5, 10 kg) (``--study subject``: each
+subject preset of ``+experiment=subject_effect`` with 5 kg), the final posture predicted with
+``posture_effort=0`` (the displacement alone) and with the experiment's weight, one line of JSON each:
 the end elbow flexion (deg, negative: flexed), the humeral elevation (deg: the upper arm's angle from
 hanging straight down), the trunk's rotation from the all-zero start (deg) and how far the trunk top
 moves toward the target (cm), the static shoulder torque of the end posture (N m, the norm of the
@@ -11,7 +12,7 @@ shoulder and torso torques (N m), its iterations and the solve's seconds.
 
 Run::
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/study_load_posture.py [--motion] [--n-time 15]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/study_load_posture.py [--study load|subject] [--motion] [--n-time 15]
 """
 
 from __future__ import annotations
@@ -34,7 +35,11 @@ from motionpred.framework.run.pipeline import build_plugins, build_problem, run 
 from motionpred.framework.testing import composed_config  # noqa: E402
 
 REACHES = ("seed_066", "ahead_080", "ahead_110")
-LOADS_KG = (0, 2, 5, 10)
+#: The settings each study varies at every target.
+STUDIES = {
+    "load": [[f"load.mass_kg={mass}"] for mass in (0, 2, 5, 10)],
+    "subject": [["load.mass_kg=5", f"subject={subject}"] for subject in ("female_p05", "male_p50", "male_p95")],
+}
 
 
 def posture_row(config: dict) -> dict:
@@ -68,15 +73,16 @@ def posture_row(config: dict) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--study", choices=sorted(STUDIES), default="load")
     parser.add_argument("--motion", action="store_true", help="also solve each motion")
     parser.add_argument("--n-time", type=int, default=15)
     args = parser.parse_args()
     for reach in REACHES:
-        for load in LOADS_KG:
+        for setting in STUDIES[args.study]:
             for effort in (["posture_effort=0"], []):
-                overrides = ["+experiment=load_effect", f"reach={reach}", f"load.mass_kg={load}", *effort]
+                overrides = ["+experiment=load_effect", f"reach={reach}", *setting, *effort]
                 config = composed_config([*overrides, f"n_time={args.n_time}"])
-                row = {"reach": reach, "load_kg": load, "posture_effort": config["posture_effort"]}
+                row = {"reach": reach, "setting": " ".join(setting), "posture_effort": config["posture_effort"]}
                 row.update(posture_row(config))
                 if args.motion:
                     began = time.perf_counter()
