@@ -177,7 +177,7 @@ def predict_posture(
         if _squared_distance(model, best, target) > eps:
             best = closest
     if effort is not None:
-        best, used = _effortless(model, target, eps, tight, best, w, max_evaluations, origin, effort)
+        best, used = _with_effort(model, target, eps, tight, best, w, max_evaluations, origin, effort)
         evaluations += used
     if orientation is not None and not _oriented(model, best, orientation):
         best, used = _oriented_posture(
@@ -259,7 +259,7 @@ def _slsqp_attempts(
     return best, evaluations
 
 
-def _effortless(
+def _with_effort(
     model: KinematicModel,
     target: np.ndarray,
     eps: float,

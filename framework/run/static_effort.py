@@ -69,11 +69,11 @@ class StaticEffort:
         still = np.zeros_like(postures)
         derivatives = self.dynamics.derivatives(postures, still, still)
         ratio = derivatives.tau[0] / strength
+        pulled = (ratio / strength) @ derivatives.d_q[0]  # D^T r
         scaled = derivatives.d_q[0] / strength[:, None]
-        gradient = 2.0 * self.weight * (ratio / strength) @ derivatives.d_q[0]
         hessian = 2.0 * self.weight * scaled.T @ scaled
         if exact:
             moved = np.einsum("i,kij->kj", ratio / strength, derivatives.d_q[1:])  # row k: D(q + h e_k)^T r
-            curvature = (moved - ((ratio / strength) @ derivatives.d_q[0])[None, :]) / HESSIAN_STEP
+            curvature = (moved - pulled[None, :]) / HESSIAN_STEP
             hessian += self.weight * (curvature + curvature.T)
-        return self.weight * float(ratio @ ratio), gradient, hessian
+        return self.weight * float(ratio @ ratio), 2.0 * self.weight * pulled, hessian
