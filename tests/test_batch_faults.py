@@ -223,6 +223,7 @@ def _bounded_cases(tmp_path: Path) -> list[tuple[list[str], str]]:
     ]
 
 
+@pytest.mark.slow  # 2-9 s: left out of the fast subset, run by .ci/run
 def test_unbounded_or_irregular_inputs_end_with_one_line(tmp_path, capsys):
     for arguments, expected in _bounded_cases(tmp_path):
         with pytest.raises(SystemExit) as exit_info:

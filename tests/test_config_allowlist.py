@@ -196,6 +196,7 @@ def test_output_subdir_and_env_set_from_a_file_are_refused(tmp_path: Path, capsy
         assert line.startswith(f"motionpred: error: {key} comes from a config file outside"), line
 
 
+@pytest.mark.slow  # 2-9 s: left out of the fast subset, run by .ci/run
 def test_an_undeclared_top_level_field_is_refused(tmp_path: Path, capsys) -> None:
     folder = experiment(tmp_path, "notes: {a: 1}\n")
     line = refused([f"--config-dir={folder}", *JOB, "+experiment=outside"], tmp_path, capsys)
@@ -218,6 +219,7 @@ def test_what_a_file_may_set_passes(tmp_path: Path) -> None:
     preflight(app, [f"--config-dir={folder}", *JOB, "+experiment=outside"])  # no refusal
 
 
+@pytest.mark.slow  # 2-9 s: left out of the fast subset, run by .ci/run
 def test_a_sweep_from_a_file_may_choose_experiments(tmp_path: Path) -> None:
     folder = experiment(tmp_path, "n_time: 21\n", "first")
     experiment(

@@ -162,6 +162,7 @@ def _write(folder: Path, text: str) -> list[str]:
     return [f"--config-dir={folder / 'conf'}", *JOB, "+experiment=drawn"]
 
 
+@pytest.mark.slow  # 2-9 s: left out of the fast subset, run by .ci/run
 @settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture], database=None)
 @given(data=st.data())
 def test_preflight_refuses_in_one_line_and_imports_nothing(folder: Path, capsys, data) -> None:

@@ -163,8 +163,13 @@ def random_samples(model, count: int, seed: int) -> tuple[np.ndarray, np.ndarray
 
 @pytest.mark.parametrize("load", sorted(LOADS))
 @pytest.mark.parametrize(
-    "name", ["santos15", pytest.param("santos21", marks=pytest.mark.slow), "urdf_example"]
-)  # santos21's Lagrangian: about 12 s a load
+    "name",
+    [
+        pytest.param("santos15", marks=pytest.mark.slow),
+        pytest.param("santos21", marks=pytest.mark.slow),
+        "urdf_example",
+    ],
+)  # the DH models' Lagrangians: 2-12 s a load; the fast subset keeps the URDF arm's
 def test_torques_equal_the_lagrangian(name: str, load: str) -> None:
     model = load_model(name)
     duration = 1.3

@@ -176,6 +176,7 @@ MOTOR_MODELS = {  # model: path, trajectory, solver, objective terms and weights
 }
 
 
+@pytest.mark.slow  # 2-9 s: left out of the fast subset, run by .ci/run
 def test_motor_models_crosses_six_models_with_eight_targets_from_rest() -> None:
     _, hydra = composed(["+experiment=motor_models"])
     assert hydra["sweeper"]["params"]["motor_model"].split(",") == list(MOTOR_MODELS)

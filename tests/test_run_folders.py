@@ -7,6 +7,7 @@ import os
 import socket
 from pathlib import Path
 
+import pytest
 from app_runner import run_app
 from motionpred.framework.run.run_lock import LOCK_FILE
 
@@ -51,6 +52,7 @@ def test_a_result_file_symlink_is_refused(tmp_path: Path, capsys) -> None:
     assert keep.read_text(encoding="utf-8") == "keep"
 
 
+@pytest.mark.slow  # 2-9 s: left out of the fast subset, run by .ci/run
 def test_output_subdir_stays_inside_the_run_folder(tmp_path: Path, capsys) -> None:
     other = tmp_path / "other_run" / ".hydra"
     other.mkdir(parents=True)

@@ -41,6 +41,7 @@ def infeasible_problem() -> MotionProblem:
     return small_problem(trajectory="poly6", eps=1e-4, seed=None, n_time=21)
 
 
+@pytest.mark.slow  # 2-9 s: left out of the fast subset, run by .ci/run
 def test_gauss_newton_failure_falls_back_to_slsqp() -> None:
     """The default small problem (seed 0) defeats the Gauss-Newton SQP and its retries; the scipy fallback solves it."""
     problem = small_problem()
