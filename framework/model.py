@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
 import numpy as np
 
@@ -68,6 +68,10 @@ class KinematicModel(ABC):
     @abstractmethod
     def dh(self) -> pd.DataFrame:
         """The chain as a table with columns ``joint, type, theta, d, a, alpha`` (rad, cm)."""
+
+    def dh_rows(self) -> list[dict[str, Any]]:
+        """:attr:`dh` as one dict a joint (``joint, type, theta, d, a, alpha``; Python str and float)."""
+        return self.dh.to_dict(orient="records")
 
     def fk(self, q: np.ndarray) -> np.ndarray:
         """Hand positions, shape (3,) or (T, 3), cm."""

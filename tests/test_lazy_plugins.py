@@ -98,3 +98,18 @@ def test_a_default_run_imports_neither_scipy_optimize_nor_nlopt_nor_cyipopt(tmp_
     assert completed.returncode == 0, completed.stderr
     solved, imported = completed.stdout.strip().split("\n")[-2:]
     assert solved == "interior_point True" and imported == "[]"
+
+
+@pytest.mark.slow
+def test_a_default_command_run_imports_neither_pandas_nor_matplotlib(tmp_path: Path) -> None:
+    code = (
+        "import sys; from motionpred.framework.cli.main import main; "
+        f"sys.argv = ['motionpred', 'plots=false', 'hydra.run.dir={tmp_path / 'run'}']\n"
+        "try:\n    main()\n"
+        "finally:\n    print(sorted(m for m in ('pandas', 'matplotlib') if m in sys.modules))"
+    )
+    completed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    assert completed.returncode == 0, completed.stderr
+    assert completed.stdout.strip().split("\n")[-1] == "[]"
+    header = (tmp_path / "run" / "trajectory.csv").read_text(encoding="utf-8").splitlines()[0]
+    assert header.startswith("t,") and "distance_cm" in header

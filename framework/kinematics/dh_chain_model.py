@@ -45,6 +45,14 @@ class DHChainModel(KinematicModel):
             }
         )
 
+    def dh_rows(self) -> list[dict[str, Any]]:
+        """:attr:`dh` as one dict a joint, built from the table without pandas."""
+        columns = zip(self.table.theta, self.table.d, self.table.a, self.table.alpha)
+        return [
+            {"joint": joint, "type": kind, "theta": float(theta), "d": float(d), "a": float(a), "alpha": float(alpha)}
+            for joint, kind, (theta, d, a, alpha) in zip(self.joint_names, self.joint_types, columns)
+        ]
+
     def _hand_positions(self, q: np.ndarray) -> np.ndarray:
         return self.kinematics.hand_positions(q)
 

@@ -25,7 +25,7 @@ import numpy as np
 from motionpred.framework.kinematics.body_frames import arm_length, first_of_part, last_of_part, shoulder_frame
 from motionpred.framework.kinematics.dh import DHTable, frame_pose
 from motionpred.framework.model import KinematicModel
-from motionpred.framework.report.drawing import SEGMENT_COLORS, segment_kinds
+from motionpred.framework.report.segment_colors import SEGMENT_COLORS, segment_kinds
 
 #: Capsule radius of each segment kind of the chain, as a share of the arm length.
 SEGMENT_RADIUS: dict[str, float] = {

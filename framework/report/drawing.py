@@ -40,28 +40,8 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 from motionpred.framework.model import KinematicModel
+from motionpred.framework.report.segment_colors import SEGMENT_COLORS, segment_kinds
 from motionpred.framework.results.atomic import write_atomic
-
-#: The segment kind drawn after a joint of each body part.
-SEGMENT_OF_PART: dict[str, str] = {
-    "torso": "spine",
-    "clavicle": "clavicle",
-    "shoulder": "upper arm",
-    "elbow": "forearm",
-    "forearm": "forearm",
-    "wrist": "hand",
-    "other": "other",
-}
-
-#: Colours of the segment kinds.
-SEGMENT_COLORS: dict[str, str] = {
-    "spine": "#4c72b0",
-    "clavicle": "#8172b2",
-    "upper arm": "#dd8452",
-    "forearm": "#55a868",
-    "hand": "#c44e52",
-    "other": "#7f7f7f",
-}
 
 #: Camera of the 3-D views: elevation and azimuth (deg). Azimuth -60 looks from the front (+x) right (-y),
 #: closer to the right side than to the front, so that a forward reach (along x) reads across the picture;
@@ -90,11 +70,6 @@ PANEL_HEIGHT_SHARE = 0.75
 #: mplot3d's zoom of a 3-D box in its axes.
 BOX_ZOOM = 1.2
 SHADOW_COLOR = "#c8c8c8"
-
-
-def segment_kinds(model: KinematicModel) -> list[str]:
-    """The segment kind after each joint, length n (see :data:`SEGMENT_OF_PART`)."""
-    return [SEGMENT_OF_PART.get(part, "other") for part in model.parts]
 
 
 def new_figure(width: float, height: float) -> Figure:

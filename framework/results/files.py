@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import csv
 import json
 from dataclasses import asdict
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Mapping, TextIO
 
 import numpy as np
 from motionpred.framework.dynamics.pin_models import GRAVITY
@@ -32,29 +33,50 @@ def write_csv(path: Path, table: pd.DataFrame) -> None:
     write_atomic(path, lambda stream: table.to_csv(stream, index=False, lineterminator="\n"))
 
 
-def trajectory_table(run: Run, duration: float = 1.0) -> pd.DataFrame:
-    """One row per instant: t, every joint (deg for revolute, cm for prismatic), hand, path point, distance,
-    then the joints' velocities, accelerations (for a movement of ``duration`` s) and torques where known
-    (:func:`~motionpred.framework.results.dynamics_outputs.motion_columns`)."""
-    import pandas as pd
+def write_columns(path: Path, columns: Mapping[str, np.ndarray]) -> None:
+    """Float columns of one length as CSV, atomically: the text :func:`write_csv` writes for the same
+    columns as a DataFrame (each value as numpy prints it, NaN as an empty field), without importing pandas."""
+    names = list(columns)
+    cells = [np.asarray(columns[name], dtype=float) for name in names]
+    texts = [values.astype(str) for values in cells]
+    for values, text in zip(cells, texts):
+        text[np.isnan(values)] = ""
 
+    def write(stream: TextIO) -> None:
+        writer = csv.writer(stream, lineterminator="\n")
+        writer.writerow(names)
+        writer.writerows(zip(*texts))
+
+    write_atomic(path, write)
+
+
+def trajectory_columns(run: Run, duration: float = 1.0) -> dict[str, np.ndarray]:
+    """The columns (T,) of trajectory.csv, in order: t, every joint (deg for revolute, cm for prismatic), hand,
+    path point, distance, then the joints' velocities, accelerations (for a movement of ``duration`` s) and
+    torques where known (:func:`~motionpred.framework.results.dynamics_outputs.motion_columns`)."""
     problem = run.problem
     model = problem.model
     samples = problem.samples(run.result.z)
-    table = pd.DataFrame({"t": problem.context.times})
+    columns: dict[str, np.ndarray] = {"t": np.asarray(problem.context.times, dtype=float)}
     for index, name in enumerate(model.joint_names):
         values = samples.q[0][:, index]
         if model.revolute[index]:
-            table[f"{name}_deg"] = np.degrees(values)
+            columns[f"{name}_deg"] = np.degrees(values)
         else:
-            table[f"{name}_cm"] = values
+            columns[f"{name}_cm"] = values
     for axis, key in enumerate("xyz"):
-        table[f"hand_{key}_cm"] = samples.hand[:, axis]
+        columns[f"hand_{key}_cm"] = samples.hand[:, axis]
     for axis, key in enumerate("xyz"):
-        table[f"path_{key}_cm"] = problem.context.path[:, axis]
-    table["distance_cm"] = np.linalg.norm(samples.hand - problem.context.path, axis=1)
-    extra = motion_columns(problem, samples, duration)
-    return pd.concat([table, pd.DataFrame(extra)], axis=1)
+        columns[f"path_{key}_cm"] = problem.context.path[:, axis]
+    columns["distance_cm"] = np.linalg.norm(samples.hand - problem.context.path, axis=1)
+    return {**columns, **motion_columns(problem, samples, duration)}
+
+
+def trajectory_table(run: Run, duration: float = 1.0) -> pd.DataFrame:
+    """:func:`trajectory_columns` as a DataFrame, one row per instant."""
+    import pandas as pd
+
+    return pd.DataFrame(trajectory_columns(run, duration))
 
 
 def problem_record(run: Run, config: dict[str, Any]) -> dict[str, Any]:
@@ -74,7 +96,7 @@ def problem_record(run: Run, config: dict[str, Any]) -> dict[str, Any]:
             "label": model.label,
             "dh": {
                 "convention": "standard DH: Rz(theta + q) Tz(d) Tx(a) Rx(alpha); prismatic joints add q to d",
-                "rows": model.dh.to_dict(orient="records"),
+                "rows": model.dh_rows(),
             },
             "base_pose": getattr(getattr(model, "table", None), "base", np.eye(4)),
             "tool": model.tool,
@@ -194,7 +216,7 @@ def write_run(directory: Path, run: Run, metrics: dict[str, Any], config: dict[s
     """Write trajectory.csv, problem.json, then result.json (last, so its presence means a complete run)."""
     directory = Path(directory)
     written = [directory / TRAJECTORY_FILE, directory / PROBLEM_FILE, directory / RESULT_FILE]
-    write_csv(written[0], trajectory_table(run, float(config.get("duration", 1.0))))
+    write_columns(written[0], trajectory_columns(run, float(config.get("duration", 1.0))))
     write_json(written[1], problem_record(run, config))
     write_json(written[2], result_record(run, metrics, config))
     return written
