@@ -2,17 +2,21 @@
 
 Each repeat is a fresh process (the kernel cache warm, the environment as a user has
 it: no thread variables set) that runs the seed's 21-DOF example through the
-``motionpred`` command's own entry (:func:`motionpred.framework.cli.main.main`,
+``motionpred`` console script's own entry (:func:`motionpred.framework.cli.launch.main`,
 ``plots=false``), with a timer around each phase:
 
 * ``interpreter``: ``python -c pass``, timed in processes of its own;
-* ``imports``: importing the command's module (Hydra, OmegaConf, the config code);
+* ``imports``: importing the command's module (Hydra, OmegaConf, the config code) and the modules
+  the job imports as it goes, imported here up front to put timers in them (the pipeline, the
+  metrics and the result files, with what they import: the scene's clearance, ...);
 * ``plugin registration``: the command-line check that loads the plugin packages and their
   config folders (:func:`~motionpred.framework.config.guard.preflight`);
 * ``Hydra compose``: from the check to the job's first line (composing the config, the output folder);
-* ``plugin build``, ``posture prediction``, ``kernel loading``, ``solve``: the run
-  (:func:`~motionpred.framework.run.pipeline.run`; the last three as the run reports them);
-* ``problem build``: building the problem (end postures aside);
+* ``plugin build`` (which imports the solver's numerics: numba, scipy.linalg), ``problem build``
+  (its end postures aside), ``posture prediction`` (the run's ``posture_seconds``), ``solve``
+  (the solve strategy's wall time): the run (:func:`~motionpred.framework.run.pipeline.run`);
+* ``kernel loading``: numba loading its cached kernels during any of the phases of the job
+  (:func:`~motionpred.framework.numerics.kernel_timing.kernel_seconds`), left out of each of them;
 * ``dense samples``, ``metrics: realism``, ``metrics: criteria``, ``metrics: clearance``, ``metrics: rest``;
 * ``writing files``: trajectory.csv, problem.json, result.json;
 * ``job: rest``: the rest of the job (checking the scene, the summary);
@@ -71,13 +75,14 @@ def timed(owner, name, phase):
 
 
 import motionpred.framework.cli.main as main
-
-spent["imports"] = time.perf_counter() - began
 import motionpred.framework.results.files as files
-from motionpred.framework.numerics.kernel_timing import kernel_seconds
-from motionpred.framework.solve_strategy import SolveStrategy
+from motionpred.framework.cli.launch import main as console_script
 import motionpred.framework.results.metrics as metrics
 import motionpred.framework.run.pipeline as pipeline
+from motionpred.framework.numerics.kernel_timing import kernel_seconds
+from motionpred.framework.solve_strategy import SolveStrategy
+
+spent["imports"] = time.perf_counter() - began
 
 timed(main, "preflight", "plugin registration")
 timed(main, "predict", "job")
@@ -104,7 +109,7 @@ pipeline.run = recording_run
 sys.argv = ["motionpred", "plots=false", "hydra.run.dir=" + sys.argv[1]]
 command = time.perf_counter()
 try:
-    main.main()
+    console_script()
 except SystemExit as stop:
     if stop.code:
         raise

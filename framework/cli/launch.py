@@ -4,11 +4,13 @@ Hydra's own ``--help`` composes every option of every config group (seconds);
 this one lists the groups' options from the config folders (motionpred's
 ``conf/`` and those of installed plugin packages) and the top-level fields
 with their comments from ``conf/config.yaml``, in a fraction of that.
-``--hydra-help`` still gives Hydra's.
+``--hydra-help`` still gives Hydra's. When the run is done, the objects still alive are
+left to the process's exit (:func:`leave_the_heap_to_the_exit`).
 """
 
 from __future__ import annotations
 
+import gc
 import sys
 from pathlib import Path
 
@@ -74,4 +76,18 @@ def main() -> None:
         return
     from motionpred.framework.cli.main import main as run_app
 
-    run_app()
+    try:
+        run_app()
+    finally:
+        leave_the_heap_to_the_exit()
+
+
+def leave_the_heap_to_the_exit() -> None:
+    """Freeze the objects alive now (:func:`gc.freeze`), for the end of the command.
+
+    The interpreter's finalization runs full garbage collections over everything still alive; after a
+    solve (numba's typing and target contexts, the loaded kernels) they take 0.3-0.5 s, a sixth of a
+    seed run. Frozen objects are skipped by them and freed with the process. Called when the work is
+    done and its files are closed (atexit handlers, which flush the logs, still run).
+    """
+    gc.freeze()
