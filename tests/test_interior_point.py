@@ -8,6 +8,10 @@ Gauss-Newton SQP's optima (the plain numpy path).
 
 from __future__ import annotations
 
+import ast
+import os
+import subprocess
+import sys
 from functools import lru_cache
 from pathlib import Path
 
@@ -283,6 +287,41 @@ def test_cache_folder_is_the_user_cache_unless_numba_cache_dir_is_set(monkeypatc
     assert numba_cache.cache_folder() == tmp_path / "home" / ".cache" / "motionpred" / "numba"
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "chosen"))
     assert numba_cache.cache_folder() == tmp_path / "chosen"
+
+
+#: Solves the seed example with the interior point in a fresh process; prints numba's optimization level and
+#: the optimum's design vector, to the last bit.
+OPT_LEVEL_RUN = """
+import numba
+from motionpred.framework.run.pipeline import run
+from motionpred.framework.testing import composed_config
+result = run(composed_config(["n_time=11"])).result
+print(int(numba.config.OPT), result.iterations, [value.hex() for value in result.z])
+"""
+
+
+def run_at_opt_level(tmp_path: Path, level: str | None) -> tuple[int, int, list[str]]:
+    """numba's level, the iterations and the optimum of :data:`OPT_LEVEL_RUN` with ``NUMBA_OPT=level`` (unset
+    for None), compiled into a cache folder of its own."""
+    environment = {key: value for key, value in os.environ.items() if key != "NUMBA_OPT"}
+    environment["NUMBA_CACHE_DIR"] = str(tmp_path / f"cache-{level}")
+    if level is not None:
+        environment["NUMBA_OPT"] = level
+    completed = subprocess.run(
+        [sys.executable, "-c", OPT_LEVEL_RUN], capture_output=True, text=True, env=environment, timeout=600
+    )
+    assert completed.returncode == 0, completed.stderr
+    opt, iterations, z = completed.stdout.strip().split("\n")[-1].split(" ", 2)
+    return int(opt), int(iterations), ast.literal_eval(z)
+
+
+@pytest.mark.slow
+def test_the_kernels_compile_at_level_1_unless_numba_opt_is_set_with_the_same_optimum(tmp_path: Path) -> None:
+    ours = run_at_opt_level(tmp_path, None)
+    numba_default = run_at_opt_level(tmp_path, "3")
+    assert ours[0] == int(numba_cache.KERNEL_OPT_LEVEL) == 1 and numba_default[0] == 3
+    assert ours[1] == numba_default[1] > 5
+    assert ours[2] == numba_default[2]  # the same design vector to the last bit
 
 
 def test_a_model_without_a_dh_table_uses_its_own_kinematics() -> None:
