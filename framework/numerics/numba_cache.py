@@ -29,9 +29,10 @@ def cache_folder() -> Path:
 
 
 #: LLVM's optimization level for the kernels where the user has not set ``NUMBA_OPT`` (numba's default
-#: is 3). At 1 the first run compiles its kernels in 30 % less time (6.9 s against 9.8 s for the seed
-#: run's) and the seed solve takes as long (29-33 ms CPU at either level); the results are the same to
-#: the last bit, since without fast-math LLVM may not reorder floating-point operations at any level.
+#: is 3). At 1 a first ``motionpred`` run compiles its kernels in 10-15 % less time (8.1-8.7 s against
+#: 9.7-9.8 s; most of a compile is numba's typing and lowering, which no level changes) and the seed solve
+#: takes as long (29-33 ms CPU at either level); the results are the same to the last bit, since without
+#: fast-math LLVM may not reorder floating-point operations at any level.
 KERNEL_OPT_LEVEL = "1"
 
 os.environ.setdefault("NUMBA_CACHE_DIR", str(cache_folder()))
