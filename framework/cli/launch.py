@@ -86,7 +86,7 @@ def leave_the_heap_to_the_exit() -> None:
     """Freeze the objects alive now (:func:`gc.freeze`), for the end of the command.
 
     The interpreter's finalization runs full garbage collections over everything still alive; after a
-    solve (numba's typing and target contexts, the loaded kernels) they take 0.3-0.5 s, a sixth of a
+    solve (numba's typing and target contexts, the loaded kernels) they take 0.3-0.7 s, up to a quarter of a
     seed run. Frozen objects are skipped by them and freed with the process. Called when the work is
     done and its files are closed (atexit handlers, which flush the logs, still run).
     """
