@@ -15,7 +15,7 @@ every job or target is accounted for exactly once: summary.csv has one row per
 job number / target index, no more, no fewer; for the sweep, every job folder
 holds a result.json; for the batch, batch_rows.jsonl holds each target's row
 once. Also the summary's memory per row (the batch keeps every row until it
-writes the summary; :data:`motionpred.framework.run.batch_limits.MAX_TARGETS`).
+writes the summary; :data:`motionpred.framework.run.batch.limits.MAX_TARGETS`).
 
 Usage::
 

@@ -16,7 +16,7 @@ Rows (with their targets; medians of repeated measurements):
   problem by scipy (L-BFGS-B, the seed's DOT role; SLSQP on a bounds-only problem is
   reported too when it gets anywhere).
 * a ``sweep_targets``-style reach study of 1000 targets (a 10 x 10 x 10 grid in front of
-  and beside the body) in one process (``motionpred.framework.run.batch``, every target reported and
+  and beside the body) in one process (``motionpred.framework.run.batch.driver``, every target reported and
   feasible; <= 40 s wall); baseline: the same batch with ``solver=scipy_slsqp`` (SLSQP) on an
   evenly spread subset of the targets, its wall time scaled to the full count; beside it the same
   batch with ``warm_start=True`` (wall time, iterations incl. discarded warm attempts). ``--reach
@@ -65,7 +65,7 @@ from motionpred.framework.kinematics import dh  # noqa: E402
 from motionpred.framework.model import KinematicModel  # noqa: E402
 from motionpred.framework.registry import REGISTRY  # noqa: E402
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory  # noqa: E402
-from motionpred.framework.run.batch import default_workers, grid_targets, run_batch  # noqa: E402
+from motionpred.framework.run.batch.driver import default_workers, grid_targets, run_batch  # noqa: E402
 from motionpred.framework.run.pipeline import END_POSTURE_TIGHTENING, build_plugins, build_problem  # noqa: E402
 from motionpred.framework.run.posture import predict_posture  # noqa: E402
 from motionpred.framework.run_record import Run  # noqa: E402

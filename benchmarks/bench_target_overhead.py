@@ -1,6 +1,6 @@
 """What one target of a batch reach study costs, part by part: assembly, posture, solve, metrics, row.
 
-A batch worker (:func:`motionpred.framework.run.batch_solve.solve_target`) spends each target's time in
+A batch worker (:func:`motionpred.framework.run.batch.solve.solve_target`) spends each target's time in
 five parts, timed here one by one on the targets of a small grid, with the plugins built once:
 
 * assembly: :func:`motionpred.framework.run.pipeline.build_problem` less its posture prediction
@@ -11,11 +11,11 @@ five parts, timed here one by one on the targets of a small grid, with the plugi
 * metrics: :func:`motionpred.framework.results.metrics.dense_trajectory` and
   :func:`~motionpred.framework.results.metrics.compute_metrics` (distances, measures, realism);
 * row: :func:`motionpred.framework.results.files.result_record` and
-  :func:`motionpred.framework.run.batch_solve.target_row`.
+  :func:`motionpred.framework.run.batch.solve.target_row`.
 
 Every part but the solve runs ``--inner`` times per target (the median kept); the figures are
 the medians and means over the grid's targets, in ms per target. ``--summary FILE`` also runs
-the grid through :func:`motionpred.framework.run.batch.run_batch` (one process) and writes its
+the grid through :func:`motionpred.framework.run.batch.driver.run_batch` (one process) and writes its
 summary table, for comparing two versions' numbers with ``compare_summaries.py``.
 
 Run (one BLAS thread, as a batch worker)::
@@ -42,8 +42,8 @@ from motionpred.framework.config.settings import Settings  # noqa: E402
 from motionpred.framework.errors import UserError  # noqa: E402
 from motionpred.framework.results.files import result_record  # noqa: E402
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings  # noqa: E402
-from motionpred.framework.run.batch import grid_targets, run_batch  # noqa: E402
-from motionpred.framework.run.batch_solve import target_row  # noqa: E402
+from motionpred.framework.run.batch.driver import grid_targets, run_batch  # noqa: E402
+from motionpred.framework.run.batch.solve import target_row  # noqa: E402
 from motionpred.framework.run.pipeline import build_plugins, build_problem  # noqa: E402
 from motionpred.framework.run_record import Plugins, Run  # noqa: E402
 from motionpred.framework.solve_strategy import SolveStrategy  # noqa: E402

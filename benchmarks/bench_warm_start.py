@@ -4,7 +4,7 @@ Solves the targets of a reach grid in grid order in this one process, each
 twice in turn: from the cold start (the parameterization's initial guess) and
 warm (``batch.warm_start``: from its nearest solved neighbour's motion, shifted to
 its own end postures; the cold start where that fails), exactly as a batch task
-does (:func:`motionpred.framework.run.batch_solve.solve_target`). Alternating
+does (:func:`motionpred.framework.run.batch.solve.solve_target`). Alternating
 the two per target and timing each by the process's CPU time
 (``time.process_time``) keeps the comparison fair on a loaded, shared machine,
 where a wall-time ratio of two batches run one after the other is not. Prints
@@ -28,10 +28,10 @@ import time  # noqa: E402
 from collections import Counter  # noqa: E402
 
 import numpy as np  # noqa: E402
-from motionpred.framework.run.batch import grid_targets  # noqa: E402
-from motionpred.framework.run.batch_solve import solve_target  # noqa: E402
+from motionpred.framework.run.batch.driver import grid_targets  # noqa: E402
+from motionpred.framework.run.batch.solve import solve_target  # noqa: E402
+from motionpred.framework.run.batch.warm_start import WarmStarts  # noqa: E402
 from motionpred.framework.run.pipeline import build_plugins  # noqa: E402
-from motionpred.framework.run.warm_start import WarmStarts  # noqa: E402
 from motionpred.framework.testing import composed_config  # noqa: E402
 
 #: The reach-study grid of benchmarks/bench_performance.py (cm): 10 x 10 x 10 targets, x slowest.

@@ -1,4 +1,4 @@
-"""Batch mode (motionpred.framework.run.batch, the motionpred-batch command): many targets of one config."""
+"""Batch mode (motionpred.framework.run.batch.driver, the motionpred-batch command): many targets of one config."""
 
 from __future__ import annotations
 
@@ -18,7 +18,8 @@ from motionpred.framework.config.targets import ENVIRONMENT
 from motionpred.framework.errors import UserError
 from motionpred.framework.results.aggregate import SUMMARY_FILE
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory
-from motionpred.framework.run import batch, pipeline
+from motionpred.framework.run import pipeline
+from motionpred.framework.run.batch import driver as batch
 from motionpred.framework.run.pipeline import run
 from motionpred.framework.run.run_lock import LOCK_FILE
 from motionpred.framework.testing import composed_config

@@ -16,9 +16,10 @@ import pytest
 from motionpred.framework.cli.batch import main as batch_main
 from motionpred.framework.errors import UserError
 from motionpred.framework.results.aggregate import SUMMARY_FILE
-from motionpred.framework.run import batch, pipeline
-from motionpred.framework.run.batch_resume import ROWS_FILE, finished_rows
-from motionpred.framework.run.batch_schedule import Schedule
+from motionpred.framework.run import pipeline
+from motionpred.framework.run.batch import driver as batch
+from motionpred.framework.run.batch.resume import ROWS_FILE, finished_rows
+from motionpred.framework.run.batch.schedule import Schedule
 from motionpred.framework.testing import composed_config
 
 #: A quick problem: the seed's 21-DOF formulation on 9 instants (default Gauss-Newton SQP).

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from motionpred.framework.errors import UserError
-from motionpred.framework.run.batch_resume import ROWS_FILE, RowJournal, finished_rows
+from motionpred.framework.run.batch.resume import ROWS_FILE, RowJournal, finished_rows
 
 ROW = {"job": 0, "status": "success", "target_x": 1.0, "target_y": 2.0, "target_z": 3.0}
 

@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from motionpred.framework.run import batch
-from motionpred.framework.run.batch_resume import ROWS_FILE
+from motionpred.framework.run.batch import driver as batch
+from motionpred.framework.run.batch.resume import ROWS_FILE
 from motionpred.framework.testing import composed_config
 
 ray = pytest.importorskip("ray")

@@ -11,8 +11,8 @@ from motionpred.framework.cli.batch import batch as run_batch_command
 from motionpred.framework.config.settings import Settings
 from motionpred.framework.errors import UserError
 from motionpred.framework.report.envelope_plots import ENVELOPE_FILE, SLICES_FILE, envelope_table, plane, write_envelope
-from motionpred.framework.run import batch
-from motionpred.framework.run.envelope import (
+from motionpred.framework.run.batch import driver as batch
+from motionpred.framework.run.batch.envelope import (
     DEFAULT_SCREEN_CM,
     EnvelopeSettings,
     envelope_axes,

@@ -156,7 +156,7 @@ def test_no_module_imports_itself_back_at_its_top() -> None:
         - {module}
         for module, path in modules.items()
     }
-    assert "run.pipeline" in graph["run.batch_solve"] and "run_record" in graph["results.metrics"]
+    assert "run.pipeline" in graph["run.batch.solve"] and "run_record" in graph["results.metrics"]
     order = list(graphlib.TopologicalSorter(graph).static_order())
     assert len(order) == len(modules)
 

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from motionpred.framework.run import batch
-from motionpred.framework.run.batch_executors import RAY_TASKS_PER_CPU
-from motionpred.framework.run.batch_resume import ROWS_FILE
+from motionpred.framework.run.batch import driver as batch
+from motionpred.framework.run.batch.executors import RAY_TASKS_PER_CPU
+from motionpred.framework.run.batch.resume import ROWS_FILE
 from motionpred.framework.testing import composed_config
 
 ray = pytest.importorskip("ray")

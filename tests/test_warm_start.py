@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from motionpred.framework.run import batch
-from motionpred.framework.run.batch_solve import WarmSolve
+from motionpred.framework.run.batch import driver as batch
+from motionpred.framework.run.batch.solve import WarmSolve
+from motionpred.framework.run.batch.warm_start import COLD, COLD_AFTER_WARM, WARM, WarmStarts
 from motionpred.framework.run.pipeline import build_plugins, build_problem
-from motionpred.framework.run.warm_start import COLD, COLD_AFTER_WARM, WARM, WarmStarts
 from motionpred.framework.solve_strategy import SolveStrategy, StrategySettings
 from motionpred.framework.solver import Solver, SolveResult, SolveStatus
 from motionpred.framework.testing import composed_config

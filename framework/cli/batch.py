@@ -93,17 +93,23 @@ from motionpred.framework.results.provenance import (  # noqa: E402
     machine,
     package_versions,
 )
-from motionpred.framework.run.batch import BATCH_INFO_FILE, batch_targets, default_workers, run_batch, write_batch  # noqa: E402
-from motionpred.framework.run.batch_executors import EXECUTORS  # noqa: E402
-from motionpred.framework.run.batch_resume import ROWS_FILE, finished_rows  # noqa: E402
-from motionpred.framework.run.envelope import EnvelopeSettings, effort_note, envelope_centre  # noqa: E402
+from motionpred.framework.run.batch.driver import (  # noqa: E402
+    BATCH_INFO_FILE,
+    batch_targets,
+    default_workers,
+    run_batch,
+    write_batch,
+)
+from motionpred.framework.run.batch.envelope import EnvelopeSettings, effort_note, envelope_centre  # noqa: E402
+from motionpred.framework.run.batch.executors import EXECUTORS  # noqa: E402
+from motionpred.framework.run.batch.resume import ROWS_FILE, finished_rows  # noqa: E402
 from motionpred.framework.run.pipeline import build_plugins  # noqa: E402
 from motionpred.framework.run.run_lock import FolderRefused, held  # noqa: E402
 from omegaconf import OmegaConf, open_dict  # noqa: E402
 from omegaconf.errors import OmegaConfBaseException  # noqa: E402
 
 PROG = "motionpred-batch"
-#: The batch settings and their defaults (``workers`` None: :func:`motionpred.framework.run.batch.default_workers`).
+#: The batch settings and their defaults (``workers`` None: :func:`motionpred.framework.run.batch.driver.default_workers`).
 SETTINGS: dict[str, Any] = {
     "targets": "grid",
     "x": None,

@@ -123,7 +123,7 @@ TABLE_COLUMNS: tuple[tuple[str, str, float], ...] = (
 SETUP_COLUMNS = ("model", "trajectory", "objectives", "solver")
 #: Words of experiment names and overrides as a reader writes them.
 READABLE_WORDS = {"dof": "DOF", "dot": "DOT", "sqp": "SQP", "ipopt": "IPOPT"}
-#: The info file a batch writes (``motionpred.framework.run.batch.BATCH_INFO_FILE``; report/ does not import run/).
+#: The info file a batch writes (``motionpred.framework.run.batch.driver.BATCH_INFO_FILE``; report/ does not import run/).
 BATCH_INFO_FILE = "batch_info.json"
 PDF_FILE = "report.pdf"
 #: Distinct reach ratios from which the report plots trunk motion against the reach ratio.

@@ -246,7 +246,7 @@ def solve_config(
     """Build the motion problem of ``config`` with ``plugins``, solve it and time it: the one run flow.
 
     Used by :func:`run` and by each target of a batch
-    (:func:`motionpred.framework.run.batch_solve.solve_target`). The result's ``posture_seconds`` is
+    (:func:`motionpred.framework.run.batch.solve.solve_target`). The result's ``posture_seconds`` is
     the end postures' prediction, ``kernel_seconds`` the loading and compiling of compiled kernels
     (:func:`kernel_seconds`) since ``kernels``, and ``total_seconds`` the wall time since ``began``
     (:func:`time.perf_counter`), both read where the caller's run began. The caller limits the BLAS and

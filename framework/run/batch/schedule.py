@@ -15,7 +15,7 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Any, Callable
 
-from motionpred.framework.run.batch_solve import Item
+from motionpred.framework.run.batch.solve import Item
 
 
 @dataclass

@@ -39,7 +39,7 @@ from motionpred.framework.kinematics.body_frames import arm_length, shoulder_cen
 from motionpred.framework.measures import discomfort, displacement
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.objective import MotionContext, Samples
-from motionpred.framework.run.batch_limits import MAX_TARGETS, target_count
+from motionpred.framework.run.batch.limits import MAX_TARGETS, target_count
 from motionpred.framework.run.posture import OutOfReach, predict_posture
 from motionpred.framework.run_record import Plugins
 

@@ -5,7 +5,7 @@ folder, several files) per target; for a reach study of hundreds of targets
 that overhead dominates. Here the plugins are built once per worker, each
 target's problem is assembled, solved and timed in turn (the same
 :func:`motionpred.framework.run.pipeline.solve_config` as ``motionpred``;
-:mod:`motionpred.framework.run.batch_solve`), and every target becomes one row of
+:mod:`motionpred.framework.run.batch.solve`), and every target becomes one row of
 ``summary.csv``: the columns of a sweep's summary
 (:func:`motionpred.framework.results.aggregate.flatten_result`: status, plugins,
 ``target_x/y/z``, every metric of result.json) with the target's index as ``job``.
@@ -13,7 +13,7 @@ target's problem is assembled, solved and timed in turn (the same
 Statuses, as a sweep's: ``success``, ``not_converged``; ``error`` for a target that
 cannot be solved (out of reach, a failed posture prediction) with its message;
 ``crashed`` for a target whose worker died twice (it is retried once,
-:mod:`motionpred.framework.run.batch_schedule`); ``missing`` for the targets not solved
+:mod:`motionpred.framework.run.batch.schedule`); ``missing`` for the targets not solved
 when the batch was interrupted. The report is a sweep's
 (:func:`motionpred.framework.report.report.write_report`); the first ``files`` targets also get
 their run files (trajectory.csv, problem.json, result.json,
@@ -21,7 +21,7 @@ their run files (trajectory.csv, problem.json, result.json,
 
 Targets come from a grid (:func:`grid_targets`) or a CSV file with columns
 ``x, y, z`` in cm (:func:`read_targets`), both bounded
-(:mod:`motionpred.framework.run.batch_limits`).
+(:mod:`motionpred.framework.run.batch.limits`).
 """
 
 from __future__ import annotations
@@ -42,17 +42,17 @@ from motionpred.framework.errors import UserError
 from motionpred.framework.results.aggregate import CRASHED, LEADING_COLUMNS, MISSING, SUMMARY_FILE
 from motionpred.framework.results.files import plugin_choices, write_csv, write_json
 from motionpred.framework.results.provenance import git_commit, package_versions, versions_text
-from motionpred.framework.run.batch_executors import EXECUTORS, solve_in_process, solve_in_processes, solve_on_ray
-from motionpred.framework.run.batch_limits import (
+from motionpred.framework.run.batch.envelope import EnvelopeSettings, envelope_axes
+from motionpred.framework.run.batch.executors import EXECUTORS, solve_in_process, solve_in_processes, solve_on_ray
+from motionpred.framework.run.batch.limits import (
     MAX_AXIS_VALUES,
     MAX_TARGET_FILE_BYTES,
     MAX_TARGETS,
     target_count,
 )
-from motionpred.framework.run.batch_resume import RowJournal
-from motionpred.framework.run.batch_schedule import Schedule
-from motionpred.framework.run.batch_solve import Item, target_row
-from motionpred.framework.run.envelope import EnvelopeSettings, envelope_axes
+from motionpred.framework.run.batch.resume import RowJournal
+from motionpred.framework.run.batch.schedule import Schedule
+from motionpred.framework.run.batch.solve import Item, target_row
 from motionpred.framework.run.pipeline import build_plugins
 
 BATCH_INFO_FILE = "batch_info.json"
@@ -71,7 +71,7 @@ def axis_values(field: str, spec: Any) -> np.ndarray:
     ``spec`` is a number, a list of numbers, a comma-separated string
     (``"20,35,50"``) or an inclusive range ``"start:stop:step"`` (``"20:50:5"``
     gives 20, 25, ..., 50; the step may be negative). A range of more than
-    :data:`~motionpred.framework.run.batch_limits.MAX_AXIS_VALUES` values is refused before
+    :data:`~motionpred.framework.run.batch.limits.MAX_AXIS_VALUES` values is refused before
     anything is allocated.
     """
     try:
@@ -113,7 +113,7 @@ def axis_values(field: str, spec: Any) -> np.ndarray:
 def grid_targets(x: Any, y: Any, z: Any) -> np.ndarray:
     """Every combination of the axis values (:func:`axis_values`), x slowest, z fastest; shape (N, 3) cm.
 
-    A grid of more than :data:`~motionpred.framework.run.batch_limits.MAX_TARGETS` targets is
+    A grid of more than :data:`~motionpred.framework.run.batch.limits.MAX_TARGETS` targets is
     refused before it is built.
     """
     axes = [axis_values(f"batch.{name}", spec) for name, spec in zip(AXES, (x, y, z))]
@@ -125,8 +125,8 @@ def read_targets(path: str | Path) -> np.ndarray:
     """Targets from a CSV file with columns ``x, y, z`` (cm; other columns are ignored), shape (N, 3).
 
     The file must be a regular file of at most
-    :data:`~motionpred.framework.run.batch_limits.MAX_TARGET_FILE_BYTES` bytes with at most
-    :data:`~motionpred.framework.run.batch_limits.MAX_TARGETS` rows (a FIFO, a device or a
+    :data:`~motionpred.framework.run.batch.limits.MAX_TARGET_FILE_BYTES` bytes with at most
+    :data:`~motionpred.framework.run.batch.limits.MAX_TARGETS` rows (a FIFO, a device or a
     directory is named as such).
     """
     path = require_regular_file(f"batch.targets: {path}", Path(path), MAX_TARGET_FILE_BYTES)
@@ -157,7 +157,7 @@ def batch_targets(settings: Mapping[str, Any], config: Mapping[str, Any]) -> np.
     """The targets a batch's settings name: ``targets`` ``grid`` (axes ``x``, ``y``, ``z``) or a CSV file.
 
     A reach envelope's config (an ``envelope`` node) gives its grid
-    (:func:`motionpred.framework.run.envelope.envelope_axes`) where no axis is given. A grid axis
+    (:func:`motionpred.framework.run.batch.envelope.envelope_axes`) where no axis is given. A grid axis
     left out takes the values of the config's sweep (``hydra.sweeper.params`` entry
     ``grid.<axis>``, as in ``+experiment=sweep_targets``), else the config's target coordinate.
     """
@@ -221,10 +221,10 @@ def run_batch(
         Called as ``progress(done, total, status_counts, elapsed_seconds)`` after each row.
     executor : str
         ``local`` (this process or local worker processes) or ``ray`` (Ray tasks;
-        :func:`motionpred.framework.run.batch_executors.solve_on_ray`).
+        :func:`motionpred.framework.run.batch.executors.solve_on_ray`).
     warm_start : bool
         Solve each task's targets in order, each from its nearest target solved before it
-        (:mod:`motionpred.framework.run.warm_start`), the cold start where that fails.
+        (:mod:`motionpred.framework.run.batch.warm_start`), the cold start where that fails.
     ray_address : str, optional
         With ``ray``: the cluster to connect to; None starts a local instance of ``workers`` CPUs.
     finished : mapping, optional

@@ -1,6 +1,6 @@
 """Where a batch's tasks run: in the batch's own process, in local worker processes, or as Ray tasks.
 
-Every executor takes tasks from a :class:`~motionpred.framework.run.batch_schedule.Schedule`
+Every executor takes tasks from a :class:`~motionpred.framework.run.batch.schedule.Schedule`
 and hands it each target's row as soon as it is solved; a worker that dies is
 reported to the schedule (:meth:`Schedule.lost`), which decides what is retried.
 
@@ -28,8 +28,8 @@ from typing import Any, Iterator, Mapping, cast
 
 from motionpred.framework.errors import UserError
 from motionpred.framework.results.provenance import config_digest
-from motionpred.framework.run.batch_schedule import Schedule, Task
-from motionpred.framework.run.batch_solve import solve_task
+from motionpred.framework.run.batch.schedule import Schedule, Task
+from motionpred.framework.run.batch.solve import solve_task
 from motionpred.framework.run.pipeline import build_plugins
 from motionpred.framework.run_record import Plugins
 

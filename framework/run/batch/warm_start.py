@@ -7,7 +7,7 @@ postures (for B-splines, the coefficients on the straight line between them),
 so ``z0_new + (z_neighbour - z0_neighbour)`` keeps the neighbour's shape of the
 motion and moves its ends to the new target's (re-predicted) end postures. The
 start is clipped to the new problem's bounds. Where the solve from it fails, the
-batch solves again from the cold start (:func:`motionpred.framework.run.batch_solve.solve_target`).
+batch solves again from the cold start (:func:`motionpred.framework.run.batch.solve.solve_target`).
 """
 
 from __future__ import annotations

@@ -22,10 +22,10 @@ from motionpred.framework.results.aggregate import flatten_result
 from motionpred.framework.results.atomic import write_atomic
 from motionpred.framework.results.files import error_record, result_record, write_run
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings
-from motionpred.framework.run.envelope import EnvelopeSettings, posture_rows
+from motionpred.framework.run.batch.envelope import EnvelopeSettings, posture_rows
+from motionpred.framework.run.batch.warm_start import COLD, COLD_AFTER_WARM, WARM, WarmStarts, with_start
 from motionpred.framework.run.pipeline import solve_config
 from motionpred.framework.run.threads import limited_threads
-from motionpred.framework.run.warm_start import COLD, COLD_AFTER_WARM, WARM, WarmStarts, with_start
 from motionpred.framework.run_record import Plugins
 from motionpred.framework.solve_strategy import SolveStrategy
 from motionpred.framework.solver import SolveResult
@@ -53,7 +53,7 @@ def solve_target(
     target's problem assembly and solve (the plugins are built once per worker). With ``folder``, the run's files are written there.
 
     With ``warm``, the solve starts from the nearest target solved before it
-    (:class:`~motionpred.framework.run.warm_start.WarmStarts`), and again from the cold start where
+    (:class:`~motionpred.framework.run.batch.warm_start.WarmStarts`), and again from the cold start where
     that fails; the record's ``start`` says which start the reported solve came from
     (``cold``, ``warm``, ``cold_after_warm``) and the metric ``discarded_iterations`` the iterations of
     the attempt that was not kept (its time is in ``solve_seconds`` too). A success is added to ``warm``.
@@ -155,8 +155,8 @@ def solve_task(
         Start each target from its nearest target solved before it in this task.
 
     BLAS and OpenMP use at most the config's ``threads`` threads meanwhile, as in a run. A reach
-    envelope in ``posture`` mode (an ``envelope`` node, :mod:`motionpred.framework.run.envelope`)
-    scores each target's posture instead (:func:`~motionpred.framework.run.envelope.posture_rows`).
+    envelope in ``posture`` mode (an ``envelope`` node, :mod:`motionpred.framework.run.batch.envelope`)
+    scores each target's posture instead (:func:`~motionpred.framework.run.batch.envelope.posture_rows`).
     """
     envelope = EnvelopeSettings.from_config(config)
     if envelope is not None and envelope.mode == "posture":

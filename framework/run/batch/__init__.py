@@ -1,0 +1,1 @@
+"""Batches: many targets of one config solved in worker processes (local or Ray), journaled and reported."""
