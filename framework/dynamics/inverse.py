@@ -14,14 +14,16 @@ cm for prismatic joints, per unit normalized time).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from motionpred.framework.dynamics.anthropometry import Subject
-from motionpred.framework.dynamics.dh_rnea import CompiledDHDynamics
 from motionpred.framework.dynamics.load import Load
 from motionpred.framework.dynamics.segments import CM, PlacedSegment, lumped
 from motionpred.framework.model import KinematicModel
+
+if TYPE_CHECKING:  # numba: imported where the body is built (framework.dynamics.build), not with the plugins
+    from motionpred.framework.dynamics.dh_rnea import CompiledDHDynamics
 
 
 @dataclass
