@@ -60,10 +60,12 @@ def target_summary() -> pd.DataFrame:
     )
 
 
-@pytest.mark.parametrize("fork", [True, False])
+#: Both ways where this machine can fork (Linux with two cores or more, as CI), the one process elsewhere.
+FORK_CASES = [True, False] if forked.can_fork() else [False]
+
+
+@pytest.mark.parametrize("fork", FORK_CASES)
 def test_the_report_has_every_figure_drawn_in_two_processes_or_one(fork, tmp_path, monkeypatch) -> None:
-    if fork and not forked.can_fork():
-        pytest.skip("no fork here")
     monkeypatch.setattr(forked, "can_fork", lambda: fork)
     times = np.linspace(0.0, 1.0, 11)
     summary = target_summary().iloc[:2].assign(folder=["0", "1"])

@@ -144,7 +144,8 @@ def run_command(
     try:
         return command(args)
     except (UserError, OSError) as error:
-        print(f"{prog}: error: {os_error_line(error) if isinstance(error, OSError) else error}", file=sys.stderr)
+        message = os_error_line(error) if isinstance(error, OSError) else " ".join(str(error).split())
+        print(f"{prog}: error: {message}", file=sys.stderr)
         return 2
 
 

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
-from motionpred.framework.cli.errors import os_error_line
+from motionpred.framework.cli.errors import run_command
 from motionpred.framework.errors import UserError
 
 if TYPE_CHECKING:
@@ -70,17 +70,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``motionpred-model``; returns the exit status (0, or 2 on a user error)."""
-    parser = build_parser()
-    try:
-        args = parser.parse_args(argv)
-    except SystemExit as stop:  # argparse has printed its usage line and message
-        return int(stop.code or 0)
-    try:
-        return _run(args)
-    except (UserError, OSError) as error:
-        message = os_error_line(error) if isinstance(error, OSError) else " ".join(str(error).split())
-        print(f"{PROG}: error: {message}", file=sys.stderr)
-        return 2
+    return run_command(PROG, build_parser(), argv, _run)
 
 
 def _run(args: argparse.Namespace) -> int:
