@@ -3,11 +3,13 @@
 Both solve the seed example (santos21 from the all-zero posture toward (41, -55, 32) cm, minimum-jerk
 path, 43 instants, 8 B-spline coefficients with zero end velocities, interior point) in one process,
 each once before the timed repeats (imports, compiled kernels, caches); the figures are the medians
-of ``--repeat`` solves, with the iteration counts, the objective values and their ratio. It also
+of ``--repeat`` solves, with the iteration counts, the objective values and their ratio. The torque
+objective is solved as configured (its Hessian afresh at every ``hessian_every``-th iteration, 8) and
+with a fresh Hessian at every iteration (``hessian_every=1``); each line counts the Hessians computed. It also
 times, at the 43 instants of the torque solution, one evaluation of the compiled Newton-Euler kernel
 (torques; torques with the gradient of ``sum_i w_i tau_i``) against Pinocchio's (RNEA, one call per
-instant; computeRNEADerivatives contracted with w), and one Hessian of the torque term in the
-design variables. ``--load-effect`` also times the solves of ``+experiment=load_effect``'s 12 jobs
+instant; computeRNEADerivatives contracted with w), and one exact Hessian of the torque term in the
+design variables (Pinocchio's Jacobians included). ``--load-effect`` also times the solves of ``+experiment=load_effect``'s 12 jobs
 (each once before its timed solve).
 
 Run (one BLAS thread)::
@@ -29,6 +31,7 @@ import time  # noqa: E402
 from typing import Callable  # noqa: E402
 
 import numpy as np  # noqa: E402
+from motionpred.framework.registry import REGISTRY  # noqa: E402
 from motionpred.framework.run.pipeline import run  # noqa: E402
 from motionpred.framework.testing import composed_config  # noqa: E402
 
@@ -42,6 +45,25 @@ def solve_seconds(overrides: list[str], repeat: int) -> tuple[float, object]:
         solved = run(config)
         times.append(solved.result.solve_seconds)
     return statistics.median(times), solved
+
+
+def counted_hessians(overrides: list[str]) -> int:
+    """How many Hessians of the torque term one solve of ``overrides`` computes."""
+    from motionpred.plugins.objectives.torque import Torque
+
+    calls = []
+    hessian = Torque.hessian
+
+    def counting(term: Torque, samples: object) -> object:
+        calls.append(1)
+        return hessian(term, samples)
+
+    Torque.hessian = counting  # type: ignore[method-assign]
+    try:
+        run(composed_config(overrides + ["plots=false"]))
+    finally:
+        Torque.hessian = hessian  # type: ignore[method-assign]
+    return len(calls)
 
 
 def milliseconds(call: Callable[[], object], count: int) -> float:
@@ -77,6 +99,8 @@ def main() -> None:
     common = [f"n_time={args.n_time}"]
     displacement, moved = solve_seconds(common + ["objective=[displacement]"], args.repeat)
     torque, solved = solve_seconds(common + ["objective=[torque]"], args.repeat)
+    every = common + ["objective=[torque]", "objective.torque.hessian_every=1"]
+    fresh, freshly = solve_seconds(every, args.repeat)
     problem = solved.problem
     z = solved.result.z
     q = problem.samples(z).q
@@ -87,22 +111,32 @@ def main() -> None:
     pin_torques = milliseconds(lambda: dynamics.pinocchio_torques(q[0], q[1], q[2]), count)
     kernel_gradient = milliseconds(lambda: dynamics.weighted_gradient(q[0], q[1], q[2], weights), count)
     pin_gradient = milliseconds(lambda: contracted_pinocchio(dynamics, q, weights), count)
-    problem.objective_hessian(z)
-    hessian = milliseconds(lambda: problem.objective_hessian(z), count)
+    exact = [REGISTRY.create("objective", {"name": "torque", "hessian_every": 1})]
+
+    def exact_hessian() -> np.ndarray:
+        dynamics._sampled = None  # the torques' Jacobians afresh too, as at a new iterate
+        return problem.objective_hessian(z, exact)
+
+    hessian = milliseconds(exact_hessian, count)
     print(f"seed 21-DOF example, {args.n_time} instants, median of {args.repeat} solves after a first:")
     print(
         f"  displacement objective  {1000 * displacement:9.1f} ms  {moved.result.iterations:5d} iterations"
         f"  (objective {moved.result.objective:.10g})"
     )
+    lagged = counted_hessians(common + ["objective=[torque]"])
     print(
         f"  torque objective        {1000 * torque:9.1f} ms  {solved.result.iterations:5d} iterations"
-        f"  (objective {solved.result.objective:.10g})"
+        f"  (objective {solved.result.objective:.10g}, {lagged} Hessians)"
     )
-    print(f"  ratio torque / displacement: {torque / displacement:.1f}")
+    print(
+        f"  torque, hessian_every=1 {1000 * fresh:9.1f} ms  {freshly.result.iterations:5d} iterations"
+        f"  (objective {freshly.result.objective:.10g}, {counted_hessians(every)} Hessians)"
+    )
+    print(f"  ratio torque / displacement: {torque / displacement:.1f} (hessian_every=1: {fresh / displacement:.1f})")
     print(f"per evaluation at the {args.n_time} instants of the torque solution, ms (compiled kernel / Pinocchio):")
     print(f"  torques                                  {kernel_torques:7.3f} / {pin_torques:7.3f}")
     print(f"  torques and gradient of w . tau          {kernel_gradient:7.3f} / {pin_gradient:7.3f}")
-    print(f"  Hessian of the torque term in z (exact): {hessian:7.2f}")
+    print(f"  one exact Hessian of the torque term in z: {hessian:7.2f}")
     if args.load_effect:
         rows = load_effect_seconds()
         print("+experiment=load_effect, each solve after a first:")

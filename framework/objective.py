@@ -175,6 +175,9 @@ class Objective(ABC):
     #: True where :meth:`hessian` does not depend on the samples (a term quadratic in the joint
     #: samples): the problem then pulls it back to the design variables once.
     constant_hessian: bool = False
+    #: k > 1 for a term whose Hessian is dear to compute: the problem then pulls it back afresh at every
+    #: k-th request only and reuses the last one in between (Shamanskii's lagged Newton method).
+    hessian_every: int = 1
     #: True for a term of the joint torques: the problem's context then carries the body's dynamics.
     needs_dynamics: bool = False
     #: True for a term of the arm's clearance: the problem's context then carries the scene's geometry.

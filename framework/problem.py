@@ -36,6 +36,10 @@ class MotionProblem:
     eps: float
     _last: tuple[np.ndarray, Samples] | None = field(default=None, init=False, repr=False)
     _constant_hessians: dict[tuple, np.ndarray] = field(default_factory=dict, init=False, repr=False)
+    #: Per lagged term (:attr:`Objective.hessian_every` > 1): its requests so far and its last pulled-back Hessian.
+    _lagged_hessians: dict[tuple, tuple[int, np.ndarray]] = field(default_factory=dict, init=False, repr=False)
+    #: Per number of orders K: the products of basis entries (T K K, m m) that :meth:`_pulled_back_blocks` takes.
+    _basis_pairs: dict[int, np.ndarray] = field(default_factory=dict, init=False, repr=False)
 
     @property
     def n_design(self) -> int:
@@ -83,7 +87,8 @@ class MotionProblem:
         hand curvature to ``J_z^T h J_z``. A term that gives none is differentiated
         by central differences of its gradient in z. The terms with a constant
         Hessian (:attr:`Objective.constant_hessian`) are pulled back once per
-        problem and kept.
+        problem and kept; a term with :attr:`Objective.hessian_every` = k > 1 at its
+        1st, (k+1)-th, (2k+1)-th ... request, its last Hessian reused in between.
         """
         samples = self.samples(z)
         active = [term for term in (self.objectives if terms is None else terms) if term.weight != 0.0]
@@ -91,10 +96,24 @@ class MotionProblem:
         key = tuple((id(term), term.weight) for term in constant)
         if key not in self._constant_hessians:
             self._constant_hessians[key] = self._pulled_back_hessian(z, samples, constant)
-        varying = [term for term in active if not term.constant_hessian]
-        if not varying:
-            return self._constant_hessians[key].copy()
-        return self._constant_hessians[key] + self._pulled_back_hessian(z, samples, varying)
+        total = self._constant_hessians[key].copy()
+        varying = [term for term in active if not term.constant_hessian and term.hessian_every <= 1]
+        if varying:
+            total += self._pulled_back_hessian(z, samples, varying)
+        for term in active:
+            if not term.constant_hessian and term.hessian_every > 1:
+                total += self._lagged_hessian(z, samples, term)
+        return total
+
+    def _lagged_hessian(self, z: np.ndarray, samples: Samples, term: Objective) -> np.ndarray:
+        """The weighted Hessian (N, N) of a term with ``hessian_every`` = k > 1: computed at every k-th request,
+        the last one otherwise."""
+        key = (id(term), term.weight)
+        requests, kept = self._lagged_hessians.get(key, (0, None))
+        if kept is None or requests % term.hessian_every == 0:
+            kept = self._pulled_back_hessian(z, samples, [term])
+        self._lagged_hessians[key] = (requests + 1, kept)
+        return kept
 
     def _pulled_back_hessian(self, z: np.ndarray, samples: Samples, terms: list[Objective]) -> np.ndarray:
         """The weighted terms' Hessian in z, shape (N, N) (see :meth:`objective_hessian`)."""
@@ -124,14 +143,20 @@ class MotionProblem:
 
     def _pulled_back_blocks(self, blocks: np.ndarray) -> np.ndarray:
         """``sum_j B_j^T H_j B_j`` (N, N) for per-instant blocks (T, K, n, K, n) of :class:`SampleHessian`, B_j the
-        samples' (K orders) basis at instant j; two batched matrix products (joint i's samples depend on its own
-        m coefficients only)."""
+        samples' (K orders) basis at instant j (joint i's samples depend on its own m coefficients only).
+
+        Entry ((i, a), (p, b)) is ``sum_j sum_k,l H_j[k, i, l, p] basis[k, j, a] basis[l, j, b]``: one matrix
+        product of the (T K K, n n) blocks and the (T K K, m m) products of basis entries, then a transpose.
+        """
         count, orders, n = blocks.shape[:3]
         m = self.maps.n_free
-        basis = self.maps.basis[:orders].transpose(1, 0, 2)  # (T, K, m)
-        right = np.matmul(blocks.transpose(0, 1, 2, 4, 3).reshape(count, orders * n * n, orders), basis)
-        left = np.matmul(basis.transpose(0, 2, 1), right.reshape(count, orders, n * n * m))  # (T, m, n n m)
-        return left.sum(axis=0).reshape(m, n, n, m).transpose(1, 0, 2, 3).reshape(self.n_design, self.n_design)
+        pairs = self._basis_pairs.get(orders)
+        if pairs is None:
+            basis = self.maps.basis[:orders]
+            pairs = np.einsum("kta,lth->tklah", basis, basis).reshape(count * orders * orders, m * m)
+            self._basis_pairs[orders] = pairs
+        flat = blocks.transpose(0, 1, 3, 2, 4).reshape(count * orders * orders, n * n)
+        return (flat.T @ pairs).reshape(n, n, m, m).transpose(0, 2, 1, 3).reshape(self.n_design, self.n_design)
 
     def _gauss_newton(self, residuals: np.ndarray, mix: np.ndarray | None) -> np.ndarray:
         """``J^T J`` (N, N) for residual Jacobians in sample space (T, r, 4, n), mixed over instants by ``mix`` (R, T)."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from motionpred.framework.errors import UserError
 from motionpred.framework.registry import REGISTRY
 from motionpred.framework.testing import composed_config, random_design, small_problem
 
@@ -42,6 +43,27 @@ def test_torque_hessian_is_exact(trajectory) -> None:
     np.testing.assert_allclose(hessian, 0.5 * (reference + reference.T), rtol=1e-4, atol=1e-5 * np.abs(reference).max())
     gauss_newton = REGISTRY.create("objective", {"name": "torque", "weight": 1.5, "exact_hessian": False})
     assert np.abs(problem.objective_hessian(z, [gauss_newton]) - hessian).max() > 1e-3 * np.abs(hessian).max()
+
+
+def test_torque_hessian_every_reuses_the_last_exact_hessian() -> None:
+    """hessian_every=3: the exact Hessian at the 1st and 4th request, the 1st one's at the 2nd and 3rd."""
+    lagged = REGISTRY.create("objective", {"name": "torque", "weight": 1.5, "hessian_every": 3})
+    exact = REGISTRY.create("objective", {"name": "torque", "weight": 1.5, "hessian_every": 1})
+    problem = small_problem(objectives=[lagged])
+    first, second, third = (random_design(problem, seed=seed, scale=0.6) for seed in (4, 7, 9))
+    at_first = problem.objective_hessian(first)
+    np.testing.assert_allclose(at_first, problem.objective_hessian(first, [exact]), rtol=1e-12, atol=0.0)
+    np.testing.assert_array_equal(problem.objective_hessian(second), at_first)
+    np.testing.assert_array_equal(problem.objective_hessian(third), at_first)
+    at_second = problem.objective_hessian(second, [exact])
+    assert np.abs(at_second - at_first).max() > 1e-2 * np.abs(at_first).max()
+    np.testing.assert_allclose(problem.objective_hessian(second), at_second, rtol=1e-12, atol=0.0)
+
+
+@pytest.mark.parametrize("value", [0, -2, 2.5, True, "6"])
+def test_torque_hessian_every_must_be_a_positive_integer(value) -> None:
+    with pytest.raises(UserError, match=r"^objective\.torque\.hessian_every must be an integer"):
+        REGISTRY.create("objective", {"name": "torque", "hessian_every": value})
 
 
 def test_torque_change_value_and_gauss_newton_hessian() -> None:

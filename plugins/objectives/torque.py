@@ -44,22 +44,33 @@ class Torque(Objective):
     its q-q block, converged worse than Gauss-Newton (459, 1549 iterations).
     ``exact_hessian: false`` keeps Gauss-Newton only.
 
+    That Hessian takes about 40 times the gradient's time (n + 1 adjoint sweeps an
+    instant); the problem computes it at every ``hessian_every``-th request of a solve
+    only and reuses the last one in between (:attr:`Objective.hessian_every`: Shamanskii's
+    lagged Newton method). On the seed's example every 8th iteration took 87 iterations
+    against 67 with a fresh Hessian at each, 11 Hessians instead of 68.
+
     Parameters
     ----------
     weight : float
     exact_hessian : bool
         True (default): the second part too.
+    hessian_every : int
+        k >= 1: the Hessian afresh at the 1st, (k+1)-th, (2k+1)-th ... request (default 8); 1: at every one.
     """
 
     needs_dynamics = True
     #: Forward-difference step of the torques' second derivatives, rad and rad per unit normalized time.
     STEP = 1e-6
 
-    def __init__(self, weight: float = 1.0, exact_hessian: bool = True) -> None:
+    def __init__(self, weight: float = 1.0, exact_hessian: bool = True, hessian_every: int = 8) -> None:
         super().__init__(weight)
         if not isinstance(exact_hessian, bool):
             raise UserError(f"objective.torque.exact_hessian must be true or false; got {exact_hessian!r}")
+        if isinstance(hessian_every, bool) or not isinstance(hessian_every, int) or hessian_every < 1:
+            raise UserError(f"objective.torque.hessian_every must be an integer >= 1; got {hessian_every!r}")
         self.exact_hessian = exact_hessian
+        self.hessian_every = hessian_every
 
     def evaluate(self, samples: Samples) -> tuple[float, SampleGradient]:
         dynamics = sample_dynamics(samples, self.plugin_name)
@@ -75,7 +86,10 @@ class Torque(Objective):
         if not self.exact_hessian:
             return SampleHessian(q=np.zeros_like(samples.q), gauss_newton=residuals)
         blocks = _second_order_blocks(dynamics, samples.q[:3], 2.0 * tau / dynamics.strength**2, self.STEP)
-        return SampleHessian(q=np.zeros_like(samples.q), gauss_newton=residuals, blocks=blocks)
+        count, n = tau.shape
+        flat = residuals.reshape(count, n, 3 * n)
+        blocks += np.matmul(flat.transpose(0, 2, 1), flat).reshape(blocks.shape)  # Gauss-Newton, per instant
+        return SampleHessian(q=np.zeros_like(samples.q), blocks=blocks)
 
 
 def _second_order_blocks(dynamics: InverseDynamics, q: np.ndarray, weights: np.ndarray, step: float) -> np.ndarray:
