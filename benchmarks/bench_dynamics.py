@@ -4,13 +4,13 @@ Both solve the seed example (santos21 from the all-zero posture toward (41, -55,
 path, 43 instants, 8 B-spline coefficients with zero end velocities, interior point) in one process,
 each once before the timed repeats (imports, compiled kernels, caches); the figures are the medians
 of ``--repeat`` solves, with the iteration counts, the objective values and their ratio. The torque
-objective is solved as configured (its Hessian afresh at every ``hessian_every``-th iteration, 8) and
-with a fresh Hessian at every iteration (``hessian_every=1``); each line counts the Hessians computed. It also
-times, at the 43 instants of the torque solution, one evaluation of the compiled Newton-Euler kernel
-(torques; torques with the gradient of ``sum_i w_i tau_i``) against Pinocchio's (RNEA, one call per
-instant; computeRNEADerivatives contracted with w), and one exact Hessian of the torque term in the
-design variables (Pinocchio's Jacobians included). ``--load-effect`` also times the solves of ``+experiment=load_effect``'s 12 jobs
-(each once before its timed solve).
+objective is solved as configured (its Hessian afresh at every ``hessian_every``-th iteration, 8)
+and with a fresh Hessian at every iteration (``hessian_every=1``); each line counts the Hessians
+computed. It also times, at the 43 instants of the torque solution, one evaluation of the compiled
+Newton-Euler kernel (torques; torques with the gradient of ``sum_i w_i tau_i``) against Pinocchio's
+(RNEA, one call per instant; computeRNEADerivatives contracted with w), and one exact Hessian of the
+torque term in the design variables (Pinocchio's Jacobians included). ``--load-effect`` also times
+the solves of ``+experiment=load_effect``'s 12 jobs (each once before its timed solve).
 
 Run (one BLAS thread)::
 

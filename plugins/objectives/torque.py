@@ -48,7 +48,7 @@ class Torque(Objective):
     instant); the problem computes it at every ``hessian_every``-th request of a solve
     only and reuses the last one in between (:attr:`Objective.hessian_every`: Shamanskii's
     lagged Newton method). On the seed's example every 8th iteration took 87 iterations
-    against 67 with a fresh Hessian at each, 11 Hessians instead of 68.
+    against 67 with a fresh Hessian at each, 11 Hessians instead of 67.
 
     Parameters
     ----------
