@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 from motionpred.framework.errors import UserError
@@ -95,25 +95,60 @@ class MotionContext:
         )
 
 
-@dataclass
 class Samples:
     """The trajectory sampled at the instants.
 
-    Attributes
+    The hand positions and Jacobians are computed on first use where ``kinematics`` stands in for them, so that
+    a term of the joint samples alone (jerk, inconsistency, ...) costs no forward kinematics.
+
+    Parameters
     ----------
     q : ndarray, shape (4, T, n)
         Position, velocity, acceleration and jerk of every joint (rad, rad/s, ... per unit normalized time).
-    hand : ndarray, shape (T, 3)
-        Hand positions, cm.
-    jacobian : ndarray, shape (T, 3, n)
-        Hand position Jacobians.
+    hand : ndarray, shape (T, 3), or None
+        Hand positions, cm; None: from ``kinematics``.
+    jacobian : ndarray, shape (T, 3, n), or None
+        Hand position Jacobians (cm/rad); None: from ``kinematics``.
     context : MotionContext
+    kinematics : callable, optional
+        ``kinematics(q[0]) -> (hand, jacobian)`` for postures (T, n); needed where ``hand`` or ``jacobian`` is None.
     """
 
-    q: np.ndarray
-    hand: np.ndarray
-    jacobian: np.ndarray
-    context: MotionContext
+    def __init__(
+        self,
+        q: np.ndarray,
+        hand: np.ndarray | None,
+        jacobian: np.ndarray | None,
+        context: MotionContext,
+        kinematics: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
+    ) -> None:
+        if (hand is None or jacobian is None) and kinematics is None:
+            raise ValueError("Samples needs the hand and its Jacobian, or the kinematics that give them")
+        self.q = q
+        self.context = context
+        self._hand = hand
+        self._jacobian = jacobian
+        self._kinematics = kinematics
+
+    def _forward_kinematics(self) -> None:
+        assert self._kinematics is not None, "checked in __init__"
+        self._hand, self._jacobian = self._kinematics(self.q[0])
+
+    @property
+    def hand(self) -> np.ndarray:
+        """Hand positions, shape (T, 3), cm."""
+        if self._hand is None:
+            self._forward_kinematics()
+        assert self._hand is not None, "set by the kinematics"
+        return self._hand
+
+    @property
+    def jacobian(self) -> np.ndarray:
+        """Hand position Jacobians, shape (T, 3, n)."""
+        if self._jacobian is None:
+            self._forward_kinematics()
+        assert self._jacobian is not None, "set by the kinematics"
+        return self._jacobian
 
 
 @dataclass

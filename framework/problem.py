@@ -36,6 +36,7 @@ class MotionProblem:
     eps: float
     _last: tuple[np.ndarray, Samples] | None = field(default=None, init=False, repr=False)
     _constant_hessians: dict[tuple, np.ndarray] = field(default_factory=dict, init=False, repr=False)
+    _basis_pairs: np.ndarray | None = field(default=None, init=False, repr=False)
 
     @property
     def n_design(self) -> int:
@@ -48,14 +49,14 @@ class MotionProblem:
     def samples(self, z: np.ndarray) -> Samples:
         """The trajectory, hand positions and Jacobians at the instants for design vector z.
 
-        The last result is kept, since solvers ask for the objective and the
-        constraints at the same point one after the other.
+        The hand and its Jacobians are computed where a term or constraint first asks for them. The last result
+        is kept, since solvers ask for the objective and the constraints at the same point one after the other.
         """
         if self._last is not None and np.array_equal(self._last[0], z):
             return self._last[1]
-        q = self.maps.sample_all(z)
-        hand, jacobian = self.model.fk_jacobian(q[0])
-        samples = Samples(q=q, hand=hand, jacobian=jacobian, context=self.context)
+        samples = Samples(
+            q=self.maps.sample_all(z), hand=None, jacobian=None, context=self.context, kinematics=self.model.fk_jacobian
+        )
         self._last = (np.array(z, copy=True), samples)
         return samples
 
@@ -88,10 +89,12 @@ class MotionProblem:
         samples = self.samples(z)
         active = [term for term in (self.objectives if terms is None else terms) if term.weight != 0.0]
         constant = [term for term in active if term.constant_hessian]
+        varying = [term for term in active if not term.constant_hessian]
+        if not constant:
+            return self._pulled_back_hessian(z, samples, varying)
         key = tuple((id(term), term.weight) for term in constant)
         if key not in self._constant_hessians:
             self._constant_hessians[key] = self._pulled_back_hessian(z, samples, constant)
-        varying = [term for term in active if not term.constant_hessian]
         if not varying:
             return self._constant_hessians[key].copy()
         return self._constant_hessians[key] + self._pulled_back_hessian(z, samples, varying)
@@ -107,20 +110,37 @@ class MotionProblem:
             if curvature is None:
                 total += term.weight * self._finite_difference_hessian(z, term)
                 continue
-            blocks += term.weight * np.einsum("ktm,kti,ktp->imp", self.maps.basis, curvature.q, self.maps.basis)
+            blocks += term.weight * self._pulled_back_separable(curvature.q, term.constant_hessian)
             if curvature.hand is not None:
                 hand += term.weight * curvature.hand
             if curvature.gauss_newton is not None:
                 total += term.weight * self._gauss_newton(curvature.gauss_newton, curvature.gauss_newton_mix)
             if curvature.blocks is not None:
                 total += term.weight * self._pulled_back_blocks(curvature.blocks)
-        for joint in range(n):
-            total[joint * m : (joint + 1) * m, joint * m : (joint + 1) * m] += blocks[joint]
+        joints = np.arange(n)
+        total.reshape(n, m, n, m)[joints, :, joints, :] += blocks
         if np.any(hand):
             jz = self.hand_jacobian_z(samples) * np.sqrt(np.maximum(hand, 0.0))[:, None, None]
             flat = jz.reshape(-1, self.n_design)
             total += flat.T @ flat
         return total
+
+    def _pulled_back_separable(self, curvature: np.ndarray, once: bool) -> np.ndarray:
+        """``sum_k sum_j c[k, j, i] b_kj b_kj^T`` per joint i, shape (n, m, m), for sample-separable curvature
+        c (4, T, n) of :class:`SampleHessian`, b_kj the k-th order basis at instant j (m,).
+
+        A Hessian pulled back ``once`` per problem (a constant one) is summed by ``einsum``, as the optima quoted
+        for the quadratic objectives were computed; one pulled back at every iteration by one matrix product with
+        the basis's outer products (4 T, m m, kept), several times faster and equal to it to rounding.
+        """
+        if once:
+            return np.einsum("ktm,kti,ktp->imp", self.maps.basis, curvature, self.maps.basis)
+        m = self.maps.n_free
+        if self._basis_pairs is None:
+            basis = self.maps.basis
+            self._basis_pairs = (basis[:, :, :, None] * basis[:, :, None, :]).reshape(-1, m * m)
+        count = curvature.shape[0] * curvature.shape[1]
+        return (curvature.reshape(count, -1).T @ self._basis_pairs[:count]).reshape(-1, m, m)
 
     def _pulled_back_blocks(self, blocks: np.ndarray) -> np.ndarray:
         """``sum_j B_j^T H_j B_j`` (N, N) for per-instant blocks (T, K, n, K, n) of :class:`SampleHessian`, B_j the

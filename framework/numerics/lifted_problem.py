@@ -101,7 +101,9 @@ class LiftedProblem:
         # products of basis entries per instant, (T, m * m), for pulling joint-space matrices back to z
         self._basis_pairs = np.einsum("tk,th->tkh", self.basis, self.basis).reshape(self.n_time, -1)
         active = [term for term in problem.objectives if term.weight != 0.0]
-        self.quadratic = all(term.constant_hessian for term in active)
+        self._constant = [term for term in active if term.constant_hessian]
+        self._varying = [term for term in active if not term.constant_hessian]
+        self.quadratic = not self._varying
         self._anchor: tuple[np.ndarray, float, np.ndarray, np.ndarray] | None = None
         self._hessian_band: np.ndarray | None = None
         self.layout = self._band_layout(problem.maps.z0, factorization)
@@ -179,26 +181,40 @@ class LiftedProblem:
 
     # ---------------------------------------------------------------- objective
 
-    def objective(self, z: np.ndarray) -> tuple[float, np.ndarray]:
-        """Scaled objective value and gradient (N,) at z."""
-        if not self.quadratic:
-            value, gradient = self.problem.objective(z)
-            return self.scale * value, self.scale * gradient
+    def _anchored(self, z: np.ndarray) -> tuple[np.ndarray, float, np.ndarray, np.ndarray]:
+        """The constant-Hessian terms' point, value, gradient (N,) and Hessian (N, N), unscaled, taken at the first
+        z asked for."""
         if self._anchor is None:
-            value, gradient = self.problem.objective(z)
-            self._anchor = (z.copy(), value, gradient, self.problem.objective_hessian(z))
-        anchor, value, gradient, hessian = self._anchor
+            value, gradient = self.problem.objective(z, self._constant)
+            self._anchor = (z.copy(), value, gradient, self.problem.objective_hessian(z, self._constant))
+        return self._anchor
+
+    def _quadratic_part(self, z: np.ndarray) -> tuple[float, np.ndarray]:
+        """The constant-Hessian terms' value and gradient (N,) at z, unscaled: exact from the anchor's."""
+        anchor, value, gradient, hessian = self._anchored(z)
         step = z - anchor
         curvature = hessian @ step
-        return (self.scale * (value + gradient @ step + 0.5 * step @ curvature), self.scale * (gradient + curvature))
+        return value + gradient @ step + 0.5 * step @ curvature, gradient + curvature
+
+    def objective(self, z: np.ndarray) -> tuple[float, np.ndarray]:
+        """Scaled objective value and gradient (N,) at z."""
+        if self.quadratic:
+            value, gradient = self._quadratic_part(z)
+        else:
+            value, gradient = self.problem.objective(z, self._varying)
+            if self._constant:
+                fixed_value, fixed_gradient = self._quadratic_part(z)
+                value, gradient = value + fixed_value, gradient + fixed_gradient
+        return self.scale * value, self.scale * gradient
 
     def objective_hessian(self, z: np.ndarray) -> np.ndarray:
         """Scaled objective Hessian (N, N) at z (exact for quadratic terms, the problem's otherwise)."""
         if self.quadratic:
-            self.objective(z)
-            assert self._anchor is not None, "objective() keeps the quadratic anchor"
-            return self.scale * self._anchor[3]
-        return self.scale * self.problem.objective_hessian(z)
+            return self.scale * self._anchored(z)[3]
+        hessian = self.problem.objective_hessian(z, self._varying)
+        if self._constant:
+            hessian += self._anchored(z)[3]
+        return self.scale * hessian
 
     def objective_hessian_band(self, z: np.ndarray) -> np.ndarray | None:
         """:meth:`objective_hessian` in the band storage of :attr:`layout` (width, N), a new array; None where
