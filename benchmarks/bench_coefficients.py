@@ -5,19 +5,22 @@ Problems: the seed 21-DOF example (default config) with ``trajectory.n_coeffs``
 design variables), and ``+experiment=natural`` (12 coefficients, a
 non-quadratic objective). Each is solved by the lifted interior point
 (:func:`motionpred.framework.numerics.interior_point.interior_point`, alone: no
-retries or fallback) with the reduced matrix factored dense (LAPACK dpotrf)
-and banded in the coefficient-major order (dpbtrf,
-:mod:`motionpred.framework.numerics.banded`), the two alternating in the same
-run after one warm-up solve each, so that load on a shared machine falls on
-both alike. Printed per problem: design variables, band width, iterations, the
-median and fastest solve in ms of each factorization, their ratio, the
+retries or fallback) at its config's objective scale (the first of
+``strategy.objective_scales``: 1 for the seed, 0.1 for natural), with the
+reduced matrix factored dense (LAPACK dpotrf) and banded in the
+coefficient-major order (dpbtrf, :mod:`motionpred.framework.numerics.banded`),
+after one warm-up solve each; each round solves every case with each
+factorization in turn, so that load on a shared machine falls on all alike.
+Printed per problem: design variables, band width, objective scale, iterations,
+the median and fastest solve in ms of each factorization, their ratio, the
 factorization that ``factorization="auto"`` picks, and the largest difference
-of the two optima in z; then each problem's time (the automatic choice) over the
-seed example's.
+of the two optima in z; then each problem's median solve (the automatic choice)
+over the seed example's, in wall and in CPU time (the process's own, less moved
+by other work on the machine).
 
 Run (one BLAS thread)::
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_coefficients.py [--repeats 7]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_coefficients.py [--repeats 7] [--cases LABEL ...]
 """
 
 from __future__ import annotations
@@ -35,65 +38,86 @@ import numpy as np  # noqa: E402
 from motionpred.framework.numerics.interior_point import interior_point  # noqa: E402
 from motionpred.framework.numerics.lifted_problem import LiftedProblem  # noqa: E402
 from motionpred.framework.run.pipeline import build_plugins, build_problem  # noqa: E402
+from motionpred.framework.solve_strategy import StrategySettings  # noqa: E402
 from motionpred.framework.testing import composed_config  # noqa: E402
 
+SEED = "8 coefficients (seed)"
 CASES = {
-    "8 coefficients (seed)": ["trajectory.n_coeffs=8"],
+    SEED: ["trajectory.n_coeffs=8"],
     "12 coefficients": ["trajectory.n_coeffs=12"],
     "20 coefficients": ["trajectory.n_coeffs=20"],
     "40 coefficients": ["trajectory.n_coeffs=40"],
     "+experiment=natural (12)": ["+experiment=natural"],
 }
+FACTORIZATIONS = ("dense", "banded")
 
 
 def problem_of(overrides: list[str]):
+    """The motion problem of a config and the config's (first) objective scale."""
     config = composed_config(overrides)
     problem, _, _ = build_problem(config, build_plugins(config))
-    return problem
+    return problem, StrategySettings.from_config(config).objective_scales[0]
 
 
-def solve_seconds(problem, factorization: str) -> tuple[float, object]:
-    """Seconds of one interior-point solve from the problem's start (the lifted problem built inside)."""
-    began = time.perf_counter()
-    outcome = interior_point(LiftedProblem(problem, factorization=factorization), problem.maps.z0)
-    return time.perf_counter() - began, outcome
+def solve_seconds(problem, scale: float, factorization: str) -> tuple[float, float, object]:
+    """Wall and CPU seconds of one interior-point solve from the problem's start (the lifted problem built
+    inside), and its outcome."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    outcome = interior_point(LiftedProblem(problem, scale, factorization=factorization), problem.maps.z0)
+    return time.perf_counter() - wall, time.process_time() - cpu, outcome
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument(
+        "--cases", nargs="+", default=list(CASES), metavar="LABEL", help="cases to run (default: all), by label"
+    )
     args = parser.parse_args()
+    unknown = [label for label in args.cases if label not in CASES]
+    if unknown:
+        parser.error(f"--cases: unknown {unknown}; accepted: {list(CASES)}")
+    labels = [SEED, *(label for label in args.cases if label != SEED)]
     print(f"load average before: {os.getloadavg()[0]:.2f}")
+    problems = {label: problem_of(CASES[label]) for label in labels}
+    wall: dict[tuple[str, str], list[float]] = {}
+    cpu: dict[tuple[str, str], list[float]] = {}
+    outcomes = {}
+    for label, (problem, scale) in problems.items():
+        for factorization in FACTORIZATIONS:
+            solve_seconds(problem, scale, factorization)  # warm-up: compiles or loads the kernels
+            wall[label, factorization], cpu[label, factorization] = [], []
+    for _ in range(args.repeats):  # every case and factorization in turn, so that load falls on all alike
+        for label, (problem, scale) in problems.items():
+            for factorization in FACTORIZATIONS:
+                seconds, cpu_seconds, outcomes[label, factorization] = solve_seconds(problem, scale, factorization)
+                wall[label, factorization].append(seconds)
+                cpu[label, factorization].append(cpu_seconds)
     print(
-        f"{'problem':<26} {'N':>4} {'width':>5} {'iter':>4} {'dense ms':>15} {'banded ms':>15} "
+        f"{'problem':<26} {'N':>4} {'width':>5} {'scale':>5} {'iter':>4} {'dense ms':>15} {'banded ms':>15} "
         f"{'b/d':>5} {'auto':>6} {'max |dz|':>9}"
     )
-    auto_times = {}
-    for label, overrides in CASES.items():
-        problem = problem_of(overrides)
-        times: dict[str, list[float]] = {"dense": [], "banded": []}
-        outcomes = {}
-        for factorization in times:
-            solve_seconds(problem, factorization)  # warm-up: compiles or loads the kernels
-        for _ in range(args.repeats):
-            for factorization in times:
-                seconds, outcomes[factorization] = solve_seconds(problem, factorization)
-                times[factorization].append(seconds)
-        dense, band = (statistics.median(times[key]) for key in ("dense", "banded"))
+    auto_of = {}
+    for label, (problem, _) in problems.items():
+        dense, band = (statistics.median(wall[label, key]) for key in FACTORIZATIONS)
         width = LiftedProblem(problem, factorization="banded").layout.width
-        auto = "banded" if LiftedProblem(problem).layout is not None else "dense"
-        auto_times[label] = statistics.median(times[auto])
-        difference = float(np.abs(outcomes["dense"].z - outcomes["banded"].z).max())
+        auto_of[label] = "banded" if LiftedProblem(problem).layout is not None else "dense"
+        difference = float(np.abs(outcomes[label, "dense"].z - outcomes[label, "banded"].z).max())
         print(
-            f"{label:<26} {problem.n_design:>4} {width:>5} {outcomes['banded'].iterations:>4} "
-            f"{1e3 * dense:>7.1f} ({1e3 * min(times['dense']):>5.1f}) "
-            f"{1e3 * band:>7.1f} ({1e3 * min(times['banded']):>5.1f}) {band / dense:>5.2f} {auto:>6} "
-            f"{difference:>9.1e}"
+            f"{label:<26} {problem.n_design:>4} {width:>5} {problems[label][1]:>5g} "
+            f"{outcomes[label, 'banded'].iterations:>4} "
+            f"{1e3 * dense:>7.1f} ({1e3 * min(wall[label, 'dense']):>5.1f}) "
+            f"{1e3 * band:>7.1f} ({1e3 * min(wall[label, 'banded']):>5.1f}) {band / dense:>5.2f} "
+            f"{auto_of[label]:>6} {difference:>9.1e}"
         )
-    seed = auto_times["8 coefficients (seed)"]
-    print("median solve (the automatic factorization) over the seed example's:")
-    for label, seconds in auto_times.items():
-        print(f"  {label:<26} {seconds / seed:5.2f}x")
+    print("median solve (the automatic factorization) over the seed example's, wall and CPU time:")
+    seed_wall, seed_cpu = (statistics.median(times[SEED, auto_of[SEED]]) for times in (wall, cpu))
+    for label in problems:
+        key = (label, auto_of[label])
+        print(
+            f"  {label:<26} {statistics.median(wall[key]) / seed_wall:5.2f}x wall "
+            f"{statistics.median(cpu[key]) / seed_cpu:5.2f}x CPU"
+        )
     print(f"load average after: {os.getloadavg()[0]:.2f}")
 
 

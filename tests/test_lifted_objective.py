@@ -10,10 +10,12 @@ from functools import lru_cache
 
 import numpy as np
 import pytest
+from motionpred.framework.numerics.interior_point import interior_point
 from motionpred.framework.numerics.lifted_problem import LiftedProblem
 from motionpred.framework.objective import Samples
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.run.pipeline import build_plugins, build_problem
+from motionpred.framework.solve_strategy import StrategySettings
 from motionpred.framework.testing import composed_config
 
 NATURAL = ("+experiment=natural",)
@@ -86,3 +88,17 @@ def test_samples_compute_the_hand_only_where_a_term_asks() -> None:
     assert len(calls) == 1
     with pytest.raises(ValueError, match="the kinematics that give them"):
         Samples(samples.q, hand, None, problem.context)
+
+
+def test_natural_objective_scale_reaches_the_optimum_of_scale_1_in_fewer_iterations() -> None:
+    """``+experiment=natural`` solves its objective scaled by 0.1: the optimum of the unscaled solve (within 1e-8
+    relative), the hand within the tube, in fewer iterations."""
+    config = composed_config(list(NATURAL))
+    assert StrategySettings.from_config(config).objective_scales == (0.1,)
+    problem = built(NATURAL)
+    plain, scaled = (interior_point(LiftedProblem(problem, scale), problem.maps.z0) for scale in (1.0, 0.1))
+    assert plain.converged and scaled.converged
+    assert problem.max_distance(scaled.z) ** 2 <= problem.eps * (1 + 1e-4)  # bounds relaxed by 1e-9
+    value, reference = problem.objective(scaled.z)[0], problem.objective(plain.z)[0]
+    assert abs(value / reference - 1) < 1e-8
+    assert scaled.iterations < plain.iterations
