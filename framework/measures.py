@@ -106,10 +106,11 @@ def inconsistency(samples: Samples, joint_weights: np.ndarray | None = None) -> 
     scale = 1.0 if joint_weights is None else joint_weights
     direction = np.sign(samples.context.q_final - samples.context.q_init)
     velocity = samples.q[1]
-    against = np.where(direction != 0, np.maximum(0.0, -direction * velocity), np.abs(velocity))
+    # the velocity against the direction (0 where along it), all of it where the direction is 0
+    opposed = velocity - direction * np.maximum(0.0, direction * velocity)
     grad = np.zeros_like(samples.q)
-    grad[1] = scale * np.where(direction != 0, -2.0 * direction * against, 2.0 * velocity)
-    return float(np.sum(scale * against**2)), SampleGradient(q=grad)
+    grad[1] = 2.0 * scale * opposed
+    return float(np.sum(scale * opposed**2)), SampleGradient(q=grad)
 
 
 def inconsistency_curvature(samples: Samples, joint_weights: np.ndarray | None = None) -> SampleHessian:
@@ -117,7 +118,7 @@ def inconsistency_curvature(samples: Samples, joint_weights: np.ndarray | None =
     scale = 1.0 if joint_weights is None else joint_weights
     direction = np.sign(samples.context.q_final - samples.context.q_init)
     curvature = np.zeros_like(samples.q)
-    curvature[1] = scale * np.where((direction == 0) | (-direction * samples.q[1] > 0), 2.0, 0.0)
+    curvature[1] = 2.0 * scale * ((direction * samples.q[1] < 0.0) | (direction == 0.0))
     return SampleHessian(q=curvature)
 
 

@@ -214,7 +214,8 @@ class LiftedProblem:
         hessian = self.problem.objective_hessian(z, self._varying)
         if self._constant:
             hessian += self._anchored(z)[3]
-        return self.scale * hessian
+        hessian *= self.scale
+        return hessian
 
     def objective_hessian_band(self, z: np.ndarray) -> np.ndarray | None:
         """:meth:`objective_hessian` in the band storage of :attr:`layout` (width, N), a new array; None where

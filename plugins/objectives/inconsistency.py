@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
+import numpy as np
 from motionpred.framework.measures import inconsistency, inconsistency_curvature
-from motionpred.framework.objective import Objective, SampleGradient, SampleHessian, Samples
+from motionpred.framework.objective import MotionContext, Objective, SampleGradient, SampleHessian, Samples
 from motionpred.framework.part_weights import checked_part_weights, joint_weights
 from motionpred.framework.registry import register
 
@@ -36,9 +37,16 @@ class Inconsistency(Objective):
     def __init__(self, weight: float = 1.0, part_weights: Mapping[str, Any] | str | None = None) -> None:
         super().__init__(weight)
         self.part_weights = checked_part_weights("objective.inconsistency.part_weights", part_weights)
+        self._weights: tuple[MotionContext, np.ndarray] | None = None
+
+    def joint_weights(self, context: MotionContext) -> np.ndarray:
+        """``c``, shape (n,), for the context's joints; kept for the last context (a solve asks at every point)."""
+        if self._weights is None or self._weights[0] is not context:
+            self._weights = (context, joint_weights(self.part_weights, context))
+        return self._weights[1]
 
     def evaluate(self, samples: Samples) -> tuple[float, SampleGradient]:
-        return inconsistency(samples, joint_weights(self.part_weights, samples.context))
+        return inconsistency(samples, self.joint_weights(samples.context))
 
     def hessian(self, samples: Samples) -> SampleHessian:
-        return inconsistency_curvature(samples, joint_weights(self.part_weights, samples.context))
+        return inconsistency_curvature(samples, self.joint_weights(samples.context))
