@@ -16,11 +16,14 @@ the median and fastest solve in ms of each factorization, their ratio, the
 factorization that ``factorization="auto"`` picks, and the largest difference
 of the two optima in z; then each problem's median solve (the automatic choice)
 over the seed example's, in wall and in CPU time (the process's own, less moved
-by other work on the machine).
+by other work on the machine). With ``--split``, then per case the CPU time per
+iteration of each part of a solve (assembly and factorization, the objective's
+Hessian, kinematics, Cholesky, the Newton direction, the line search with the
+objective's value and gradient), timed around each function.
 
 Run (one BLAS thread)::
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_coefficients.py [--repeats 7] [--cases LABEL ...]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_coefficients.py [--repeats 7] [--cases LABEL ...] [--split]
 """
 
 from __future__ import annotations
@@ -33,9 +36,13 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import argparse  # noqa: E402
 import statistics  # noqa: E402
 import time  # noqa: E402
+from collections import defaultdict  # noqa: E402
+from contextlib import contextmanager  # noqa: E402
+from typing import Callable, Iterator  # noqa: E402
 
 import numpy as np  # noqa: E402
-from motionpred.framework.numerics.interior_point import interior_point  # noqa: E402
+from motionpred.framework.numerics import interior_point as interior_point_module  # noqa: E402
+from motionpred.framework.numerics.interior_point import _Solver, interior_point  # noqa: E402
 from motionpred.framework.numerics.lifted_problem import LiftedProblem  # noqa: E402
 from motionpred.framework.run.pipeline import build_plugins, build_problem  # noqa: E402
 from motionpred.framework.solve_strategy import StrategySettings  # noqa: E402
@@ -50,6 +57,23 @@ CASES = {
     "+experiment=natural (12)": ["+experiment=natural"],
 }
 FACTORIZATIONS = ("dense", "banded")
+#: What ``--split`` times within a solve: (owner, function, label); indented labels lie within the one above.
+SPLIT_PARTS = (
+    (_Solver, "_factor", "assembly and factorization of the reduced matrix"),
+    (LiftedProblem, "objective_hessian", "  objective Hessian (dense path)"),
+    (LiftedProblem, "objective_hessian_band", "  objective Hessian (band path)"),
+    (LiftedProblem, "contracted_hessians", "  kinematics: hand Hessians contracted"),
+    (LiftedProblem, "joint_matrices", "  joint-space matrices"),
+    (LiftedProblem, "pull_back", "  pull-back to z (dense)"),
+    (LiftedProblem, "pull_back_band", "  pull-back to z (band)"),
+    (interior_point_module, "_dense_cholesky", "  Cholesky (dense, LAPACK dpotrf)"),
+    (interior_point_module, "_band_cholesky", "  Cholesky (band, LAPACK dpbtrf)"),
+    (_Solver, "_direction", "Newton direction (solves with the factor)"),
+    (_Solver, "_line_search", "line search (trial points, second-order corrections)"),
+    (LiftedProblem, "hand_jacobians", "  kinematics: hand and Jacobians"),
+    (LiftedProblem, "objective", "  objective value and gradient"),
+    (_Solver, "_error", "optimality error"),
+)
 
 
 def problem_of(overrides: list[str]):
@@ -67,11 +91,58 @@ def solve_seconds(problem, scale: float, factorization: str) -> tuple[float, flo
     return time.perf_counter() - wall, time.process_time() - cpu, outcome
 
 
+def _timed(function: Callable, label: str, totals: dict[str, list[float]]) -> Callable:
+    def timed(*args, **kwargs):
+        began = time.process_time()
+        try:
+            return function(*args, **kwargs)
+        finally:
+            totals[label][0] += time.process_time() - began
+            totals[label][1] += 1
+
+    return timed
+
+
+@contextmanager
+def timed_parts(totals: dict[str, list[float]]) -> Iterator[None]:
+    """Within the block, every function of :data:`SPLIT_PARTS` adds its CPU seconds and calls to ``totals``."""
+    originals = [(owner, name, getattr(owner, name)) for owner, name, _ in SPLIT_PARTS]
+    for (owner, name, original), (_, _, label) in zip(originals, SPLIT_PARTS):
+        setattr(owner, name, _timed(original, label, totals))
+    try:
+        yield
+    finally:
+        for owner, name, original in originals:
+            setattr(owner, name, original)
+
+
+def print_split(label: str, problem, scale: float, repeats: int) -> None:
+    """CPU time per iteration of the parts of a solve (the automatic factorization), over ``repeats`` solves."""
+    totals: dict[str, list[float]] = defaultdict(lambda: [0.0, 0])
+    iterations = 0
+    began = time.process_time()
+    with timed_parts(totals):
+        for _ in range(repeats):
+            iterations += interior_point(LiftedProblem(problem, scale), problem.maps.z0).iterations
+    per = 1e6 / iterations
+    print(
+        f"{label}: {iterations // repeats} iterations, {1e3 * (time.process_time() - began) / repeats:.1f} ms CPU "
+        f"per solve, {(time.process_time() - began) * per:.0f} us per iteration (timers included)"
+    )
+    for _, _, part in SPLIT_PARTS:
+        if part in totals:
+            seconds, calls = totals[part]
+            print(f"  {part:<56} {seconds * per:7.1f} us/iteration {calls / iterations:5.2f} calls/iteration")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument(
         "--cases", nargs="+", default=list(CASES), metavar="LABEL", help="cases to run (default: all), by label"
+    )
+    parser.add_argument(
+        "--split", action="store_true", help="then the CPU time per iteration of each part of a solve, per case"
     )
     args = parser.parse_args()
     unknown = [label for label in args.cases if label not in CASES]
@@ -118,6 +189,10 @@ def main() -> None:
             f"  {label:<26} {statistics.median(wall[key]) / seed_wall:5.2f}x wall "
             f"{statistics.median(cpu[key]) / seed_cpu:5.2f}x CPU"
         )
+    if args.split:
+        print("CPU time per iteration, by part (the automatic factorization):")
+        for label, (problem, scale) in problems.items():
+            print_split(label, problem, scale, args.repeats)
     print(f"load average after: {os.getloadavg()[0]:.2f}")
 
 

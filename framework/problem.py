@@ -97,14 +97,18 @@ class MotionProblem:
             self._constant_hessians[key] = self._pulled_back_hessian(z, samples, constant)
         if not varying:
             return self._constant_hessians[key].copy()
-        return self._constant_hessians[key] + self._pulled_back_hessian(z, samples, varying)
+        return self._pulled_back_hessian(z, samples, varying, self._constant_hessians[key].copy())
 
-    def _pulled_back_hessian(self, z: np.ndarray, samples: Samples, terms: list[Objective]) -> np.ndarray:
-        """The weighted terms' Hessian in z, shape (N, N) (see :meth:`objective_hessian`)."""
+    def _pulled_back_hessian(
+        self, z: np.ndarray, samples: Samples, terms: list[Objective], total: np.ndarray | None = None
+    ) -> np.ndarray:
+        """The weighted terms' Hessian in z, shape (N, N) (see :meth:`objective_hessian`), added to ``total``
+        (N, N) where given (and returned), to zeros otherwise."""
         n, m = self.maps.n_joints, self.maps.n_free
         blocks = np.zeros((n, m, m))
         hand = np.zeros(self.n_time)
-        total = np.zeros((self.n_design, self.n_design))
+        if total is None:
+            total = np.zeros((self.n_design, self.n_design))
         for term in terms:
             curvature = term.hessian(samples)
             if curvature is None:

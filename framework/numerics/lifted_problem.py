@@ -211,9 +211,7 @@ class LiftedProblem:
         """Scaled objective Hessian (N, N) at z (exact for quadratic terms, the problem's otherwise)."""
         if self.quadratic:
             return self.scale * self._anchored(z)[3]
-        hessian = self.problem.objective_hessian(z, self._varying)
-        if self._constant:
-            hessian += self._anchored(z)[3]
+        hessian = self.problem.objective_hessian(z)  # the constant terms' part pulled back once, as the anchor's
         hessian *= self.scale
         return hessian
 
