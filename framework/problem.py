@@ -52,8 +52,9 @@ class MotionProblem:
         The hand and its Jacobians are computed where a term or constraint first asks for them. The last result
         is kept, since solvers ask for the objective and the constraints at the same point one after the other.
         """
-        if self._last is not None and np.array_equal(self._last[0], z):
-            return self._last[1]
+        last = self._last
+        if last is not None and last[0].shape == np.shape(z) and bool((last[0] == z).all()):
+            return last[1]
         samples = Samples(
             q=self.maps.sample_all(z), hand=None, jacobian=None, context=self.context, kinematics=self.model.fk_jacobian
         )
@@ -106,7 +107,7 @@ class MotionProblem:
         (N, N) where given (and returned), to zeros otherwise."""
         n, m = self.maps.n_joints, self.maps.n_free
         blocks = np.zeros((n, m, m))
-        hand = np.zeros(self.n_time)
+        hand: np.ndarray | None = None
         if total is None:
             total = np.zeros((self.n_design, self.n_design))
         for term in terms:
@@ -116,14 +117,14 @@ class MotionProblem:
                 continue
             blocks += term.weight * self._pulled_back_separable(curvature.q, term.constant_hessian)
             if curvature.hand is not None:
-                hand += term.weight * curvature.hand
+                hand = term.weight * curvature.hand if hand is None else hand + term.weight * curvature.hand
             if curvature.gauss_newton is not None:
                 total += term.weight * self._gauss_newton(curvature.gauss_newton, curvature.gauss_newton_mix)
             if curvature.blocks is not None:
                 total += term.weight * self._pulled_back_blocks(curvature.blocks)
         joints = np.arange(n)
         total.reshape(n, m, n, m)[joints, :, joints, :] += blocks
-        if np.any(hand):
+        if hand is not None and np.any(hand):
             jz = self.hand_jacobian_z(samples) * np.sqrt(np.maximum(hand, 0.0))[:, None, None]
             flat = jz.reshape(-1, self.n_design)
             total += flat.T @ flat
@@ -134,17 +135,21 @@ class MotionProblem:
         c (4, T, n) of :class:`SampleHessian`, b_kj the k-th order basis at instant j (m,).
 
         A Hessian pulled back ``once`` per problem (a constant one) is summed by ``einsum``, as the optima quoted
-        for the quadratic objectives were computed; one pulled back at every iteration by one matrix product with
-        the basis's outer products (4 T, m m, kept), several times faster and equal to it to rounding.
+        for the quadratic objectives were computed; one pulled back at every iteration by a matrix product with
+        the basis's outer products (4, T, m m, kept) for each order whose curvature is not zero, several times
+        faster and equal to it to rounding.
         """
         if once:
             return np.einsum("ktm,kti,ktp->imp", self.maps.basis, curvature, self.maps.basis)
         m = self.maps.n_free
         if self._basis_pairs is None:
             basis = self.maps.basis
-            self._basis_pairs = (basis[:, :, :, None] * basis[:, :, None, :]).reshape(-1, m * m)
-        count = curvature.shape[0] * curvature.shape[1]
-        return (curvature.reshape(count, -1).T @ self._basis_pairs[:count]).reshape(-1, m, m)
+            self._basis_pairs = (basis[:, :, :, None] * basis[:, :, None, :]).reshape(basis.shape[0], -1, m * m)
+        blocks = np.zeros((curvature.shape[2], m * m))
+        for order, values in enumerate(curvature):
+            if values.any():
+                blocks += values.T @ self._basis_pairs[order]
+        return blocks.reshape(-1, m, m)
 
     def _pulled_back_blocks(self, blocks: np.ndarray) -> np.ndarray:
         """``sum_j B_j^T H_j B_j`` (N, N) for per-instant blocks (T, K, n, K, n) of :class:`SampleHessian`, B_j the
