@@ -19,10 +19,10 @@
 #   prediction with the weights above); from the initial posture instead, the arm ends in
 #   postures that the straight path can only reach by reversing joints.
 # * the objective scaled by 0.1 inside the interior point (strategy.objective_scales): the same
-#   optimum as at scale 1 (within 1e-8 relative on the seed target, 17 reach_distance targets and
-#   18 others), in 40 iterations instead of 54 on the seed target and a fifth fewer over all 37. A
-#   solver that takes no objective scale (gauss_newton_sqp, the penalty solvers) needs
-#   strategy.objective_scales=[1.0] beside it.
+#   optimum as at scale 1 (within 1.1e-7 relative, 1.3e-9 on the seed target, over the seed target,
+#   18 reach_distance targets and 18 others), in 40 iterations instead of 54 on the seed target
+#   and a fifth fewer over all 37. A solver that takes no objective scale (gauss_newton_sqp, the
+#   penalty solvers) needs strategy.objective_scales=[1.0] beside it.
 # It keeps the config's model, path, solver, target and initial posture (the seed's 21-DOF
 # example by default).
 #   motionpred +experiment=natural
