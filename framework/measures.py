@@ -108,9 +108,10 @@ def inconsistency(samples: Samples, joint_weights: np.ndarray | None = None) -> 
     velocity = samples.q[1]
     # the velocity against the direction (0 where along it), all of it where the direction is 0
     opposed = velocity - direction * np.maximum(0.0, direction * velocity)
+    weighted = scale * opposed
     grad = np.zeros_like(samples.q)
-    grad[1] = 2.0 * scale * opposed
-    return float(np.sum(scale * opposed**2)), SampleGradient(q=grad)
+    np.multiply(weighted, 2.0, out=grad[1])
+    return float(np.vdot(weighted, opposed)), SampleGradient(q=grad)
 
 
 def inconsistency_curvature(samples: Samples, joint_weights: np.ndarray | None = None) -> SampleHessian:

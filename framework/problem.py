@@ -68,14 +68,18 @@ class MotionProblem:
     def objective_at(self, samples: Samples, terms: list[Objective] | None = None) -> tuple[float, np.ndarray]:
         """As :meth:`objective`, for samples already computed."""
         total = 0.0
-        grads = np.zeros_like(samples.q)
+        grads: np.ndarray | None = None
         for term in self.objectives if terms is None else terms:
             if term.weight == 0.0:
                 continue
             value, grad = term.evaluate(samples)
             total += term.weight * value
-            grads += term.weight * self._sample_gradient(samples, grad)
-        return total, self.maps.pull_back(grads)
+            weighted = term.weight * self._sample_gradient(samples, grad)
+            if grads is None:
+                grads = weighted
+            else:
+                grads += weighted
+        return total, self.maps.pull_back(np.zeros_like(samples.q) if grads is None else grads)
 
     def objective_hessian(self, z: np.ndarray, terms: list[Objective] | None = None) -> np.ndarray:
         """The (Gauss-Newton) Hessian of the weighted objective in z, shape (N, N).
