@@ -11,7 +11,7 @@ from functools import lru_cache
 import numpy as np
 import pytest
 from motionpred.framework.numerics.interior_point import interior_point
-from motionpred.framework.numerics.lifted_problem import LiftedProblem
+from motionpred.framework.numerics.lifted_problem import LiftedProblem, _joint_blocks
 from motionpred.framework.objective import Samples
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.run.pipeline import build_plugins, build_problem
@@ -102,3 +102,25 @@ def test_natural_objective_scale_reaches_the_optimum_of_scale_1_in_fewer_iterati
     value, reference = problem.objective(scaled.z)[0], problem.objective(plain.z)[0]
     assert abs(value / reference - 1) < 1e-8
     assert scaled.iterations < plain.iterations
+
+
+def test_a_hessian_that_couples_no_joints_is_applied_by_joint() -> None:
+    """Displacement's and jerk's Hessians couple no joints: the lifted problem keeps their m x m blocks and
+    extrapolates with them, as the dense Hessian does; a matrix with an entry between two joints has no blocks."""
+    for overrides in (("+experiment=seed_21dof_sqp", "trajectory.n_coeffs=20"), NATURAL):
+        problem = built(overrides)
+        lifted = LiftedProblem(problem)
+        (z,) = points(problem, 1)
+        lifted._quadratic_part(z)
+        m = problem.maps.n_free
+        assert lifted._anchor_blocks is not None and lifted._anchor_blocks.shape == (21, m, m)
+        anchor, value, gradient, hessian = lifted._anchor
+        step = z - anchor
+        reference = (value + gradient @ step + 0.5 * step @ hessian @ step, gradient + hessian @ step)
+        fixed_value, fixed_gradient = lifted._quadratic_part(z)
+        assert abs(fixed_value / reference[0] - 1) < 1e-13
+        np.testing.assert_allclose(fixed_gradient, reference[1], rtol=1e-13, atol=1e-12)
+    coupled = np.eye(6)
+    coupled[0, 5] = coupled[5, 0] = 0.5
+    assert _joint_blocks(coupled, 2, 3) is None
+    np.testing.assert_array_equal(_joint_blocks(np.eye(6), 2, 3), np.broadcast_to(np.eye(3), (2, 3, 3)))

@@ -105,6 +105,7 @@ class LiftedProblem:
         self._varying = [term for term in active if not term.constant_hessian]
         self.quadratic = not self._varying
         self._anchor: tuple[np.ndarray, float, np.ndarray, np.ndarray] | None = None
+        self._anchor_blocks: np.ndarray | None = None  # the anchor's Hessian by joint where it couples no joints
         self._hessian_band: np.ndarray | None = None
         self.layout = self._band_layout(problem.maps.z0, factorization)
 
@@ -186,14 +187,19 @@ class LiftedProblem:
         z asked for."""
         if self._anchor is None:
             value, gradient = self.problem.objective(z, self._constant)
-            self._anchor = (z.copy(), value, gradient, self.problem.objective_hessian(z, self._constant))
+            hessian = self.problem.objective_hessian(z, self._constant)
+            self._anchor = (z.copy(), value, gradient, hessian)
+            self._anchor_blocks = _joint_blocks(hessian, self.n_joints, self.n_free)
         return self._anchor
 
     def _quadratic_part(self, z: np.ndarray) -> tuple[float, np.ndarray]:
-        """The constant-Hessian terms' value and gradient (N,) at z, unscaled: exact from the anchor's."""
+        """The constant-Hessian terms' value and gradient (N,) at z, unscaled: exact from the anchor's (the
+        Hessian times the step by joint where it couples no joints, as joint displacement and jerk: n products
+        of m x m blocks instead of one of N x N)."""
         anchor, value, gradient, hessian = self._anchored(z)
         step = z - anchor
-        curvature = hessian @ step
+        blocks = self._anchor_blocks
+        curvature = hessian @ step if blocks is None else (blocks @ step.reshape(blocks.shape[0], -1, 1)).ravel()
         return value + gradient @ step + 0.5 * step @ curvature, gradient + curvature
 
     def objective(self, z: np.ndarray) -> tuple[float, np.ndarray]:
@@ -224,3 +230,14 @@ class LiftedProblem:
             return self._hessian_band.copy(order="F")
         band, outside = self.to_band(self.objective_hessian(z))
         return band if outside == 0.0 else None
+
+
+def _joint_blocks(matrix: np.ndarray, n_joints: int, n_free: int) -> np.ndarray | None:
+    """The diagonal blocks (n, m, m) of a matrix (N, N) in the joint-major order of z, where every entry outside
+    them is zero; None otherwise."""
+    joints = np.arange(n_joints)
+    by_joint = matrix.reshape(n_joints, n_free, n_joints, n_free)
+    blocks = np.ascontiguousarray(by_joint[joints, :, joints, :])
+    outside = by_joint.copy()
+    outside[joints, :, joints, :] = 0.0
+    return None if outside.any() else blocks

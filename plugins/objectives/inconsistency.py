@@ -39,14 +39,14 @@ class Inconsistency(Objective):
         self.part_weights = checked_part_weights("objective.inconsistency.part_weights", part_weights)
         self._weights: tuple[MotionContext, np.ndarray] | None = None
 
-    def joint_weights(self, context: MotionContext) -> np.ndarray:
+    def weights_of(self, context: MotionContext) -> np.ndarray:
         """``c``, shape (n,), for the context's joints; kept for the last context (a solve asks at every point)."""
         if self._weights is None or self._weights[0] is not context:
             self._weights = (context, joint_weights(self.part_weights, context))
         return self._weights[1]
 
     def evaluate(self, samples: Samples) -> tuple[float, SampleGradient]:
-        return inconsistency(samples, self.joint_weights(samples.context))
+        return inconsistency(samples, self.weights_of(samples.context))
 
     def hessian(self, samples: Samples) -> SampleHessian:
-        return inconsistency_curvature(samples, self.joint_weights(samples.context))
+        return inconsistency_curvature(samples, self.weights_of(samples.context))
