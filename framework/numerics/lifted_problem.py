@@ -11,9 +11,10 @@ Hessian, and the chain rule between joint space and z.
 The kinematics are the compiled DH kernels
 (:mod:`motionpred.framework.numerics.dh_numba`) for a model with a DH table,
 and the model's own ``fk_jacobian``/``fk_hessian`` otherwise (a URDF model).
-Where every objective term has a constant Hessian (quadratic terms:
-displacement, jerk, ...), the objective is evaluated from its value, gradient
-and Hessian at one point, exactly; otherwise through ``problem.objective``.
+The objective terms with a constant Hessian (quadratic terms: displacement,
+jerk, ...) are evaluated from their value, gradient and Hessian at one point,
+exactly; the others (inconsistency, discomfort, ...) through
+``problem.objective`` at every point.
 """
 
 from __future__ import annotations
