@@ -39,7 +39,9 @@ class MotionProblem:
     #: Per lagged term (:attr:`Objective.hessian_every` > 1): its requests so far and its last pulled-back Hessian.
     _lagged_hessians: dict[tuple, tuple[int, np.ndarray]] = field(default_factory=dict, init=False, repr=False)
     #: Per number of orders K: the products of basis entries (T K K, m m) that :meth:`_pulled_back_blocks` takes.
-    _basis_pairs: dict[int, np.ndarray] = field(default_factory=dict, init=False, repr=False)
+    _block_basis_pairs: dict[int, np.ndarray] = field(default_factory=dict, init=False, repr=False)
+    #: The outer products of each order's basis (4, T, m m) that :meth:`_pulled_back_separable` takes.
+    _basis_pairs: np.ndarray | None = field(default=None, init=False, repr=False)
 
     @property
     def n_design(self) -> int:
@@ -52,14 +54,15 @@ class MotionProblem:
     def samples(self, z: np.ndarray) -> Samples:
         """The trajectory, hand positions and Jacobians at the instants for design vector z.
 
-        The last result is kept, since solvers ask for the objective and the
-        constraints at the same point one after the other.
+        The hand and its Jacobians are computed where a term or constraint first asks for them. The last result
+        is kept, since solvers ask for the objective and the constraints at the same point one after the other.
         """
-        if self._last is not None and np.array_equal(self._last[0], z):
-            return self._last[1]
-        q = self.maps.sample_all(z)
-        hand, jacobian = self.model.fk_jacobian(q[0])
-        samples = Samples(q=q, hand=hand, jacobian=jacobian, context=self.context)
+        last = self._last
+        if last is not None and last[0].shape == np.shape(z) and bool((last[0] == z).all()):
+            return last[1]
+        samples = Samples(
+            q=self.maps.sample_all(z), hand=None, jacobian=None, context=self.context, kinematics=self.model.fk_jacobian
+        )
         self._last = (np.array(z, copy=True), samples)
         return samples
 
@@ -70,14 +73,18 @@ class MotionProblem:
     def objective_at(self, samples: Samples, terms: list[Objective] | None = None) -> tuple[float, np.ndarray]:
         """As :meth:`objective`, for samples already computed."""
         total = 0.0
-        grads = np.zeros_like(samples.q)
+        grads: np.ndarray | None = None
         for term in self.objectives if terms is None else terms:
             if term.weight == 0.0:
                 continue
             value, grad = term.evaluate(samples)
             total += term.weight * value
-            grads += term.weight * self._sample_gradient(samples, grad)
-        return total, self.maps.pull_back(grads)
+            weighted = term.weight * self._sample_gradient(samples, grad)
+            if grads is None:
+                grads = weighted
+            else:
+                grads += weighted
+        return total, self.maps.pull_back(np.zeros_like(samples.q) if grads is None else grads)
 
     def objective_hessian(self, z: np.ndarray, terms: list[Objective] | None = None) -> np.ndarray:
         """The (Gauss-Newton) Hessian of the weighted objective in z, shape (N, N).
@@ -93,16 +100,18 @@ class MotionProblem:
         samples = self.samples(z)
         active = [term for term in (self.objectives if terms is None else terms) if term.weight != 0.0]
         constant = [term for term in active if term.constant_hessian]
-        key = tuple((id(term), term.weight) for term in constant)
-        if key not in self._constant_hessians:
-            self._constant_hessians[key] = self._pulled_back_hessian(z, samples, constant)
-        total = self._constant_hessians[key].copy()
+        lagged = [term for term in active if not term.constant_hessian and term.hessian_every > 1]
         varying = [term for term in active if not term.constant_hessian and term.hessian_every <= 1]
-        if varying:
-            total += self._pulled_back_hessian(z, samples, varying)
-        for term in active:
-            if not term.constant_hessian and term.hessian_every > 1:
-                total += self._lagged_hessian(z, samples, term)
+        total: np.ndarray | None = None
+        if constant:
+            key = tuple((id(term), term.weight) for term in constant)
+            if key not in self._constant_hessians:
+                self._constant_hessians[key] = self._pulled_back_hessian(z, samples, constant)
+            total = self._constant_hessians[key].copy()
+        if varying or total is None:
+            total = self._pulled_back_hessian(z, samples, varying, total)
+        for term in lagged:
+            total += self._lagged_hessian(z, samples, term)
         return total
 
     def _lagged_hessian(self, z: np.ndarray, samples: Samples, term: Objective) -> np.ndarray:
@@ -115,31 +124,56 @@ class MotionProblem:
         self._lagged_hessians[key] = (requests + 1, kept)
         return kept
 
-    def _pulled_back_hessian(self, z: np.ndarray, samples: Samples, terms: list[Objective]) -> np.ndarray:
-        """The weighted terms' Hessian in z, shape (N, N) (see :meth:`objective_hessian`)."""
+    def _pulled_back_hessian(
+        self, z: np.ndarray, samples: Samples, terms: list[Objective], total: np.ndarray | None = None
+    ) -> np.ndarray:
+        """The weighted terms' Hessian in z, shape (N, N) (see :meth:`objective_hessian`), added to ``total``
+        (N, N) where given (and returned), to zeros otherwise."""
         n, m = self.maps.n_joints, self.maps.n_free
         blocks = np.zeros((n, m, m))
-        hand = np.zeros(self.n_time)
-        total = np.zeros((self.n_design, self.n_design))
+        hand: np.ndarray | None = None
+        if total is None:
+            total = np.zeros((self.n_design, self.n_design))
         for term in terms:
             curvature = term.hessian(samples)
             if curvature is None:
                 total += term.weight * self._finite_difference_hessian(z, term)
                 continue
-            blocks += term.weight * np.einsum("ktm,kti,ktp->imp", self.maps.basis, curvature.q, self.maps.basis)
+            blocks += term.weight * self._pulled_back_separable(curvature.q, term.constant_hessian)
             if curvature.hand is not None:
-                hand += term.weight * curvature.hand
+                hand = term.weight * curvature.hand if hand is None else hand + term.weight * curvature.hand
             if curvature.gauss_newton is not None:
                 total += term.weight * self._gauss_newton(curvature.gauss_newton, curvature.gauss_newton_mix)
             if curvature.blocks is not None:
                 total += term.weight * self._pulled_back_blocks(curvature.blocks)
-        for joint in range(n):
-            total[joint * m : (joint + 1) * m, joint * m : (joint + 1) * m] += blocks[joint]
-        if np.any(hand):
+        joints = np.arange(n)
+        total.reshape(n, m, n, m)[joints, :, joints, :] += blocks
+        if hand is not None and np.any(hand):
             jz = self.hand_jacobian_z(samples) * np.sqrt(np.maximum(hand, 0.0))[:, None, None]
             flat = jz.reshape(-1, self.n_design)
             total += flat.T @ flat
         return total
+
+    def _pulled_back_separable(self, curvature: np.ndarray, once: bool) -> np.ndarray:
+        """``sum_k sum_j c[k, j, i] b_kj b_kj^T`` per joint i, shape (n, m, m), for sample-separable curvature
+        c (4, T, n) of :class:`SampleHessian`, b_kj the k-th order basis at instant j (m,).
+
+        A Hessian pulled back ``once`` per problem (a constant one) is summed by ``einsum``, as the optima quoted
+        for the quadratic objectives were computed; one pulled back at every iteration by a matrix product with
+        the basis's outer products (4, T, m m, kept) for each order whose curvature is not zero, several times
+        faster and equal to it to rounding.
+        """
+        if once:
+            return np.einsum("ktm,kti,ktp->imp", self.maps.basis, curvature, self.maps.basis)
+        m = self.maps.n_free
+        if self._basis_pairs is None:
+            basis = self.maps.basis
+            self._basis_pairs = (basis[:, :, :, None] * basis[:, :, None, :]).reshape(basis.shape[0], -1, m * m)
+        blocks = np.zeros((curvature.shape[2], m * m))
+        for order, values in enumerate(curvature):
+            if values.any():
+                blocks += values.T @ self._basis_pairs[order]
+        return blocks.reshape(-1, m, m)
 
     def _pulled_back_blocks(self, blocks: np.ndarray) -> np.ndarray:
         """``sum_j B_j^T H_j B_j`` (N, N) for per-instant blocks (T, K, n, K, n) of :class:`SampleHessian`, B_j the
@@ -150,11 +184,11 @@ class MotionProblem:
         """
         count, orders, n = blocks.shape[:3]
         m = self.maps.n_free
-        pairs = self._basis_pairs.get(orders)
+        pairs = self._block_basis_pairs.get(orders)
         if pairs is None:
             basis = self.maps.basis[:orders]
             pairs = np.einsum("kta,lth->tklah", basis, basis).reshape(count * orders * orders, m * m)
-            self._basis_pairs[orders] = pairs
+            self._block_basis_pairs[orders] = pairs
         flat = blocks.transpose(0, 1, 3, 2, 4).reshape(count * orders * orders, n * n)
         return (flat.T @ pairs).reshape(n, n, m, m).transpose(0, 2, 1, 3).reshape(self.n_design, self.n_design)
 

@@ -11,9 +11,10 @@ Hessian, and the chain rule between joint space and z.
 The kinematics are the compiled DH kernels
 (:mod:`motionpred.framework.numerics.dh_numba`) for a model with a DH table,
 and the model's own ``fk_jacobian``/``fk_hessian`` otherwise (a URDF model).
-Where every objective term has a constant Hessian (quadratic terms:
-displacement, jerk, ...), the objective is evaluated from its value, gradient
-and Hessian at one point, exactly; otherwise through ``problem.objective``.
+The objective terms with a constant Hessian (quadratic terms: displacement,
+jerk, ...) are evaluated from their value, gradient and Hessian at one point,
+exactly; the others (inconsistency, discomfort, ...) through
+``problem.objective`` at every point.
 """
 
 from __future__ import annotations
@@ -101,8 +102,11 @@ class LiftedProblem:
         # products of basis entries per instant, (T, m * m), for pulling joint-space matrices back to z
         self._basis_pairs = np.einsum("tk,th->tkh", self.basis, self.basis).reshape(self.n_time, -1)
         active = [term for term in problem.objectives if term.weight != 0.0]
-        self.quadratic = all(term.constant_hessian for term in active)
+        self._constant = [term for term in active if term.constant_hessian]
+        self._varying = [term for term in active if not term.constant_hessian]
+        self.quadratic = not self._varying
         self._anchor: tuple[np.ndarray, float, np.ndarray, np.ndarray] | None = None
+        self._anchor_blocks: np.ndarray | None = None  # the anchor's Hessian by joint where it couples no joints
         self._hessian_band: np.ndarray | None = None
         self.layout = self._band_layout(problem.maps.z0, factorization)
 
@@ -179,26 +183,44 @@ class LiftedProblem:
 
     # ---------------------------------------------------------------- objective
 
+    def _anchored(self, z: np.ndarray) -> tuple[np.ndarray, float, np.ndarray, np.ndarray]:
+        """The constant-Hessian terms' point, value, gradient (N,) and Hessian (N, N), unscaled, taken at the first
+        z asked for."""
+        if self._anchor is None:
+            value, gradient = self.problem.objective(z, self._constant)
+            hessian = self.problem.objective_hessian(z, self._constant)
+            self._anchor = (z.copy(), value, gradient, hessian)
+            self._anchor_blocks = _joint_blocks(hessian, self.n_joints, self.n_free)
+        return self._anchor
+
+    def _quadratic_part(self, z: np.ndarray) -> tuple[float, np.ndarray]:
+        """The constant-Hessian terms' value and gradient (N,) at z, unscaled: exact from the anchor's (the
+        Hessian times the step by joint where it couples no joints, as joint displacement and jerk: n products
+        of m x m blocks instead of one of N x N)."""
+        anchor, value, gradient, hessian = self._anchored(z)
+        step = z - anchor
+        blocks = self._anchor_blocks
+        curvature = hessian @ step if blocks is None else (blocks @ step.reshape(blocks.shape[0], -1, 1)).ravel()
+        return value + gradient @ step + 0.5 * step @ curvature, gradient + curvature
+
     def objective(self, z: np.ndarray) -> tuple[float, np.ndarray]:
         """Scaled objective value and gradient (N,) at z."""
-        if not self.quadratic:
-            value, gradient = self.problem.objective(z)
-            return self.scale * value, self.scale * gradient
-        if self._anchor is None:
-            value, gradient = self.problem.objective(z)
-            self._anchor = (z.copy(), value, gradient, self.problem.objective_hessian(z))
-        anchor, value, gradient, hessian = self._anchor
-        step = z - anchor
-        curvature = hessian @ step
-        return (self.scale * (value + gradient @ step + 0.5 * step @ curvature), self.scale * (gradient + curvature))
+        if self.quadratic:
+            value, gradient = self._quadratic_part(z)
+        else:
+            value, gradient = self.problem.objective(z, self._varying)
+            if self._constant:
+                fixed_value, fixed_gradient = self._quadratic_part(z)
+                value, gradient = value + fixed_value, gradient + fixed_gradient
+        return self.scale * value, self.scale * gradient
 
     def objective_hessian(self, z: np.ndarray) -> np.ndarray:
         """Scaled objective Hessian (N, N) at z (exact for quadratic terms, the problem's otherwise)."""
         if self.quadratic:
-            self.objective(z)
-            assert self._anchor is not None, "objective() keeps the quadratic anchor"
-            return self.scale * self._anchor[3]
-        return self.scale * self.problem.objective_hessian(z)
+            return self.scale * self._anchored(z)[3]
+        hessian = self.problem.objective_hessian(z)  # the constant terms' part pulled back once, as the anchor's
+        hessian *= self.scale
+        return hessian
 
     def objective_hessian_band(self, z: np.ndarray) -> np.ndarray | None:
         """:meth:`objective_hessian` in the band storage of :attr:`layout` (width, N), a new array; None where
@@ -209,3 +231,14 @@ class LiftedProblem:
             return self._hessian_band.copy(order="F")
         band, outside = self.to_band(self.objective_hessian(z))
         return band if outside == 0.0 else None
+
+
+def _joint_blocks(matrix: np.ndarray, n_joints: int, n_free: int) -> np.ndarray | None:
+    """The diagonal blocks (n, m, m) of a matrix (N, N) in the joint-major order of z, where every entry outside
+    them is zero; None otherwise."""
+    joints = np.arange(n_joints)
+    by_joint = matrix.reshape(n_joints, n_free, n_joints, n_free)
+    blocks = np.ascontiguousarray(by_joint[joints, :, joints, :])
+    outside = by_joint.copy()
+    outside[joints, :, joints, :] = 0.0
+    return None if outside.any() else blocks
