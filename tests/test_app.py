@@ -21,7 +21,13 @@ def test_default_config_is_the_seed_21dof_example() -> None:
     config = composed_config([])
     assert config["model"]["label"] == "santos21"
     assert config["path"]["name"] == "minimum_jerk"
-    assert config["trajectory"] == {"name": "bspline", "n_coeffs": 8, "degree": 3, "zero_end_velocity": True}
+    assert config["trajectory"] == {
+        "name": "bspline",
+        "n_coeffs": 8,
+        "degree": 3,
+        "zero_end_velocity": True,
+        "zero_end_acceleration": False,
+    }
     assert list(config["objective"]) == ["displacement"]
     assert config["solver"]["name"] == "interior_point"
     assert config["target"] == [41.0, -55.0, 32.0]

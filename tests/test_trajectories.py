@@ -68,6 +68,8 @@ BSPLINES = [
     {"n_coeffs": 6, "degree": 2, "zero_end_velocity": False},
     {"n_coeffs": 9, "degree": 4, "zero_end_velocity": True},
     {"n_coeffs": 5, "degree": 1, "zero_end_velocity": False},
+    {"n_coeffs": 10, "degree": 3, "zero_end_velocity": True, "zero_end_acceleration": True},
+    {"n_coeffs": 12, "degree": 5, "zero_end_velocity": True, "zero_end_acceleration": True},
 ]
 
 
@@ -140,6 +142,56 @@ def test_zero_end_velocity() -> None:
     off = BSplineTrajectory(n_coeffs=8, zero_end_velocity=False).maps(q_init, q_final, TIMES, lower, upper)
     velocity = off.sample(z_rng.uniform(-1, 1, off.n_design), 1)
     assert np.all(np.abs(velocity[[0, -1]]) > 1e-3)
+
+
+@pytest.mark.parametrize("degree", [3, 4, 5])
+def test_zero_end_acceleration_against_scipy(degree: int) -> None:
+    """Three equal end coefficients: scipy's BSpline of the full coefficients has zero end velocity AND acceleration,
+    while the same spline with two (zero_end_velocity only) accelerates at both ends."""
+    q_init, q_final, lower, upper = postures(4, seed=7)
+    n_coeffs = degree + 7
+    knots = clamped_knots(n_coeffs, degree)
+    z_rng = np.random.default_rng(8)
+    for acceleration, at_rest in ((True, (1, 2)), (False, (1,))):
+        trajectory = BSplineTrajectory(
+            n_coeffs=n_coeffs, degree=degree, zero_end_velocity=True, zero_end_acceleration=acceleration
+        )
+        maps = trajectory.maps(q_init, q_final, TIMES, lower, upper)
+        assert maps.n_free == n_coeffs - (6 if acceleration else 4)
+        z = z_rng.uniform(-1, 1, maps.n_design)
+        curve = BSpline(knots, trajectory.coefficients(z, q_init, q_final).T, degree)
+        ends = np.array([0.0, 1.0])
+        np.testing.assert_allclose(curve(ends), [q_init, q_final], atol=1e-12)
+        for order in at_rest:
+            np.testing.assert_allclose(curve.derivative(order)(ends), 0.0, atol=1e-9)
+            np.testing.assert_allclose(maps.sample(z, order)[[0, -1]], 0.0, atol=1e-9)
+        acceleration_at_ends = np.abs(curve.derivative(2)(ends))
+        assert acceleration or np.all(acceleration_at_ends > 1e-3)
+        # the sampled maps against scipy's derivatives at every instant
+        for order in range(4):
+            np.testing.assert_allclose(maps.sample(z, order), curve.derivative(order)(TIMES), rtol=1e-10, atol=1e-8)
+
+
+def test_zero_end_acceleration_by_finite_differences() -> None:
+    """The sampled velocity's forward difference at each end: the acceleration there, 0 with three equal end
+    coefficients (the velocity grows like jerk t^2 / 2) and the sampled acceleration itself with two."""
+    q_init, q_final, lower, upper = postures(3, seed=9)
+    h = 1e-7
+    times = np.array([0.0, h, 1.0 - h, 1.0])
+    z_rng = np.random.default_rng(10)
+    for acceleration in (True, False):
+        trajectory = BSplineTrajectory(n_coeffs=10, zero_end_velocity=True, zero_end_acceleration=acceleration)
+        maps = trajectory.maps(q_init, q_final, times, lower, upper)
+        z = z_rng.uniform(-1, 1, maps.n_design)
+        velocity = maps.sample(z, 1)
+        slopes = np.array([(velocity[1] - velocity[0]) / h, (velocity[3] - velocity[2]) / h])
+        sampled = maps.sample(z, 2)[[0, -1]]
+        np.testing.assert_allclose(slopes, sampled, atol=1e-3 * max(1.0, float(np.max(np.abs(sampled)))))
+        if acceleration:
+            np.testing.assert_allclose(slopes, 0.0, atol=1e-3)
+        else:
+            assert np.all(np.abs(slopes) > 0.1)
+        np.testing.assert_allclose(maps.sample(z, 0)[[0, -1]], [q_init, q_final], atol=1e-14)
 
 
 @pytest.mark.parametrize("zero_velocity", [True, False])
@@ -255,6 +307,9 @@ def test_poly6_initial_guess_and_limits() -> None:
         ({"degree": -1}, "trajectory.degree"),
         ({"degree": 2.5}, "trajectory.degree"),
         ({"degree": True}, "trajectory.degree"),
+        ({"n_coeffs": 7, "degree": 3, "zero_end_acceleration": True}, "trajectory.n_coeffs"),
+        ({"zero_end_velocity": False, "zero_end_acceleration": True}, "trajectory.zero_end_acceleration"),
+        ({"zero_end_acceleration": "yes"}, "trajectory.zero_end_acceleration"),
     ],
 )
 def test_bad_options_raise_user_error(options: dict, field: str) -> None:
@@ -268,6 +323,11 @@ def test_minimum_n_coeffs_are_accepted() -> None:
     assert BSplineTrajectory(n_coeffs=4, degree=3, zero_end_velocity=False).free.shape == (2,)
     with pytest.raises(UserError, match=r">= 6"):
         BSplineTrajectory(n_coeffs=5, degree=3, zero_end_velocity=True)
+    assert BSplineTrajectory(n_coeffs=8, degree=3, zero_end_acceleration=True).free.shape == (2,)
+    with pytest.raises(
+        UserError, match=r">= 8 for degree 3 with zero_end_velocity=true and zero_end_acceleration=true"
+    ):
+        BSplineTrajectory(n_coeffs=7, degree=3, zero_end_acceleration=True)
 
 
 # --- the contract check catches mistakes -------------------------------------------------------------------
