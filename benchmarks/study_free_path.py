@@ -4,12 +4,26 @@ Each model is a set of overrides on top of the free path from rest (``path=free
 initial_posture=rest``, santos21, spine 200 / clavicle 5 posture weights, the penalty solver: with the path free only the ends are
 constraints and they hold by construction). It prints, per model and target, whether the
 solve converged, the criteria met of those checked and the figures behind them, then each
-model's total.
+model's total on the study's targets and on the targets chosen after it.
 
-Targets: the seed's (41, -55, 32) and the six the natural experiment was never tuned on.
+Targets: the seed's (41, -55, 32) and the six the natural experiment was never tuned on (the study's),
+and four chosen after the study (``--targets new``): low ahead, high to the side, beyond arm's length
+ahead and above the shoulder, and far to the side.
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py            # every model
+``--line-bound`` measures instead the straightest hand path a synchronous joint movement can give:
+joint-space minimum jerk with every joint on one time profile moves the posture along the straight
+joint-space line from the start to the end posture, so its hand path depends on the end posture only.
+For each target it prints the straightness of that line to the predicted end posture and the least
+found (SLSQP from the predicted one) over every end posture that reaches the target, keeps each joint
+more than 6 % of its range from its limits and the spine within 0.2 deg of its start; then it solves joint
+jerk on poly6 toward that end posture (the run's posture prediction replaced by it) and prints the
+criteria that motion meets.
+
+    OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py            # every model, every target
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --quick    # joint jerk on poly6 only
+    OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --models "jerk poly6" "jerk+hand_jerk 1e-1 bspline10a"
+    OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --targets new
+    OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --line-bound
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --start hanging
 """
 
@@ -17,12 +31,29 @@ from __future__ import annotations
 
 import argparse
 import time
+from types import SimpleNamespace
+from unittest import mock
 
+import numpy as np
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory
+from motionpred.framework.results.realism import path_straightness
 from motionpred.framework.run.pipeline import run
 from motionpred.framework.testing import composed_config
+from scipy.optimize import minimize
 
-TARGETS = ((41, -55, 32), (30, -45, 10), (45, -35, 40), (55, -10, 20), (25, -60, 45), (60, -40, 0), (35, -20, 50))
+STUDY_TARGETS = (
+    (41, -55, 32),
+    (30, -45, 10),
+    (45, -35, 40),
+    (55, -10, 20),
+    (25, -60, 45),
+    (60, -40, 0),
+    (35, -20, 50),
+)
+#: Chosen after the study: low ahead (75 % of arm length from the shoulder at rest), high to the side (63 %),
+#: beyond reach ahead and above the shoulder (108 %), far to the side (83 %).
+NEW_TARGETS = ((50, -15, 5), (20, -50, 60), (78, -30, 50), (10, -80, 25))
+TARGET_SETS = {"study": STUDY_TARGETS, "new": NEW_TARGETS, "all": STUDY_TARGETS + NEW_TARGETS}
 BASE = (
     "path=free",
     "initial_posture=rest",
@@ -32,7 +63,16 @@ BASE = (
 )
 JOINT_JERK = ("objective=[jerk]", "objective.jerk.part_weights={torso:200,clavicle:5}")
 BSPLINE = ("trajectory=bspline", "trajectory.n_coeffs=12", "trajectory.zero_end_velocity=true")
+#: Ten cubic B-spline coefficients, the first three and last three equal: at rest in velocity and acceleration.
+BSPLINE_AT_REST = (
+    "trajectory=bspline",
+    "trajectory.n_coeffs=10",
+    "trajectory.zero_end_velocity=true",
+    "trajectory.zero_end_acceleration=true",
+)
 POLY6 = ("trajectory=poly6",)
+#: Hand-jerk weights of the composite on the B-spline at rest (1e-3 to 1e-1: from a slight to a straight hand path).
+HAND_JERK_WEIGHTS = (1e-3, 3e-3, 1e-2, 3e-2, 1e-1)
 
 
 def composite(hand_weight: float) -> tuple[str, ...]:
@@ -44,13 +84,15 @@ def composite(hand_weight: float) -> tuple[str, ...]:
     )
 
 
-#: The models: B-splines end at rest in velocity only (free end accelerations); the sixth-order
-#: polynomial also in acceleration, as a minimum-jerk movement does.
+#: The models: B-splines end at rest in velocity only (free end accelerations) or, ``bspline10a``, in
+#: acceleration too, as the sixth-order polynomial and a minimum-jerk movement do.
 MODELS = {
     "jerk bspline12": (*BSPLINE, *JOINT_JERK),
     "jerk poly6": (*POLY6, *JOINT_JERK),
     "jerk+hand_jerk 3e-3 poly6": (*POLY6, *composite(3e-3)),
     "jerk+hand_jerk 1e-2 poly6": (*POLY6, *composite(1e-2)),
+    "jerk bspline10a": (*BSPLINE_AT_REST, *JOINT_JERK),
+    **{f"jerk+hand_jerk {w:g} bspline10a": (*BSPLINE_AT_REST, *composite(w)) for w in HAND_JERK_WEIGHTS},
 }
 COLUMNS = (
     ("hand_path_straightness", "straight", "{:.3f}"),
@@ -62,33 +104,108 @@ COLUMNS = (
     ("trunk_range_deg", "trunk", "{:.1f}"),
     ("near_limit_seconds", "limit s", "{:.2f}"),
 )
+#: Points of the joint-space line (its fraction from the start to the end posture) where --line-bound measures the hand.
+LINE_POINTS = np.linspace(0.0, 1.0, 41)
+#: --line-bound: the share of each joint's range kept from its limits, and the spine's freedom (rad, 0.2 deg).
+LINE_LIMIT_MARGIN = 0.06
+LINE_SPINE_FREEDOM = np.radians(0.2)
+
+
+def config_of(overrides: tuple[str, ...], target: tuple[int, int, int], start: str) -> dict:
+    """The composed config of one model (``overrides``) at one target from ``start``."""
+    return composed_config(
+        [*BASE, *overrides, f"target=[{target[0]},{target[1]},{target[2]}]", f"initial_posture={start}"]
+    )
+
+
+def study(models: dict[str, tuple[str, ...]], targets: tuple[tuple[int, int, int], ...], start: str) -> None:
+    """Print every model's criteria and figures per target, and its totals on the study's and the new targets."""
+    header = f"{'model':30s} {'target':16s} {'ok':3s} {'met':5s} " + " ".join(f"{h:>9s}" for _, h, _ in COLUMNS)
+    print(header + "   solve s")
+    for name, overrides in models.items():
+        totals = {"study": [0, 0], "new": [0, 0]}
+        for target in targets:
+            config = config_of(overrides, target, start)
+            began = time.perf_counter()
+            solved = run(config)
+            seconds = time.perf_counter() - began
+            metrics = compute_metrics(solved, dense_trajectory(solved))
+            total = totals["study" if target in STUDY_TARGETS else "new"]
+            total[0] += metrics["criteria_met"]
+            total[1] += metrics["criteria_checked"]
+            figures = " ".join(f"{fmt.format(metrics[key]):>9s}" for key, _, fmt in COLUMNS)
+            print(
+                f"{name:30s} {str(target):16s} {'y' if solved.result.success else 'n':3s} "
+                f"{metrics['criteria_met']}/{metrics['criteria_checked']:<3d} {figures}   {seconds:.1f}"
+            )
+        summary = ", ".join(f"{key} targets {met} of {checked}" for key, (met, checked) in totals.items() if checked)
+        print(f"{name:30s} criteria met: {summary}")
+
+
+def line_bound(targets: tuple[tuple[int, int, int], ...], start: str) -> None:
+    """Print, per target, the straightness of the joint-space line to the predicted end posture and the least found."""
+    print(
+        f"{'target':16s} {'predicted end':>14s} {'least found':>12s} {'reach cm':>9s} {'end moved deg':>14s}   "
+        "jerk poly6 to that end: met, failed"
+    )
+    for target in targets:
+        solved = run(config_of((*POLY6, *JOINT_JERK), target, start))
+        model, context = solved.problem.model, solved.problem.context
+        q_init, q_final = context.q_init, context.q_final
+        hand_start, goal = model.fk(q_init), np.asarray(target, dtype=float)
+
+        def hand_line(q_end: np.ndarray) -> np.ndarray:
+            return np.array([model.fk(q_init + s * (q_end - q_init)) for s in LINE_POINTS])
+
+        def bow(q_end: np.ndarray) -> float:
+            """Summed squared distance of the line's hand points from the start-target line, over its length^2."""
+            offset = hand_line(q_end) - hand_start
+            axis = (goal - hand_start) / np.linalg.norm(goal - hand_start)
+            perpendicular = offset - np.outer(offset @ axis, axis)
+            return float(np.sum(perpendicular**2)) / float(np.sum((goal - hand_start) ** 2))
+
+        span = model.upper - model.lower
+        lower, upper = model.lower + LINE_LIMIT_MARGIN * span, model.upper - LINE_LIMIT_MARGIN * span
+        spine = np.array([part == "torso" for part in model.parts])
+        lower[spine], upper[spine] = q_init[spine] - LINE_SPINE_FREEDOM, q_init[spine] + LINE_SPINE_FREEDOM
+        found = minimize(
+            bow,
+            np.clip(q_final, lower, upper),
+            method="SLSQP",
+            bounds=list(zip(lower, upper)),
+            constraints=[{"type": "eq", "fun": lambda q: model.fk(q) - goal}],
+            options={"maxiter": 300},
+        )
+        with mock.patch("motionpred.framework.run.pipeline.predict_posture", return_value=SimpleNamespace(q=found.x)):
+            toward = run(config_of((*POLY6, *JOINT_JERK), target, start))
+        metrics = compute_metrics(toward, dense_trajectory(toward))
+        failed = [
+            key.removeprefix("criterion_")
+            for key, value in metrics.items()
+            if key.startswith("criterion_") and value is False
+        ]
+        print(
+            f"{str(target):16s} {path_straightness(hand_line(q_final), hand_start, goal):14.3f} "
+            f"{path_straightness(hand_line(found.x), hand_start, goal):12.3f} "
+            f"{np.linalg.norm(model.fk(found.x) - goal):9.1e} {np.degrees(np.max(np.abs(found.x - q_final))):14.0f}   "
+            f"{metrics['criteria_met']}/{metrics['criteria_checked']} {', '.join(failed) or '-'}"
+        )
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="joint jerk on poly6 only")
+    parser.add_argument("--models", nargs="+", choices=sorted(MODELS), help="these models only")
+    parser.add_argument("--targets", choices=sorted(TARGET_SETS), default="all", help="the study's, the new or all")
+    parser.add_argument("--line-bound", action="store_true", help="the straightest synchronous joint movement")
     parser.add_argument("--start", default="rest", help="initial_posture: rest (default) or hanging")
     args = parser.parse_args()
-    models = {"jerk poly6": MODELS["jerk poly6"]} if args.quick else MODELS
-    header = f"{'model':26s} {'target':16s} {'ok':3s} {'met':5s} " + " ".join(f"{h:>9s}" for _, h, _ in COLUMNS)
-    print(header + "   solve s")
-    for name, overrides in models.items():
-        met = checked = 0
-        for target in TARGETS:
-            target_field = f"target=[{target[0]},{target[1]},{target[2]}]"
-            config = composed_config([*BASE, *overrides, target_field, f"initial_posture={args.start}"])
-            began = time.perf_counter()
-            solved = run(config)
-            seconds = time.perf_counter() - began
-            metrics = compute_metrics(solved, dense_trajectory(solved))
-            met += metrics["criteria_met"]
-            checked += metrics["criteria_checked"]
-            figures = " ".join(f"{fmt.format(metrics[key]):>9s}" for key, _, fmt in COLUMNS)
-            print(
-                f"{name:26s} {str(target):16s} {'y' if solved.result.success else 'n':3s} "
-                f"{metrics['criteria_met']}/{metrics['criteria_checked']:<3d} {figures}   {seconds:.1f}"
-            )
-        print(f"{name:26s} total criteria met {met} of {checked}")
+    targets = TARGET_SETS[args.targets]
+    if args.line_bound:
+        line_bound(targets, args.start)
+        return
+    names = ["jerk poly6"] if args.quick else (args.models or list(MODELS))
+    study({name: MODELS[name] for name in names}, targets, args.start)
 
 
 if __name__ == "__main__":
