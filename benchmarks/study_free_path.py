@@ -15,9 +15,10 @@ joint-space minimum jerk with every joint on one time profile moves the posture 
 joint-space line from the start to the end posture, so its hand path depends on the end posture only.
 For each target it prints the straightness of that line to the predicted end posture and the least
 found (SLSQP from the predicted one) over every end posture that reaches the target, keeps each joint
-more than 6 % of its range from its limits and the spine within 0.2 deg of its start; then it solves joint
-jerk on poly6 toward that end posture (the run's posture prediction replaced by it) and prints the
-criteria that motion meets.
+more than 6 % of its range from its limits and the spine within 0.2 deg of its start, then the same
+with the forearm rotation within 15 deg of the predicted end posture's (the hand's orientation kept);
+for each it solves joint jerk on poly6 toward that end posture (the run's posture prediction replaced
+by it) and prints the criteria that motion meets.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py            # every model, every target
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --quick    # joint jerk on poly6 only
@@ -109,6 +110,8 @@ LINE_POINTS = np.linspace(0.0, 1.0, 41)
 #: --line-bound: the share of each joint's range kept from its limits, and the spine's freedom (rad, 0.2 deg).
 LINE_LIMIT_MARGIN = 0.06
 LINE_SPINE_FREEDOM = np.radians(0.2)
+#: --line-bound's second search: the forearm rotation within 15 deg (rad) of the predicted end posture's.
+LINE_FOREARM_FREEDOM = np.radians(15.0)
 
 
 def config_of(overrides: tuple[str, ...], target: tuple[int, int, int], start: str) -> dict:
@@ -142,54 +145,84 @@ def study(models: dict[str, tuple[str, ...]], targets: tuple[tuple[int, int, int
         print(f"{name:30s} criteria met: {summary}")
 
 
+def hand_on_line(model, q_init: np.ndarray, q_end: np.ndarray) -> np.ndarray:
+    """The hand (cm) at :data:`LINE_POINTS` of the joint-space line from ``q_init`` to ``q_end``, shape (P, 3)."""
+    return np.array([model.fk(q_init + s * (q_end - q_init)) for s in LINE_POINTS])
+
+
+def straightest_end(
+    model, q_init: np.ndarray, q_final: np.ndarray, goal: np.ndarray, forearm_freedom: float | None
+) -> np.ndarray:
+    """The end posture (n,) reaching ``goal`` whose joint-space line from ``q_init`` bows the hand least.
+
+    SLSQP from ``q_final`` on the summed squared distance of :func:`hand_on_line` from the start-target
+    line; every joint more than :data:`LINE_LIMIT_MARGIN` of its range from its limits, the spine within
+    :data:`LINE_SPINE_FREEDOM` of its start and, unless ``forearm_freedom`` (rad) is None, the forearm
+    rotation within it of ``q_final`` (the hand's orientation near the predicted one).
+    """
+    hand_start = model.fk(q_init)
+    axis = (goal - hand_start) / np.linalg.norm(goal - hand_start)
+
+    def bow(q_end: np.ndarray) -> float:
+        offset = hand_on_line(model, q_init, q_end) - hand_start
+        perpendicular = offset - np.outer(offset @ axis, axis)
+        return float(np.sum(perpendicular**2)) / float(np.sum((goal - hand_start) ** 2))
+
+    span = model.upper - model.lower
+    lower, upper = model.lower + LINE_LIMIT_MARGIN * span, model.upper - LINE_LIMIT_MARGIN * span
+    parts = np.array(model.parts)
+    held = [("torso", q_init, LINE_SPINE_FREEDOM)] + (
+        [] if forearm_freedom is None else [("forearm", q_final, forearm_freedom)]
+    )
+    for part, around, freedom in held:
+        joints = parts == part
+        lower[joints] = np.maximum(lower[joints], around[joints] - freedom)
+        upper[joints] = np.minimum(upper[joints], around[joints] + freedom)
+    found = minimize(
+        bow,
+        np.clip(q_final, lower, upper),
+        method="SLSQP",
+        bounds=list(zip(lower, upper)),
+        constraints=[{"type": "eq", "fun": lambda q: model.fk(q) - goal}],
+        options={"maxiter": 300},
+    )
+    return found.x
+
+
+def criteria_toward(q_end: np.ndarray, target: tuple[int, int, int], start: str) -> str:
+    """Joint jerk on poly6 toward the end posture ``q_end`` (the posture prediction replaced by it): criteria met,
+    checked and the names of those failed."""
+    with mock.patch("motionpred.framework.run.pipeline.predict_posture", return_value=SimpleNamespace(q=q_end)):
+        solved = run(config_of((*POLY6, *JOINT_JERK), target, start))
+    metrics = compute_metrics(solved, dense_trajectory(solved))
+    failed = [
+        key.removeprefix("criterion_")
+        for key, value in metrics.items()
+        if key.startswith("criterion_") and value is False
+    ]
+    return f"{metrics['criteria_met']}/{metrics['criteria_checked']} {','.join(failed) or '-'}"
+
+
 def line_bound(targets: tuple[tuple[int, int, int], ...], start: str) -> None:
-    """Print, per target, the straightness of the joint-space line to the predicted end posture and the least found."""
+    """Print, per target, the straightness of the joint-space line to the predicted end posture and the least found,
+    with any forearm rotation and with it within :data:`LINE_FOREARM_FREEDOM` of the predicted, and the criteria
+    joint jerk meets toward each."""
     print(
-        f"{'target':16s} {'predicted end':>14s} {'least found':>12s} {'reach cm':>9s} {'end moved deg':>14s}   "
-        "jerk poly6 to that end: met, failed"
+        f"{'target':16s} {'predicted':>9s} {'any end':>8s} {'moved deg':>9s} {'criteria':28s} "
+        f"{'forearm kept':>12s} {'criteria':28s}"
     )
     for target in targets:
         solved = run(config_of((*POLY6, *JOINT_JERK), target, start))
         model, context = solved.problem.model, solved.problem.context
         q_init, q_final = context.q_init, context.q_final
         hand_start, goal = model.fk(q_init), np.asarray(target, dtype=float)
-
-        def hand_line(q_end: np.ndarray) -> np.ndarray:
-            return np.array([model.fk(q_init + s * (q_end - q_init)) for s in LINE_POINTS])
-
-        def bow(q_end: np.ndarray) -> float:
-            """Summed squared distance of the line's hand points from the start-target line, over its length^2."""
-            offset = hand_line(q_end) - hand_start
-            axis = (goal - hand_start) / np.linalg.norm(goal - hand_start)
-            perpendicular = offset - np.outer(offset @ axis, axis)
-            return float(np.sum(perpendicular**2)) / float(np.sum((goal - hand_start) ** 2))
-
-        span = model.upper - model.lower
-        lower, upper = model.lower + LINE_LIMIT_MARGIN * span, model.upper - LINE_LIMIT_MARGIN * span
-        spine = np.array([part == "torso" for part in model.parts])
-        lower[spine], upper[spine] = q_init[spine] - LINE_SPINE_FREEDOM, q_init[spine] + LINE_SPINE_FREEDOM
-        found = minimize(
-            bow,
-            np.clip(q_final, lower, upper),
-            method="SLSQP",
-            bounds=list(zip(lower, upper)),
-            constraints=[{"type": "eq", "fun": lambda q: model.fk(q) - goal}],
-            options={"maxiter": 300},
-        )
-        with mock.patch("motionpred.framework.run.pipeline.predict_posture", return_value=SimpleNamespace(q=found.x)):
-            toward = run(config_of((*POLY6, *JOINT_JERK), target, start))
-        metrics = compute_metrics(toward, dense_trajectory(toward))
-        failed = [
-            key.removeprefix("criterion_")
-            for key, value in metrics.items()
-            if key.startswith("criterion_") and value is False
-        ]
-        print(
-            f"{str(target):16s} {path_straightness(hand_line(q_final), hand_start, goal):14.3f} "
-            f"{path_straightness(hand_line(found.x), hand_start, goal):12.3f} "
-            f"{np.linalg.norm(model.fk(found.x) - goal):9.1e} {np.degrees(np.max(np.abs(found.x - q_final))):14.0f}   "
-            f"{metrics['criteria_met']}/{metrics['criteria_checked']} {', '.join(failed) or '-'}"
-        )
+        row = f"{str(target):16s} {path_straightness(hand_on_line(model, q_init, q_final), hand_start, goal):9.3f}"
+        for freedom in (None, LINE_FOREARM_FREEDOM):
+            q_end = straightest_end(model, q_init, q_final, goal, freedom)
+            bowed = path_straightness(hand_on_line(model, q_init, q_end), hand_start, goal)
+            moved = "" if freedom is not None else f" {np.degrees(np.max(np.abs(q_end - q_final))):9.0f}"
+            row += f" {bowed:{8 if freedom is None else 12}.3f}{moved} {criteria_toward(q_end, target, start):28s}"
+        print(row, flush=True)
 
 
 def main() -> None:
