@@ -31,7 +31,6 @@ by it) and prints the criteria that motion meets.
 from __future__ import annotations
 
 import argparse
-import time
 from types import SimpleNamespace
 from unittest import mock
 
@@ -121,17 +120,26 @@ def config_of(overrides: tuple[str, ...], target: tuple[int, int, int], start: s
     )
 
 
+def seed_solve_seconds() -> float:
+    """The seed 21-DOF example's solve (s), the second of two in this process (the first loads the kernels)."""
+    run(composed_config(["plots=false"]))
+    return run(composed_config(["plots=false"])).result.solve_seconds
+
+
 def study(models: dict[str, tuple[str, ...]], targets: tuple[tuple[int, int, int], ...], start: str) -> None:
-    """Print every model's criteria and figures per target, and its totals on the study's and the new targets."""
+    """Print every model's criteria and figures per target, its totals on the study's and the new targets, and its
+    slowest solve after the first against the seed example's solve in the same process."""
+    seed = seed_solve_seconds()
+    print(f"seed 21-DOF example solve: {1000 * seed:.1f} ms")
     header = f"{'model':30s} {'target':16s} {'ok':3s} {'met':5s} " + " ".join(f"{h:>9s}" for _, h, _ in COLUMNS)
     print(header + "   solve s")
     for name, overrides in models.items():
         totals = {"study": [0, 0], "new": [0, 0]}
+        solves = []
         for target in targets:
-            config = config_of(overrides, target, start)
-            began = time.perf_counter()
-            solved = run(config)
-            seconds = time.perf_counter() - began
+            solved = run(config_of(overrides, target, start))
+            seconds = solved.result.solve_seconds
+            solves.append(seconds)
             metrics = compute_metrics(solved, dense_trajectory(solved))
             total = totals["study" if target in STUDY_TARGETS else "new"]
             total[0] += metrics["criteria_met"]
@@ -139,10 +147,11 @@ def study(models: dict[str, tuple[str, ...]], targets: tuple[tuple[int, int, int
             figures = " ".join(f"{fmt.format(metrics[key]):>9s}" for key, _, fmt in COLUMNS)
             print(
                 f"{name:30s} {str(target):16s} {'y' if solved.result.success else 'n':3s} "
-                f"{metrics['criteria_met']}/{metrics['criteria_checked']:<3d} {figures}   {seconds:.1f}"
+                f"{metrics['criteria_met']}/{metrics['criteria_checked']:<3d} {figures}   {seconds:.3f}"
             )
         summary = ", ".join(f"{key} targets {met} of {checked}" for key, (met, checked) in totals.items() if checked)
-        print(f"{name:30s} criteria met: {summary}")
+        steady = max(solves[1:], default=solves[0])
+        print(f"{name:30s} criteria met: {summary}; slowest solve after the first {steady / seed:.1f}x the seed's")
 
 
 def hand_on_line(model, q_init: np.ndarray, q_end: np.ndarray) -> np.ndarray:
