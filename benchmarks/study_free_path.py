@@ -14,7 +14,7 @@ ahead and above the shoulder, and far to the side.
 joint-space minimum jerk with every joint on one time profile moves the posture along the straight
 joint-space line from the start to the end posture, so its hand path depends on the end posture only.
 For each target it prints the straightness of that line to the predicted end posture and the least
-found (SLSQP from the predicted one) over every end posture that reaches the target, keeps each joint
+found (SLSQP from the predicted one and five starts scattered about it) over every end posture that reaches the target, keeps each joint
 more than 6 % of its range from its limits and the spine within 0.2 deg of its start, then the same
 with the forearm rotation within 15 deg of the predicted end posture's (the hand's orientation kept);
 for each it solves joint jerk on poly6 toward that end posture (the run's posture prediction replaced
@@ -109,6 +109,11 @@ LINE_POINTS = np.linspace(0.0, 1.0, 41)
 #: --line-bound: the share of each joint's range kept from its limits, and the spine's freedom (rad, 0.2 deg).
 LINE_LIMIT_MARGIN = 0.06
 LINE_SPINE_FREEDOM = np.radians(0.2)
+#: --line-bound's starts (the predicted end posture and others scattered about it by a normal spread, rad), and
+#: how near (cm) an end posture found must put the hand to the target.
+LINE_STARTS = 6
+LINE_START_SPREAD = 0.5
+LINE_REACH_CM = 1e-3
 #: --line-bound's second search: the forearm rotation within 15 deg (rad) of the predicted end posture's.
 LINE_FOREARM_FREEDOM = np.radians(15.0)
 
@@ -164,8 +169,10 @@ def straightest_end(
 ) -> np.ndarray:
     """The end posture (n,) reaching ``goal`` whose joint-space line from ``q_init`` bows the hand least.
 
-    SLSQP from ``q_final`` on the summed squared distance of :func:`hand_on_line` from the start-target
-    line; every joint more than :data:`LINE_LIMIT_MARGIN` of its range from its limits, the spine within
+    SLSQP on the summed squared distance of :func:`hand_on_line` from the start-target line, from
+    ``q_final`` and from :data:`LINE_STARTS` - 1 starts scattered about it (the arm joints by
+    :data:`LINE_START_SPREAD`), keeping the best that reaches the goal within :data:`LINE_REACH_CM`;
+    every joint more than :data:`LINE_LIMIT_MARGIN` of its range from its limits, the spine within
     :data:`LINE_SPINE_FREEDOM` of its start and, unless ``forearm_freedom`` (rad) is None, the forearm
     rotation within it of ``q_final`` (the hand's orientation near the predicted one).
     """
@@ -180,22 +187,29 @@ def straightest_end(
     span = model.upper - model.lower
     lower, upper = model.lower + LINE_LIMIT_MARGIN * span, model.upper - LINE_LIMIT_MARGIN * span
     parts = np.array(model.parts)
-    held = [("torso", q_init, LINE_SPINE_FREEDOM)] + (
-        [] if forearm_freedom is None else [("forearm", q_final, forearm_freedom)]
-    )
+    held = [("torso", q_init, LINE_SPINE_FREEDOM)]
+    if forearm_freedom is not None:
+        held.append(("forearm", q_final, forearm_freedom))
     for part, around, freedom in held:
         joints = parts == part
         lower[joints] = np.maximum(lower[joints], around[joints] - freedom)
         upper[joints] = np.minimum(upper[joints], around[joints] + freedom)
-    found = minimize(
-        bow,
-        np.clip(q_final, lower, upper),
-        method="SLSQP",
-        bounds=list(zip(lower, upper)),
-        constraints=[{"type": "eq", "fun": lambda q: model.fk(q) - goal}],
-        options={"maxiter": 300},
-    )
-    return found.x
+    scatter = np.random.default_rng(0).normal(0.0, LINE_START_SPREAD, (LINE_STARTS, q_final.shape[0]))
+    scatter[0] = 0.0
+    scatter[:, parts == "torso"] = 0.0
+    best, least = q_final, np.inf
+    for offset in scatter:
+        found = minimize(
+            bow,
+            np.clip(q_final + offset, lower, upper),
+            method="SLSQP",
+            bounds=list(zip(lower, upper)),
+            constraints=[{"type": "eq", "fun": lambda q: model.fk(q) - goal}],
+            options={"maxiter": 300},
+        )
+        if np.linalg.norm(model.fk(found.x) - goal) < LINE_REACH_CM and bow(found.x) < least:
+            best, least = found.x, bow(found.x)
+    return best
 
 
 def criteria_toward(q_end: np.ndarray, target: tuple[int, int, int], start: str) -> str:

@@ -16,8 +16,8 @@
 #   (trajectory.zero_end_acceleration=true, 10 coefficients) meet the same criteria as poly6 (51 of 55
 #   on the study's targets, 26 of 29 on four chosen after it) with the same hand path, and hand jerk
 #   on them straightens the hand (every target within 0.10 at weight 1e-1) only by spreading the
-#   shoulder and elbow speed peaks 0.04-0.38 s apart; from rest, at targets above the shoulder or far
-#   to the side, no end posture gives a synchronous reach straighter than 0.117-0.302
+#   shoulder and elbow speed peaks 0.04-0.38 s apart; from rest, at targets high or far to the side,
+#   no end posture found gives a synchronous reach straighter than 0.117-0.153
 #   (benchmarks/study_free_path.py --line-bound);
 # * the penalty solver: with the path free only the ends are constraints, and the end postures
 #   hold them; Levenberg-Marquardt solves the quadratic objective in 0.02-0.5 s.
