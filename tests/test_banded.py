@@ -128,7 +128,10 @@ def test_banded_newton_step_equals_the_dense_one(overrides: tuple[str, ...], lim
         it = random_interior_iterate(solver, problem.maps.z0)
         point = solver._evaluate(it.z)
         system = solver._factor(it, point, 0.05)
-        assert system.order.size == (0 if factorization == "dense" else problem.n_design)
+        if factorization == "dense":
+            assert system.order is None
+        else:
+            assert system.order.size == problem.n_design
         hand_residual, ball_residual = solver._residuals(it, point)
         steps[factorization] = (system.delta, solver._direction(it, point, 0.05, system, hand_residual, ball_residual))
     (delta, dense), (band_delta, band) = steps["dense"], steps["banded"]
@@ -146,7 +149,7 @@ def test_a_hessian_outside_the_band_falls_back_to_the_dense_factorization(monkey
     solver = _Solver(lifted, InteriorPointOptions())
     it = solver._start(problem.maps.z0)
     system = solver._factor(it, solver._evaluate(it.z), 0.1)
-    assert system.order.size == 0 and system.factor.shape == (problem.n_design, problem.n_design)
+    assert system.order is None and system.factor.shape == (problem.n_design, problem.n_design)
 
 
 @pytest.mark.parametrize(

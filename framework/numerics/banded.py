@@ -19,8 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np  # noqa: E402
-from motionpred.framework.numerics import numba_cache  # noqa: F401  (sets the cache folder before numba compiles)
-from numba import njit  # noqa: E402
+from motionpred.framework.numerics.numba_cache import kernel  # (sets the cache folder before numba compiles)
 
 #: The banded factorization is used where the band holds at most this fraction of the matrix's columns
 #: (``width <= BAND_FRACTION N``); at half (12 coefficients of a cubic B-spline) the dense Cholesky (LAPACK's
@@ -87,7 +86,7 @@ def band_layout(basis: np.ndarray, n_joints: int, coupling: int, force: bool | N
     return BandLayout(order=order, width=width, first=first, count=count)
 
 
-@njit(cache=True)
+@kernel
 def pull_back_band(matrices, basis, first, count, width):  # pragma: no cover - compiled
     """``sum_j Phi_j^T M_j Phi_j`` in band storage (width, N) (a Fortran-ordered array, as LAPACK takes it),
     for joint-space matrices M (T, n, n) (symmetric) and the basis (T, m) with its support ``first``,
@@ -109,7 +108,7 @@ def pull_back_band(matrices, basis, first, count, width):  # pragma: no cover - 
     return columns.T
 
 
-@njit(cache=True)
+@kernel
 def gather_band(matrix, order, width):  # pragma: no cover - compiled
     """The band (width, N) (Fortran-ordered) of a symmetric (N, N) matrix in z's order, permuted by ``order``,
     and the largest ``|entry|`` outside the band (0 where the matrix is banded)."""
@@ -127,7 +126,7 @@ def gather_band(matrix, order, width):  # pragma: no cover - compiled
     return columns.T, outside
 
 
-@njit(cache=True)
+@kernel
 def band_cholesky_solve(factor, order, rhs):  # pragma: no cover - compiled
     """Solve ``A x = rhs`` (N,) in z's order, with ``factor`` (width, N) the lower band Cholesky factor
     (LAPACK dpbtrf's) of A permuted by ``order``."""

@@ -17,11 +17,10 @@ import math
 
 import numpy as np  # noqa: E402
 from motionpred.framework.kinematics.dh import DHTable  # noqa: E402
-from motionpred.framework.numerics import numba_cache  # noqa: F401  (sets the cache folder before numba compiles)
-from numba import njit  # noqa: E402
+from motionpred.framework.numerics.numba_cache import inner_kernel, kernel  # (sets the cache folder)
 
 
-@njit(cache=True)
+@inner_kernel
 def _chain(
     theta, d, a, cos_alpha, sin_alpha, prismatic, tool, base, q, axes, origins, hand, rotation, turned
 ):  # pragma: no cover - compiled
@@ -58,7 +57,7 @@ def _chain(
         hand[r] += rotation[r, 0] * tool[0] + rotation[r, 1] * tool[1] + rotation[r, 2] * tool[2]
 
 
-@njit(cache=True)
+@inner_kernel
 def _columns(prismatic, hand, axes, origins, jacobian):  # pragma: no cover - compiled
     """The Jacobian (3, n) of one posture from its axes and origins, into ``jacobian``."""
     for k in range(axes.shape[0]):
@@ -72,7 +71,7 @@ def _columns(prismatic, hand, axes, origins, jacobian):  # pragma: no cover - co
             jacobian[2, k] = axes[k, 0] * e1 - axes[k, 1] * e0
 
 
-@njit(cache=True)
+@kernel
 def hand_jacobians(theta, d, a, cos_alpha, sin_alpha, prismatic, tool, base, q):  # pragma: no cover - compiled
     """Hand positions (T, 3), Jacobians (T, 3, n) and joint axes (T, n, 3) for postures ``q`` (T, n)."""
     count, n = q.shape
@@ -90,7 +89,7 @@ def hand_jacobians(theta, d, a, cos_alpha, sin_alpha, prismatic, tool, base, q):
     return hand, jacobian, axes
 
 
-@njit(cache=True)
+@kernel
 def contracted_hessians(prismatic, axes, jacobian, weights):  # pragma: no cover - compiled
     """``sum_a w_ta d2 x_a / dq_i dq_j``, shape (T, n, n), from the joint axes (T, n, 3) and Jacobians (T, 3, n)
     of :func:`hand_jacobians` and weights (T, 3)."""

@@ -322,6 +322,7 @@ class _Solver:
         hessian = lifted.objective_hessian_band(it.z) if layout is not None else None
         pull_back: Callable[[np.ndarray], np.ndarray]
         factorize: Callable[[np.ndarray], np.ndarray | None]
+        order: np.ndarray | None  # the band's permutation, None for the dense factorization
         if layout is not None and hessian is not None:
             order = layout.order
             pull_back, factorize = lifted.pull_back_band, _band_cholesky
@@ -330,7 +331,7 @@ class _Solver:
             if limits is not None:
                 base += lifted.to_band(limits)[0]
         else:
-            order = _DENSE
+            order = None
             pull_back, factorize = lifted.pull_back, _dense_cholesky
             base = lifted.objective_hessian(it.z)
             _add_to_diagonal(base, diagonal)
@@ -356,7 +357,7 @@ class _Solver:
                             np.full(count, 4.0),
                         )
                     )
-                    if order.size:
+                    if order is not None:
                         regularization[0] += 1.0
                     else:
                         _add_to_diagonal(regularization, 1.0)
@@ -795,10 +796,6 @@ class _Solver:
     def _outcome(self, it: _Iterate, status: SolveStatus, message: str, iterations: int) -> SolverOutcome:
         z = np.clip(it.z, self.lifted.lower, self.lifted.upper)  # within the relaxation of the bounds
         return SolverOutcome(z, status, message, iterations, self.evaluations)
-
-
-#: The ``order`` of a dense factor (no permutation) in the Newton step's system.
-_DENSE = np.zeros(0, dtype=np.int64)
 
 
 def _dense_cholesky(matrix: np.ndarray) -> np.ndarray | None:

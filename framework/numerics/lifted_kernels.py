@@ -16,9 +16,8 @@ import math
 from typing import NamedTuple
 
 import numpy as np  # noqa: E402
-from motionpred.framework.numerics import numba_cache  # noqa: F401  (sets the cache folder before numba compiles)
 from motionpred.framework.numerics.banded import band_cholesky_solve
-from numba import njit  # noqa: E402
+from motionpred.framework.numerics.numba_cache import inner_kernel, kernel  # (sets the cache folder)
 
 
 class LiftedState(NamedTuple):
@@ -62,14 +61,14 @@ class Linearization(NamedTuple):
 class ReducedSystem(NamedTuple):
     """The factored reduced matrix K of the Newton step and the per-instant terms eliminated into it.
 
-    ``factor`` is the dense lower Cholesky factor (N, N) of K where ``order`` is empty, else the lower band
+    ``factor`` is the dense lower Cholesky factor (N, N) of K where ``order`` is None, else the lower band
     factor (width, N) of K permuted by ``order`` (N,) (:mod:`motionpred.framework.numerics.banded`);
     ``delta`` the inertia correction; ``S_j = s_scalar_j I + s_outer_j sigma_j sigma_j^T`` (each (T,)) and
     ``sigma_w = v / (b - w)`` (T,).
     """
 
     factor: np.ndarray
-    order: np.ndarray
+    order: np.ndarray | None
     delta: float
     s_scalar: np.ndarray
     s_outer: np.ndarray
@@ -105,7 +104,7 @@ class OptimalityParts(NamedTuple):
     products: np.ndarray
 
 
-@njit(cache=True)
+@kernel
 def joint_matrices(curvature, jacobian, sigma, scalar, outer):  # pragma: no cover - compiled
     """Per instant ``C_j + scalar_j J_j^T J_j + outer_j u_j u_j^T`` with ``u_j = J_j^T sigma_j``, shape (T, n, n),
     written over ``curvature`` (C), which is returned.
@@ -136,7 +135,7 @@ def joint_matrices(curvature, jacobian, sigma, scalar, outer):  # pragma: no cov
     return curvature
 
 
-@njit(cache=True)
+@kernel
 def jacobian_transpose(jacobian, values, basis):  # pragma: no cover - compiled
     """``sum_j (J_j Phi_j)^T v_j``, shape (N,), for Jacobians (T, 3, n), v (T, 3) and basis (T, m)."""
     count, _, n = jacobian.shape
@@ -152,7 +151,7 @@ def jacobian_transpose(jacobian, values, basis):  # pragma: no cover - compiled
     return out
 
 
-@njit(cache=True)
+@kernel
 def jacobian_times(jacobian, step, basis):  # pragma: no cover - compiled
     """``J_j Phi_j dz`` at every instant, shape (T, 3), for Jacobians (T, 3, n), dz (N,) and basis (T, m)."""
     count, _, n = jacobian.shape
@@ -168,7 +167,7 @@ def jacobian_times(jacobian, step, basis):  # pragma: no cover - compiled
     return out
 
 
-@njit(cache=True)
+@kernel
 def postures(offset, basis, z):  # pragma: no cover - compiled
     """``q[t, i] = offset[t, i] + sum_k basis[t, k] z[i m + k]``, shape (T, n)."""
     count, n = offset.shape
@@ -183,7 +182,7 @@ def postures(offset, basis, z):  # pragma: no cover - compiled
     return out
 
 
-@njit(cache=True)
+@kernel
 def cholesky_solve(factor, rhs):  # pragma: no cover - compiled
     """Solve ``L L^T x = rhs`` with the lower triangle L of ``factor`` (N, N) (LAPACK dpotrf's, upper ignored)."""
     n = rhs.shape[0]
@@ -201,7 +200,17 @@ def cholesky_solve(factor, rhs):  # pragma: no cover - compiled
     return x
 
 
-@njit(cache=True)
+@inner_kernel
+def factored_solve(factor, order, rhs):  # pragma: no cover - compiled
+    """Solve ``K x = rhs`` (N,) with the factor of :class:`ReducedSystem`: dense where ``order`` is None, else
+    banded. numba compiles a kernel for each type of ``order`` and prunes the other branch, so that a dense
+    problem compiles no banded solve."""
+    if order is None:
+        return cholesky_solve(factor, rhs)
+    return band_cholesky_solve(factor, order, rhs)
+
+
+@kernel
 def newton_direction(
     system, state, gaps, linearization, extra_rhs, mu, hand_residual, ball_residual
 ):  # pragma: no cover - compiled
@@ -256,7 +265,7 @@ def newton_direction(
             rhs[i] += mu / lower_gap[i]
         if has_upper[i]:
             rhs[i] -= mu / upper_gap[i]
-    dz = band_cholesky_solve(factor, order, rhs) if order.shape[0] else cholesky_solve(factor, rhs)
+    dz = factored_solve(factor, order, rhs)
     d_sigma = jacobian_times(jacobian, dz, basis)
     dy = np.empty((count, 3))
     dw = np.empty(count)
@@ -282,7 +291,7 @@ def newton_direction(
     return Direction(dz, d_sigma, dw, dy, d_eta, dv, dz_lower, dz_upper)
 
 
-@njit(cache=True)
+@kernel
 def violation(hand, path, sigma, w):  # pragma: no cover - compiled
     """``sum_j ||x_j - p_j - s_j||_1 + sum_j | ||s_j||^2 - w_j |``: the lifted constraints' l1 violation."""
     total = 0.0
@@ -295,45 +304,7 @@ def violation(hand, path, sigma, w):  # pragma: no cover - compiled
     return total
 
 
-@njit(cache=True)
-def _fraction(alpha, value, step, tau):  # pragma: no cover - compiled
-    if step < 0.0:
-        limit = -tau * value / step
-        if limit < alpha:
-            return limit
-    return alpha
-
-
-@njit(cache=True)
-def primal_fraction(ball_gap, dw, lower_gap, upper_gap, dz, has_lower, has_upper, tau):  # pragma: no cover
-    """The largest alpha in (0, 1] keeping ``b - w``, ``z - lower`` and ``upper - z`` above (1 - tau) times
-    their values (the fraction-to-the-boundary rule)."""
-    alpha = 1.0
-    for t in range(ball_gap.shape[0]):
-        alpha = _fraction(alpha, ball_gap[t], -dw[t], tau)
-    for i in range(dz.shape[0]):
-        if has_lower[i]:
-            alpha = _fraction(alpha, lower_gap[i], dz[i], tau)
-        if has_upper[i]:
-            alpha = _fraction(alpha, upper_gap[i], -dz[i], tau)
-    return alpha
-
-
-@njit(cache=True)
-def dual_fraction(v, dv, z_lower, dz_lower, z_upper, dz_upper, has_lower, has_upper, tau):  # pragma: no cover
-    """As :func:`primal_fraction` for the bound multipliers v, z_L and z_U."""
-    alpha = 1.0
-    for t in range(v.shape[0]):
-        alpha = _fraction(alpha, v[t], dv[t], tau)
-    for i in range(z_lower.shape[0]):
-        if has_lower[i]:
-            alpha = _fraction(alpha, z_lower[i], dz_lower[i], tau)
-        if has_upper[i]:
-            alpha = _fraction(alpha, z_upper[i], dz_upper[i], tau)
-    return alpha
-
-
-@njit(cache=True)
+@kernel
 def barrier_logs(ball_gap, lower_gap, upper_gap, has_lower, has_upper):  # pragma: no cover - compiled
     """``sum log(b - w) + sum log(z - lower) + sum log(upper - z)`` over the finite bounds; -inf where a gap
     is not positive (the barrier function is then +inf)."""
@@ -354,7 +325,7 @@ def barrier_logs(ball_gap, lower_gap, upper_gap, has_lower, has_upper):  # pragm
     return total
 
 
-@njit(cache=True)
+@kernel
 def optimality_parts(linearization, extra_dual, hand, path, state, gaps):  # pragma: no cover - compiled
     """The parts of IPOPT's optimality error at a point with hand positions ``hand`` (T, 3) cm on a path
     ``path`` (T, 3) cm, for the multipliers in ``state`` (:class:`LiftedState`) and the bounds in ``gaps``
@@ -412,34 +383,7 @@ def optimality_parts(linearization, extra_dual, hand, path, state, gaps):  # pra
     return OptimalityParts(dual, primal, multipliers, 4 * count + bound_count, bound_sum, bound_count, products[:used])
 
 
-@njit(cache=True)
-def bound_gaps(z, lower, upper, has_lower, has_upper):  # pragma: no cover - compiled
-    """``z - lower`` and ``upper - z``, each (N,), 1 where the bound is infinite."""
-    n = z.shape[0]
-    lower_gap = np.ones(n)
-    upper_gap = np.ones(n)
-    for i in range(n):
-        if has_lower[i]:
-            lower_gap[i] = z[i] - lower[i]
-        if has_upper[i]:
-            upper_gap[i] = upper[i] - z[i]
-    return lower_gap, upper_gap
-
-
-@njit(cache=True)
-def bound_barrier_diagonal(z_lower, z_upper, lower_gap, upper_gap, has_lower, has_upper):  # pragma: no cover
-    """The primal-dual barrier Hessian of the bounds on z, ``z_L / gap_L + z_U / gap_U`` (N,) (0 where none)."""
-    n = z_lower.shape[0]
-    out = np.zeros(n)
-    for i in range(n):
-        if has_lower[i]:
-            out[i] += z_lower[i] / lower_gap[i]
-        if has_upper[i]:
-            out[i] += z_upper[i] / upper_gap[i]
-    return out
-
-
-@njit(cache=True)
+@kernel
 def barrier_slope(gradient, dz, dw, lower_gap, upper_gap, ball_gap, has_lower, has_upper, mu):  # pragma: no cover
     """The directional derivative of the barrier function (bounds on z and the balls' slacks) along (dz, dw):
     ``g . dz - mu (sum dz / gap_L - sum dz / gap_U - sum dw / (b - w))``."""
@@ -456,19 +400,95 @@ def barrier_slope(gradient, dz, dw, lower_gap, upper_gap, ball_gap, has_lower, h
     return slope - mu * barrier
 
 
-@njit(cache=True)
-def safeguard(v, ball_gap, z_lower, lower_gap, z_upper, upper_gap, has_lower, has_upper, mu, kappa):  # pragma: no cover
+# ---------------------------------------------------------------- elementwise steps, in numpy
+# Each of these is elementwise or a minimum, so numpy gives the same bits as a loop; left uncompiled, they add
+# nothing to a first compile nor to a fresh process's kernel loading.
+
+
+def _fraction_limit(values: np.ndarray, steps: np.ndarray, tau: float, finite: np.ndarray | None = None) -> float:
+    """The smallest ``-tau value / step`` over the falling entries (``step < 0``, and ``finite`` where given),
+    1 where none is smaller."""
+    falling = steps < 0.0 if finite is None else finite & (steps < 0.0)
+    return float((-tau * values[falling] / steps[falling]).min(initial=1.0))
+
+
+def primal_fraction(
+    ball_gap: np.ndarray,
+    dw: np.ndarray,
+    lower_gap: np.ndarray,
+    upper_gap: np.ndarray,
+    dz: np.ndarray,
+    has_lower: np.ndarray,
+    has_upper: np.ndarray,
+    tau: float,
+) -> float:
+    """The largest alpha in (0, 1] keeping ``b - w`` (T,), ``z - lower`` and ``upper - z`` (N,) above (1 - tau)
+    times their values along (dw, dz) (the fraction-to-the-boundary rule; only the finite bounds count)."""
+    return min(
+        _fraction_limit(ball_gap, -dw, tau),
+        _fraction_limit(lower_gap, dz, tau, has_lower),
+        _fraction_limit(upper_gap, -dz, tau, has_upper),
+    )
+
+
+def dual_fraction(
+    v: np.ndarray,
+    dv: np.ndarray,
+    z_lower: np.ndarray,
+    dz_lower: np.ndarray,
+    z_upper: np.ndarray,
+    dz_upper: np.ndarray,
+    has_lower: np.ndarray,
+    has_upper: np.ndarray,
+    tau: float,
+) -> float:
+    """As :func:`primal_fraction` for the bound multipliers v (T,), z_L and z_U (N,)."""
+    return min(
+        _fraction_limit(v, dv, tau),
+        _fraction_limit(z_lower, dz_lower, tau, has_lower),
+        _fraction_limit(z_upper, dz_upper, tau, has_upper),
+    )
+
+
+def bound_gaps(
+    z: np.ndarray, lower: np.ndarray, upper: np.ndarray, has_lower: np.ndarray, has_upper: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """``z - lower`` and ``upper - z``, each (N,), 1 where the bound is infinite."""
+    return np.where(has_lower, z - lower, 1.0), np.where(has_upper, upper - z, 1.0)
+
+
+def bound_barrier_diagonal(
+    z_lower: np.ndarray,
+    z_upper: np.ndarray,
+    lower_gap: np.ndarray,
+    upper_gap: np.ndarray,
+    has_lower: np.ndarray,
+    has_upper: np.ndarray,
+) -> np.ndarray:
+    """The primal-dual barrier Hessian of the bounds on z, ``z_L / gap_L + z_U / gap_U`` (N,) (0 where none)."""
+    return np.where(has_lower, z_lower / lower_gap, 0.0) + np.where(has_upper, z_upper / upper_gap, 0.0)
+
+
+def safeguard(
+    v: np.ndarray,
+    ball_gap: np.ndarray,
+    z_lower: np.ndarray,
+    lower_gap: np.ndarray,
+    z_upper: np.ndarray,
+    upper_gap: np.ndarray,
+    has_lower: np.ndarray,
+    has_upper: np.ndarray,
+    mu: float,
+    kappa: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Each bound multiplier clipped into ``[mu / (kappa gap), kappa mu / gap]`` (IPOPT's safeguard); the
     multipliers of infinite bounds are 0. Returns new v (T,), z_L (N,), z_U (N,)."""
-    v_out = np.empty(v.shape[0])
-    for t in range(v.shape[0]):
-        v_out[t] = min(max(v[t], mu / (kappa * ball_gap[t])), kappa * mu / ball_gap[t])
-    n = z_lower.shape[0]
-    lower_out = np.zeros(n)
-    upper_out = np.zeros(n)
-    for i in range(n):
-        if has_lower[i]:
-            lower_out[i] = min(max(z_lower[i], mu / (kappa * lower_gap[i])), kappa * mu / lower_gap[i])
-        if has_upper[i]:
-            upper_out[i] = min(max(z_upper[i], mu / (kappa * upper_gap[i])), kappa * mu / upper_gap[i])
-    return v_out, lower_out, upper_out
+
+    def clipped(values: np.ndarray, gap: np.ndarray) -> np.ndarray:
+        return np.minimum(np.maximum(values, mu / (kappa * gap)), kappa * mu / gap)
+
+    return (
+        clipped(v, ball_gap),
+        np.where(has_lower, clipped(z_lower, lower_gap), 0.0),
+        np.where(has_upper, clipped(z_upper, upper_gap), 0.0),
+    )

@@ -17,6 +17,9 @@ from __future__ import annotations
 import os
 import sys
 from pathlib import Path
+from typing import Callable, TypeVar
+
+Function = TypeVar("Function", bound=Callable)
 
 
 def cache_folder() -> Path:
@@ -46,3 +49,21 @@ if "numba" in sys.modules:  # imported already (by another package): its config 
 from motionpred.framework.numerics.kernel_timing import start_clock  # noqa: E402
 
 start_clock()
+
+
+def kernel(function: Function) -> Function:
+    """Compile ``function`` as one of the project's kernels: with numba's ``njit``, cached on disk, without the
+    C-callable wrapper (``no_cfunc_wrapper``) that numba otherwise compiles beside the Python one for
+    ``cfunc`` callers (there are none), which costs compile time and nothing else."""
+    from numba import njit
+
+    return njit(cache=True, no_cfunc_wrapper=True)(function)
+
+
+def inner_kernel(function: Function) -> Function:
+    """As :func:`kernel` for a kernel that only other kernels call: without the Python wrapper either
+    (``no_cpython_wrapper``), whose unboxing of every argument costs compile time; calling it from Python
+    raises numba's ``TypeError``."""
+    from numba import njit
+
+    return njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True)(function)
