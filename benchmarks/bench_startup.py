@@ -12,19 +12,26 @@ processes (the kernel cache warm) each run the seed example through
 first run's kernel loading (``kernel_seconds``: numba loading its cached kernels), of the
 imports the first solve makes (numba, scipy.linalg and the kernel modules, timed in a
 process of their own), of the first run's own solve time (``solve_seconds``, which leaves the
-loading out) and of the later runs' solves, and their ratios. ``--compile`` adds a first-ever
-compile: the whole run with an empty ``NUMBA_CACHE_DIR``, its wall time and whether it printed
-the progress line.
+loading out) and of the later runs' solves, and their ratios. ``--compile`` adds first-ever
+compiles: ``--repeats`` whole runs (``python -m motionpred.framework plots=false``), each with an
+empty ``NUMBA_CACHE_DIR`` of its own, with their wall and CPU time, the run's ``kernel_seconds``
+(numba holding its compiler lock: loading, here compiling) and whether the progress line was
+printed; ``--base FOLDER`` runs the tree in ``FOLDER/motionpred`` (``git archive REV | tar -x -C
+FOLDER/motionpred``, put first on ``PYTHONPATH``) in turns with this one. Then one more process
+with an empty cache lists every function numba compiled in the seed run, with its CPU seconds
+less those of the functions compiled inside it, and the total.
 
 Usage::
 
-    python benchmarks/bench_startup.py [--repeats 5] [--compile]
+    python benchmarks/bench_startup.py [--repeats 5] [--compile [--base FOLDER]]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -121,27 +128,90 @@ def first_and_steady(repeats: int) -> None:
     print(f"  steady solve (runs 2-4)                  {1e3 * steady:8.1f} ms")
 
 
-def first_compile(folder: Path) -> None:
-    """A whole run with an empty kernel cache: wall time and the progress line."""
-    cache = folder / "empty-numba-cache"
-    environment = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+#: Runs the seed example with an empty cache and lists what numba compiled: the CPU seconds of each compilation
+#: less those of the compilations inside it (a kernel's callees, numpy's functions), as ``seconds name signature``.
+COMPILE_LIST = """
+import time
+from numba.core import event
+open_ = []
+rows = []
+
+class Compiles(event.Listener):
+    def on_start(self, event_):
+        open_.append([time.process_time(), 0.0])
+
+    def on_end(self, event_):
+        began, inner = open_.pop()
+        seconds = time.process_time() - began
+        if open_:
+            open_[-1][1] += seconds
+        signature = ", ".join(str(kind) for kind in event_.data["args"])
+        rows.append((seconds - inner, event_.data["dispatcher"].py_func.__qualname__, signature))
+
+event.register("numba:compile", Compiles())
+from motionpred.framework.run.pipeline import run
+from motionpred.framework.testing import composed_config
+run(composed_config(["plots=false"]))
+for seconds, name, signature in sorted(rows, reverse=True):
+    print(f"{seconds:.3f} {name} ({signature[:90]})")
+"""
+
+
+def first_compile(folder: Path, base: Path | None, index: int) -> tuple[float, float, float, bool]:
+    """A whole run with an empty kernel cache: wall time, CPU time, ``kernel_seconds``, the progress line."""
+    cache = folder / f"empty-numba-cache-{index}"
+    environment = {
+        key: value
+        for key, value in os.environ.items()
+        if key not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "PYTHONPATH", "NUMBA_OPT")
+    }
+    environment["NUMBA_CACHE_DIR"] = str(cache)
+    if base is not None:
+        environment["PYTHONPATH"] = str(base)
+    output = folder / f"compile-{index}"
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     began = time.perf_counter()
     completed = subprocess.run(
-        [motionpred(), "plots=false", f"hydra.run.dir={folder / 'compile'}"],
+        [sys.executable, "-m", "motionpred.framework", "plots=false", f"hydra.run.dir={output}"],
         cwd=folder,
         capture_output=True,
         text=True,
         env=environment,
     )
     seconds = time.perf_counter() - began
-    notice = "compiling the numerical kernels" in completed.stderr
-    print(f"first-ever compile (empty cache), whole run: {seconds:.2f} s, progress line printed: {notice}")
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if completed.returncode != 0:
+        raise SystemExit(f"the first compile's run failed: {completed.stderr.strip()[-300:]}")
+    cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+    kernels = json.loads((output / "result.json").read_text())["metrics"]["kernel_seconds"]
+    return seconds, cpu, kernels, "compiling the numerical kernels" in completed.stderr
+
+
+def first_compiles(folder: Path, base: Path | None, repeats: int) -> None:
+    """``repeats`` first-ever compiles of this tree (and of ``base``, in turns), then the list of one."""
+    trees = [("this tree", None)] + ([(f"base {base}", base)] if base is not None else [])
+    print("first-ever compile, whole run with an empty cache: wall s, CPU s, kernel_seconds, progress line")
+    for repeat in range(repeats):
+        for number, (label, tree) in enumerate(trees):
+            seconds, cpu, kernels, notice = first_compile(folder, tree, len(trees) * repeat + number)
+            load = os.getloadavg()[0]
+            print(f"  {label:30s} {seconds:6.2f} {cpu:6.2f} {kernels:6.2f}  {notice}  (load {load:.2f})")
+    environment = {key: value for key, value in os.environ.items() if key not in ("PYTHONPATH", "NUMBA_OPT")}
+    environment["NUMBA_CACHE_DIR"] = str(folder / "empty-numba-cache-list")
+    listing = subprocess.run(
+        [sys.executable, "-c", COMPILE_LIST], cwd=folder, capture_output=True, text=True, env=environment, check=True
+    ).stdout.splitlines()
+    total = sum(float(line.split()[0]) for line in listing)
+    print(f"what this tree compiles in the seed run: {len(listing)} functions, {total:.2f} s CPU")
+    for line in listing:
+        print(f"  {line}")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--compile", action="store_true", help="also time a first-ever compile (empty cache)")
+    parser.add_argument("--compile", action="store_true", help="also time first-ever compiles (empty caches)")
+    parser.add_argument("--base", type=Path, help="with --compile: a tree to compile in turns (FOLDER/motionpred)")
     args = parser.parse_args()
     print(f"load average before: {os.getloadavg()[0]:.2f}")
     with tempfile.TemporaryDirectory() as name:
@@ -165,7 +235,7 @@ def main() -> None:
             print(f"the run imports {module}: {'yes' if present else 'no'}")
         first_and_steady(args.repeats)
         if args.compile:
-            first_compile(folder)
+            first_compiles(folder, args.base, args.repeats)
     print(f"load average after: {os.getloadavg()[0]:.2f}")
 
 

@@ -131,7 +131,7 @@ def band_cholesky_solve(factor, order, rhs):  # pragma: no cover - compiled
     """Solve ``A x = rhs`` (N,) in z's order, with ``factor`` (width, N) the lower band Cholesky factor
     (LAPACK dpbtrf's) of A permuted by ``order``."""
     width, size = factor.shape
-    x = np.empty(size)
+    x = np.zeros(size)
     for p in range(size):
         x[p] = rhs[order[p]]
     for j in range(size):
@@ -144,7 +144,7 @@ def band_cholesky_solve(factor, order, rhs):  # pragma: no cover - compiled
         for d in range(1, min(width, size - j)):
             value -= factor[d, j] * x[j + d]
         x[j] = value / factor[0, j]
-    out = np.empty(size)
+    out = np.zeros(size)
     for p in range(size):
         out[order[p]] = x[p]
     return out

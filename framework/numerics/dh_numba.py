@@ -75,12 +75,12 @@ def _columns(prismatic, hand, axes, origins, jacobian):  # pragma: no cover - co
 def hand_jacobians(theta, d, a, cos_alpha, sin_alpha, prismatic, tool, base, q):  # pragma: no cover - compiled
     """Hand positions (T, 3), Jacobians (T, 3, n) and joint axes (T, n, 3) for postures ``q`` (T, n)."""
     count, n = q.shape
-    hand = np.empty((count, 3))
-    jacobian = np.empty((count, 3, n))
-    axes = np.empty((count, n, 3))
-    origins = np.empty((n, 3))
-    rotation = np.empty((3, 3))
-    turned = np.empty((3, 3))
+    hand = np.zeros((count, 3))
+    jacobian = np.zeros((count, 3, n))
+    axes = np.zeros((count, n, 3))
+    origins = np.zeros((n, 3))
+    rotation = np.zeros((3, 3))
+    turned = np.zeros((3, 3))
     for t in range(count):
         _chain(
             theta, d, a, cos_alpha, sin_alpha, prismatic, tool, base, q[t], axes[t], origins, hand[t], rotation, turned

@@ -118,7 +118,7 @@ def joint_matrices(curvature, jacobian, sigma, scalar, outer):  # pragma: no cov
     scalar, outer : ndarray, shape (T,)
     """
     count, _, n = jacobian.shape
-    u = np.empty(n)
+    u = np.zeros(n)
     for t in range(count):
         for i in range(n):
             u[i] = jacobian[t, 0, i] * sigma[t, 0] + jacobian[t, 1, i] * sigma[t, 1] + jacobian[t, 2, i] * sigma[t, 2]
@@ -135,8 +135,8 @@ def joint_matrices(curvature, jacobian, sigma, scalar, outer):  # pragma: no cov
     return curvature
 
 
-@kernel
-def jacobian_transpose(jacobian, values, basis):  # pragma: no cover - compiled
+@inner_kernel
+def _jacobian_transpose(jacobian, values, basis):  # pragma: no cover - compiled
     """``sum_j (J_j Phi_j)^T v_j``, shape (N,), for Jacobians (T, 3, n), v (T, 3) and basis (T, m)."""
     count, _, n = jacobian.shape
     m = basis.shape[1]
@@ -152,7 +152,13 @@ def jacobian_transpose(jacobian, values, basis):  # pragma: no cover - compiled
 
 
 @kernel
-def jacobian_times(jacobian, step, basis):  # pragma: no cover - compiled
+def jacobian_transpose(jacobian, values, basis):  # pragma: no cover - compiled
+    """:func:`_jacobian_transpose`, callable from Python (the kernels call that one, which has no Python wrapper)."""
+    return _jacobian_transpose(jacobian, values, basis)
+
+
+@inner_kernel
+def _jacobian_times(jacobian, step, basis):  # pragma: no cover - compiled
     """``J_j Phi_j dz`` at every instant, shape (T, 3), for Jacobians (T, 3, n), dz (N,) and basis (T, m)."""
     count, _, n = jacobian.shape
     m = basis.shape[1]
@@ -168,11 +174,17 @@ def jacobian_times(jacobian, step, basis):  # pragma: no cover - compiled
 
 
 @kernel
+def jacobian_times(jacobian, step, basis):  # pragma: no cover - compiled
+    """:func:`_jacobian_times`, callable from Python (the kernels call that one, which has no Python wrapper)."""
+    return _jacobian_times(jacobian, step, basis)
+
+
+@kernel
 def postures(offset, basis, z):  # pragma: no cover - compiled
     """``q[t, i] = offset[t, i] + sum_k basis[t, k] z[i m + k]``, shape (T, n)."""
     count, n = offset.shape
     m = basis.shape[1]
-    out = np.empty((count, n))
+    out = np.zeros((count, n))
     for t in range(count):
         for i in range(n):
             value = offset[t, i]
@@ -182,8 +194,8 @@ def postures(offset, basis, z):  # pragma: no cover - compiled
     return out
 
 
-@kernel
-def cholesky_solve(factor, rhs):  # pragma: no cover - compiled
+@inner_kernel
+def _cholesky_solve(factor, rhs):  # pragma: no cover - compiled
     """Solve ``L L^T x = rhs`` with the lower triangle L of ``factor`` (N, N) (LAPACK dpotrf's, upper ignored)."""
     n = rhs.shape[0]
     x = rhs.copy()
@@ -200,13 +212,19 @@ def cholesky_solve(factor, rhs):  # pragma: no cover - compiled
     return x
 
 
+@kernel
+def cholesky_solve(factor, rhs):  # pragma: no cover - compiled
+    """:func:`_cholesky_solve`, callable from Python (the kernels call that one, which has no Python wrapper)."""
+    return _cholesky_solve(factor, rhs)
+
+
 @inner_kernel
 def factored_solve(factor, order, rhs):  # pragma: no cover - compiled
     """Solve ``K x = rhs`` (N,) with the factor of :class:`ReducedSystem`: dense where ``order`` is None, else
     banded. numba compiles a kernel for each type of ``order`` and prunes the other branch, so that a dense
     problem compiles no banded solve."""
     if order is None:
-        return cholesky_solve(factor, rhs)
+        return _cholesky_solve(factor, rhs)
     return band_cholesky_solve(factor, order, rhs)
 
 
@@ -247,8 +265,8 @@ def newton_direction(
     lower_gap, upper_gap, has_lower, has_upper, bound = gaps
     gradient, jacobian, basis = linearization
     count = sigma.shape[0]
-    weights = np.empty((count, 3))
-    k = np.empty((count, 3))
+    weights = np.zeros((count, 3))
+    k = np.zeros((count, 3))
     for t in range(count):
         gap = bound - w[t]
         central = (sigma_w[t] + delta) * ball_residual[t] + mu / gap
@@ -258,7 +276,7 @@ def newton_direction(
         for a in range(3):
             k[t, a] = 2.0 * sigma[t, a] * central
             weights[t, a] = s_scalar[t] * hand_residual[t, a] + s_outer[t] * sigma[t, a] * along + k[t, a]
-    rhs = extra_rhs - gradient - jacobian_transpose(jacobian, weights, basis)
+    rhs = extra_rhs - gradient - _jacobian_transpose(jacobian, weights, basis)
     n = rhs.shape[0]
     for i in range(n):
         if has_lower[i]:
@@ -266,11 +284,11 @@ def newton_direction(
         if has_upper[i]:
             rhs[i] -= mu / upper_gap[i]
     dz = factored_solve(factor, order, rhs)
-    d_sigma = jacobian_times(jacobian, dz, basis)
-    dy = np.empty((count, 3))
-    dw = np.empty(count)
-    d_eta = np.empty(count)
-    dv = np.empty(count)
+    d_sigma = _jacobian_times(jacobian, dz, basis)
+    dy = np.zeros((count, 3))
+    dw = np.zeros(count)
+    d_eta = np.zeros(count)
+    dv = np.zeros(count)
     for t in range(count):
         for a in range(3):
             d_sigma[t, a] += hand_residual[t, a]
@@ -302,6 +320,44 @@ def violation(hand, path, sigma, w):  # pragma: no cover - compiled
             square += sigma[t, a] * sigma[t, a]
         total += abs(square - w[t])
     return total
+
+
+@inner_kernel
+def _fraction(alpha, value, step, tau):  # pragma: no cover - compiled
+    if step < 0.0:
+        limit = -tau * value / step
+        if limit < alpha:
+            return limit
+    return alpha
+
+
+@kernel
+def primal_fraction(ball_gap, dw, lower_gap, upper_gap, dz, has_lower, has_upper, tau):  # pragma: no cover
+    """The largest alpha in (0, 1] keeping ``b - w``, ``z - lower`` and ``upper - z`` above (1 - tau) times
+    their values (the fraction-to-the-boundary rule)."""
+    alpha = 1.0
+    for t in range(ball_gap.shape[0]):
+        alpha = _fraction(alpha, ball_gap[t], -dw[t], tau)
+    for i in range(dz.shape[0]):
+        if has_lower[i]:
+            alpha = _fraction(alpha, lower_gap[i], dz[i], tau)
+        if has_upper[i]:
+            alpha = _fraction(alpha, upper_gap[i], -dz[i], tau)
+    return alpha
+
+
+@kernel
+def dual_fraction(v, dv, z_lower, dz_lower, z_upper, dz_upper, has_lower, has_upper, tau):  # pragma: no cover
+    """As :func:`primal_fraction` for the bound multipliers v, z_L and z_U."""
+    alpha = 1.0
+    for t in range(v.shape[0]):
+        alpha = _fraction(alpha, v[t], dv[t], tau)
+    for i in range(z_lower.shape[0]):
+        if has_lower[i]:
+            alpha = _fraction(alpha, z_lower[i], dz_lower[i], tau)
+        if has_upper[i]:
+            alpha = _fraction(alpha, z_upper[i], dz_upper[i], tau)
+    return alpha
 
 
 @kernel
@@ -340,7 +396,7 @@ def optimality_parts(linearization, extra_dual, hand, path, state, gaps):  # pra
     gradient, jacobian, basis = linearization
     sigma, w, y, eta, v, z_lower, z_upper = state
     lower_gap, upper_gap, has_lower, has_upper, bound = gaps
-    dual_z = gradient + extra_dual + jacobian_transpose(jacobian, y, basis)
+    dual_z = gradient + extra_dual + _jacobian_transpose(jacobian, y, basis)
     n = dual_z.shape[0]
     count = sigma.shape[0]
     products = np.zeros(count + 2 * n)
@@ -363,17 +419,27 @@ def optimality_parts(linearization, extra_dual, hand, path, state, gaps):  # pra
             used += 1
             bound_sum += z_upper[i]
             bound_count += 1
-        dual = max(dual, abs(value))
+        value = abs(value)
+        if value > dual:  # max(dual, value) as numba computes it (its builtin max is a compile of its own)
+            dual = value
     primal = 0.0
     for t in range(count):
         square = 0.0
         for a in range(3):
-            dual = max(dual, abs(-y[t, a] + 2.0 * eta[t] * sigma[t, a]))
-            primal = max(primal, abs(hand[t, a] - path[t, a] - sigma[t, a]))
+            stationarity = abs(-y[t, a] + 2.0 * eta[t] * sigma[t, a])
+            if stationarity > dual:
+                dual = stationarity
+            offset = abs(hand[t, a] - path[t, a] - sigma[t, a])
+            if offset > primal:
+                primal = offset
             square += sigma[t, a] * sigma[t, a]
             multipliers += abs(y[t, a])
-        primal = max(primal, abs(square - w[t]))
-        dual = max(dual, abs(-eta[t] + v[t]))
+        ball = abs(square - w[t])
+        if ball > primal:
+            primal = ball
+        slack = abs(-eta[t] + v[t])
+        if slack > dual:
+            dual = slack
         multipliers += abs(eta[t])
         products[used] = v[t] * (bound - w[t])
         used += 1
@@ -381,6 +447,31 @@ def optimality_parts(linearization, extra_dual, hand, path, state, gaps):  # pra
         bound_count += 1
     multipliers += bound_sum
     return OptimalityParts(dual, primal, multipliers, 4 * count + bound_count, bound_sum, bound_count, products[:used])
+
+
+@kernel
+def bound_gaps(z, lower, upper, has_lower, has_upper):  # pragma: no cover - compiled
+    """``z - lower`` and ``upper - z``, each (N,), 1 where the bound is infinite."""
+    n = z.shape[0]
+    lower_gap = np.zeros(n)
+    upper_gap = np.zeros(n)
+    for i in range(n):
+        lower_gap[i] = z[i] - lower[i] if has_lower[i] else 1.0
+        upper_gap[i] = upper[i] - z[i] if has_upper[i] else 1.0
+    return lower_gap, upper_gap
+
+
+@kernel
+def bound_barrier_diagonal(z_lower, z_upper, lower_gap, upper_gap, has_lower, has_upper):  # pragma: no cover
+    """The primal-dual barrier Hessian of the bounds on z, ``z_L / gap_L + z_U / gap_U`` (N,) (0 where none)."""
+    n = z_lower.shape[0]
+    out = np.zeros(n)
+    for i in range(n):
+        if has_lower[i]:
+            out[i] += z_lower[i] / lower_gap[i]
+        if has_upper[i]:
+            out[i] += z_upper[i] / upper_gap[i]
+    return out
 
 
 @kernel
@@ -400,95 +491,29 @@ def barrier_slope(gradient, dz, dw, lower_gap, upper_gap, ball_gap, has_lower, h
     return slope - mu * barrier
 
 
-# ---------------------------------------------------------------- elementwise steps, in numpy
-# Each of these is elementwise or a minimum, so numpy gives the same bits as a loop; left uncompiled, they add
-# nothing to a first compile nor to a fresh process's kernel loading.
+@inner_kernel
+def _clipped(value, low, high):  # pragma: no cover - compiled
+    """``min(max(value, low), high)``, as numba's min and max compare (without typing a tuple of two for each)."""
+    if low > value:
+        value = low
+    if high < value:
+        value = high
+    return value
 
 
-def _fraction_limit(values: np.ndarray, steps: np.ndarray, tau: float, finite: np.ndarray | None = None) -> float:
-    """The smallest ``-tau value / step`` over the falling entries (``step < 0``, and ``finite`` where given),
-    1 where none is smaller."""
-    falling = steps < 0.0 if finite is None else finite & (steps < 0.0)
-    return float((-tau * values[falling] / steps[falling]).min(initial=1.0))
-
-
-def primal_fraction(
-    ball_gap: np.ndarray,
-    dw: np.ndarray,
-    lower_gap: np.ndarray,
-    upper_gap: np.ndarray,
-    dz: np.ndarray,
-    has_lower: np.ndarray,
-    has_upper: np.ndarray,
-    tau: float,
-) -> float:
-    """The largest alpha in (0, 1] keeping ``b - w`` (T,), ``z - lower`` and ``upper - z`` (N,) above (1 - tau)
-    times their values along (dw, dz) (the fraction-to-the-boundary rule; only the finite bounds count)."""
-    return min(
-        _fraction_limit(ball_gap, -dw, tau),
-        _fraction_limit(lower_gap, dz, tau, has_lower),
-        _fraction_limit(upper_gap, -dz, tau, has_upper),
-    )
-
-
-def dual_fraction(
-    v: np.ndarray,
-    dv: np.ndarray,
-    z_lower: np.ndarray,
-    dz_lower: np.ndarray,
-    z_upper: np.ndarray,
-    dz_upper: np.ndarray,
-    has_lower: np.ndarray,
-    has_upper: np.ndarray,
-    tau: float,
-) -> float:
-    """As :func:`primal_fraction` for the bound multipliers v (T,), z_L and z_U (N,)."""
-    return min(
-        _fraction_limit(v, dv, tau),
-        _fraction_limit(z_lower, dz_lower, tau, has_lower),
-        _fraction_limit(z_upper, dz_upper, tau, has_upper),
-    )
-
-
-def bound_gaps(
-    z: np.ndarray, lower: np.ndarray, upper: np.ndarray, has_lower: np.ndarray, has_upper: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """``z - lower`` and ``upper - z``, each (N,), 1 where the bound is infinite."""
-    return np.where(has_lower, z - lower, 1.0), np.where(has_upper, upper - z, 1.0)
-
-
-def bound_barrier_diagonal(
-    z_lower: np.ndarray,
-    z_upper: np.ndarray,
-    lower_gap: np.ndarray,
-    upper_gap: np.ndarray,
-    has_lower: np.ndarray,
-    has_upper: np.ndarray,
-) -> np.ndarray:
-    """The primal-dual barrier Hessian of the bounds on z, ``z_L / gap_L + z_U / gap_U`` (N,) (0 where none)."""
-    return np.where(has_lower, z_lower / lower_gap, 0.0) + np.where(has_upper, z_upper / upper_gap, 0.0)
-
-
-def safeguard(
-    v: np.ndarray,
-    ball_gap: np.ndarray,
-    z_lower: np.ndarray,
-    lower_gap: np.ndarray,
-    z_upper: np.ndarray,
-    upper_gap: np.ndarray,
-    has_lower: np.ndarray,
-    has_upper: np.ndarray,
-    mu: float,
-    kappa: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+@kernel
+def safeguard(v, ball_gap, z_lower, lower_gap, z_upper, upper_gap, has_lower, has_upper, mu, kappa):  # pragma: no cover
     """Each bound multiplier clipped into ``[mu / (kappa gap), kappa mu / gap]`` (IPOPT's safeguard); the
     multipliers of infinite bounds are 0. Returns new v (T,), z_L (N,), z_U (N,)."""
-
-    def clipped(values: np.ndarray, gap: np.ndarray) -> np.ndarray:
-        return np.minimum(np.maximum(values, mu / (kappa * gap)), kappa * mu / gap)
-
-    return (
-        clipped(v, ball_gap),
-        np.where(has_lower, clipped(z_lower, lower_gap), 0.0),
-        np.where(has_upper, clipped(z_upper, upper_gap), 0.0),
-    )
+    v_out = np.zeros(v.shape[0])
+    for t in range(v.shape[0]):
+        v_out[t] = _clipped(v[t], mu / (kappa * ball_gap[t]), kappa * mu / ball_gap[t])
+    n = z_lower.shape[0]
+    lower_out = np.zeros(n)
+    upper_out = np.zeros(n)
+    for i in range(n):
+        if has_lower[i]:
+            lower_out[i] = _clipped(z_lower[i], mu / (kappa * lower_gap[i]), kappa * mu / lower_gap[i])
+        if has_upper[i]:
+            upper_out[i] = _clipped(z_upper[i], mu / (kappa * upper_gap[i]), kappa * mu / upper_gap[i])
+    return v_out, lower_out, upper_out

@@ -6,7 +6,9 @@ from a wheel into a system or shared environment. Unless the user has set
 ``NUMBA_CACHE_DIR``, the kernels go to ``$XDG_CACHE_HOME/motionpred/numba``
 (``~/.cache/motionpred/numba`` without it); they are optimized at LLVM level
 :data:`KERNEL_OPT_LEVEL` unless ``NUMBA_OPT`` says otherwise (or numba was imported first, with
-its own level). Import this module before defining kernels; it also
+its own level), set on numba's config rather than in the environment, so that the processes a run
+starts keep their own defaults. Import this module before defining kernels (with :func:`kernel`
+and :func:`inner_kernel`); it also
 starts the clock of kernel loading (:mod:`motionpred.framework.numerics.kernel_timing`), which also
 announces a first compilation (seconds, up to a minute on a loaded machine) so that a first run does not
 look stuck.
@@ -38,8 +40,8 @@ def cache_folder() -> Path:
 #: fast-math LLVM may not reorder floating-point operations at any level.
 KERNEL_OPT_LEVEL = "1"
 
+_CHOOSE_LEVEL = "NUMBA_OPT" not in os.environ and "numba" not in sys.modules
 os.environ.setdefault("NUMBA_CACHE_DIR", str(cache_folder()))
-os.environ.setdefault("NUMBA_OPT", KERNEL_OPT_LEVEL)  # read by numba when it is imported
 if "numba" in sys.modules:  # imported already (by another package): its config read the environment then
     from numba.core import config as _numba_config
 
@@ -49,6 +51,11 @@ if "numba" in sys.modules:  # imported already (by another package): its config 
 from motionpred.framework.numerics.kernel_timing import start_clock  # noqa: E402
 
 start_clock()
+if _CHOOSE_LEVEL:  # before numba's first compilation, which builds its LLVM pass managers at this level
+    from numba.core import config as _numba_config
+
+    # numba reads its environment again only when a NUMBA_ variable changes (then back to its default, 3)
+    _numba_config.OPT = type(_numba_config.OPT)(KERNEL_OPT_LEVEL)
 
 
 def kernel(function: Function) -> Function:
