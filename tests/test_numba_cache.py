@@ -1,0 +1,45 @@
+"""How the kernels compile: numba's level set on its config (not inherited by child processes), and a dense run
+compiling no banded kernel, with the seed's optimum."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+#: Solves the seed example in a fresh process with an empty cache; prints numba's level, what a child process
+#: finds in NUMBA_OPT, how many signatures of the banded solve, of the dense solve's Python twin and of the kernels'
+#: dense solve were compiled, the iterations and the displacement.
+DENSE_RUN = """
+import subprocess, sys
+import numba
+from motionpred.framework.numerics import banded, lifted_kernels
+from motionpred.framework.run.pipeline import run
+from motionpred.framework.testing import composed_config
+result = run(composed_config(["plots=false"])).result
+child = subprocess.run(
+    [sys.executable, "-c", "import os; print(os.environ.get('NUMBA_OPT', 'unset'))"], capture_output=True, text=True
+).stdout.strip()
+print(
+    int(numba.config.OPT), child, len(banded.band_cholesky_solve.signatures),
+    len(lifted_kernels.cholesky_solve.signatures), len(lifted_kernels._cholesky_solve.signatures), result.iterations,
+    repr(result.objective),
+)
+"""
+
+
+@pytest.mark.slow
+def test_a_dense_run_compiles_at_level_1_without_the_banded_solve_nor_exporting_numba_opt(tmp_path: Path) -> None:
+    environment = {key: value for key, value in os.environ.items() if key != "NUMBA_OPT"}
+    environment["NUMBA_CACHE_DIR"] = str(tmp_path / "cache")
+    completed = subprocess.run(
+        [sys.executable, "-c", DENSE_RUN], capture_output=True, text=True, env=environment, timeout=600
+    )
+    assert completed.returncode == 0, completed.stderr
+    opt, child, banded_solves, python_solves, kernel_solves, iterations, objective = completed.stdout.split()[-7:]
+    assert (opt, child) == ("1", "unset")
+    assert (banded_solves, python_solves, kernel_solves) == ("0", "0", "1")  # the kernels' wrapper-less solve only
+    assert int(iterations) == 46 and float(objective) == pytest.approx(110.5614, abs=1e-4)  # the seed's optimum
