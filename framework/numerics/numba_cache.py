@@ -5,9 +5,8 @@ numba's ``cache=True`` writes beside the source file by default, which fails
 from a wheel into a system or shared environment. Unless the user has set
 ``NUMBA_CACHE_DIR``, the kernels go to ``$XDG_CACHE_HOME/motionpred/numba``
 (``~/.cache/motionpred/numba`` without it); they are optimized at LLVM level
-:data:`KERNEL_OPT_LEVEL` unless ``NUMBA_OPT`` says otherwise (or numba was imported first, with
-its own level), set on numba's config rather than in the environment, so that the processes a run
-starts keep their own defaults. Import this module before defining kernels (with :func:`kernel`
+:data:`KERNEL_OPT_LEVEL` unless ``NUMBA_OPT`` says otherwise, set on numba's config rather than
+in the environment, so that the processes a run starts keep their own defaults. Import this module before defining kernels (with :func:`kernel`
 and :func:`inner_kernel`); it also
 starts the clock of kernel loading (:mod:`motionpred.framework.numerics.kernel_timing`), which also
 announces a first compilation (seconds, up to a minute on a loaded machine) so that a first run does not
@@ -17,7 +16,6 @@ look stuck.
 from __future__ import annotations
 
 import os
-import sys
 from pathlib import Path
 from typing import Callable, TypeVar
 
@@ -40,21 +38,18 @@ def cache_folder() -> Path:
 #: fast-math LLVM may not reorder floating-point operations at any level.
 KERNEL_OPT_LEVEL = "1"
 
-_CHOOSE_LEVEL = "NUMBA_OPT" not in os.environ and "numba" not in sys.modules
+_CHOOSE_LEVEL = "NUMBA_OPT" not in os.environ
 os.environ.setdefault("NUMBA_CACHE_DIR", str(cache_folder()))
-if "numba" in sys.modules:  # imported already (by another package): its config read the environment then
-    from numba.core import config as _numba_config
-
-    if not getattr(_numba_config, "CACHE_DIR", ""):  # read from the environment when numba was imported
-        setattr(_numba_config, "CACHE_DIR", os.environ["NUMBA_CACHE_DIR"])
 
 from motionpred.framework.numerics.kernel_timing import start_clock  # noqa: E402
 
-start_clock()
-if _CHOOSE_LEVEL:  # before numba's first compilation, which builds its LLVM pass managers at this level
-    from numba.core import config as _numba_config
+start_clock()  # imports numba, which reads its environment
+from numba.core import config as _numba_config  # noqa: E402
 
-    # numba reads its environment again only when a NUMBA_ variable changes (then back to its default, 3)
+# Where numba was imported before this module, read NUMBA_CACHE_DIR now (a no-op otherwise): numba reads its
+# environment again only when a NUMBA_ variable has changed, which would then reset the level to its default.
+_numba_config.reload_config()
+if _CHOOSE_LEVEL:  # on numba's config, before a compilation builds its LLVM passes at this level
     _numba_config.OPT = type(_numba_config.OPT)(KERNEL_OPT_LEVEL)
 
 
