@@ -14,12 +14,14 @@ imports the first solve makes (numba, scipy.linalg and the kernel modules, timed
 process of their own), of the first run's own solve time (``solve_seconds``, which leaves the
 loading out) and of the later runs' solves, and their ratios. ``--compile`` adds first-ever
 compiles: ``--repeats`` whole runs (``python -m motionpred.framework plots=false``), each with an
-empty ``NUMBA_CACHE_DIR`` of its own, with their wall and CPU time, the run's ``kernel_seconds``
-(numba holding its compiler lock: loading, here compiling) and whether the progress line was
-printed; ``--base FOLDER`` runs the tree in ``FOLDER/motionpred`` (``git archive REV | tar -x -C
-FOLDER/motionpred``, put first on ``PYTHONPATH``) in turns with this one. Then one more process
-with an empty cache lists every function numba compiled in the seed run, with its CPU seconds
-less those of the functions compiled inside it, and the total.
+empty ``NUMBA_CACHE_DIR`` of its own, with their wall and CPU time (the compile helper's
+included), the run's ``kernel_seconds`` (numba holding its compiler lock: loading, here
+compiling) and whether the progress line was printed, with the compile helper and without
+(``MOTIONPRED_COMPILE_HELPER=0``); ``--base FOLDER`` runs the tree in ``FOLDER/motionpred``
+(``git archive REV | tar -x -C FOLDER/motionpred``, put first on ``PYTHONPATH``) in turns with
+this one. Then one more process with an empty cache, without the helper, lists every function
+numba compiled in the seed run, with its CPU seconds less those of the functions compiled inside
+it, and the total.
 
 Usage::
 
@@ -39,6 +41,9 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+#: The compile helper's switch (:mod:`motionpred.framework.numerics.compile_helper`), "0" to compile in one process.
+HELPER_VARIABLE = "MOTIONPRED_COMPILE_HELPER"
 
 
 def motionpred() -> str:
@@ -157,8 +162,9 @@ for seconds, name, signature in sorted(rows, reverse=True):
 """
 
 
-def first_compile(folder: Path, base: Path | None, index: int) -> tuple[float, float, float, bool]:
-    """A whole run with an empty kernel cache: wall time, CPU time, ``kernel_seconds``, the progress line."""
+def first_compile(folder: Path, base: Path | None, helper: bool, index: int) -> tuple[float, float, float, bool]:
+    """A whole run with an empty kernel cache (with the compile helper, or without): wall time, CPU time (the
+    helper's included), ``kernel_seconds``, the progress line."""
     cache = folder / f"empty-numba-cache-{index}"
     environment = {
         key: value
@@ -166,6 +172,8 @@ def first_compile(folder: Path, base: Path | None, index: int) -> tuple[float, f
         if key not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "PYTHONPATH", "NUMBA_OPT")
     }
     environment["NUMBA_CACHE_DIR"] = str(cache)
+    if not helper:
+        environment[HELPER_VARIABLE] = "0"
     if base is not None:
         environment["PYTHONPATH"] = str(base)
     output = folder / f"compile-{index}"
@@ -188,16 +196,19 @@ def first_compile(folder: Path, base: Path | None, index: int) -> tuple[float, f
 
 
 def first_compiles(folder: Path, base: Path | None, repeats: int) -> None:
-    """``repeats`` first-ever compiles of this tree (and of ``base``, in turns), then the list of one."""
-    trees = [("this tree", None)] + ([(f"base {base}", base)] if base is not None else [])
+    """``repeats`` first-ever compiles of this tree, with its compile helper and without (and of ``base``), in
+    turns, then the list of one without the helper."""
+    trees = [("this tree", None, True), ("this tree, no compile helper", None, False)]
+    trees += [(f"base {base}", base, True)] if base is not None else []
     print("first-ever compile, whole run with an empty cache: wall s, CPU s, kernel_seconds, progress line")
     for repeat in range(repeats):
-        for number, (label, tree) in enumerate(trees):
-            seconds, cpu, kernels, notice = first_compile(folder, tree, len(trees) * repeat + number)
+        for number, (label, tree, helper) in enumerate(trees):
+            seconds, cpu, kernels, notice = first_compile(folder, tree, helper, len(trees) * repeat + number)
             load = os.getloadavg()[0]
             print(f"  {label:30s} {seconds:6.2f} {cpu:6.2f} {kernels:6.2f}  {notice}  (load {load:.2f})")
     environment = {key: value for key, value in os.environ.items() if key not in ("PYTHONPATH", "NUMBA_OPT")}
     environment["NUMBA_CACHE_DIR"] = str(folder / "empty-numba-cache-list")
+    environment[HELPER_VARIABLE] = "0"
     listing = subprocess.run(
         [sys.executable, "-c", COMPILE_LIST], cwd=folder, capture_output=True, text=True, env=environment, check=True
     ).stdout.splitlines()

@@ -1,5 +1,5 @@
-"""How the kernels compile: numba's level set on its config (not inherited by child processes), and a dense run
-compiling no banded kernel, with the seed's optimum."""
+"""How the kernels compile: numba's level set on its config (not inherited by child processes), a dense run
+compiling no banded kernel, with the seed's optimum, and the compile helper's kernels loaded by a run."""
 
 from __future__ import annotations
 
@@ -9,6 +9,11 @@ import sys
 from pathlib import Path
 
 import pytest
+from motionpred.framework.numerics import compile_helper
+from motionpred.framework.numerics.interior_point import interior_point
+from motionpred.framework.numerics.lifted_problem import LiftedProblem
+from motionpred.framework.testing import small_problem
+from numba import typeof
 
 #: Solves the seed example in a fresh process with an empty cache; prints numba's level, what a child process
 #: finds in NUMBA_OPT, how many signatures of the banded solve, of the dense solve's Python twin and of the kernels'
@@ -35,6 +40,7 @@ print(
 def test_a_dense_run_compiles_at_level_1_without_the_banded_solve_nor_exporting_numba_opt(tmp_path: Path) -> None:
     environment = {key: value for key, value in os.environ.items() if key != "NUMBA_OPT"}
     environment["NUMBA_CACHE_DIR"] = str(tmp_path / "cache")
+    environment[compile_helper.HELPER_VARIABLE] = "0"  # every kernel compiled here
     completed = subprocess.run(
         [sys.executable, "-c", DENSE_RUN], capture_output=True, text=True, env=environment, timeout=600
     )
@@ -43,3 +49,36 @@ def test_a_dense_run_compiles_at_level_1_without_the_banded_solve_nor_exporting_
     assert (opt, child) == ("1", "unset")
     assert (banded_solves, python_solves, kernel_solves) == ("0", "0", "1")  # the kernels' wrapper-less solve only
     assert int(iterations) == 46 and float(objective) == pytest.approx(110.5614, abs=1e-4)  # the seed's optimum
+
+
+def test_the_helper_compiles_the_signatures_a_dense_solve_calls() -> None:
+    problem = small_problem(seed=None)
+    interior_point(LiftedProblem(problem, factorization="dense"), problem.maps.z0)
+    for dispatcher, arguments in compile_helper.late_kernels():
+        assert tuple(typeof(argument) for argument in arguments) in dispatcher.signatures, dispatcher
+
+
+#: The kernels of the helper that the seed run called: how many loaded from the cache, how many compiled.
+HELPED_RUN = """
+from motionpred.framework.numerics.compile_helper import late_kernels
+from motionpred.framework.run.pipeline import run
+from motionpred.framework.testing import composed_config
+result = run(composed_config(["plots=false"])).result
+stats = [dispatcher.stats for dispatcher, _ in late_kernels()]
+print(sum(sum(each.cache_hits.values()) for each in stats), sum(sum(each.cache_misses.values()) for each in stats))
+print(result.iterations, repr(result.objective))
+"""
+
+
+@pytest.mark.slow
+def test_a_run_loads_what_the_helper_compiled(tmp_path: Path) -> None:
+    environment = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"), compile_helper.HELPER_VARIABLE: "0"}
+    helper = [sys.executable, "-m", "motionpred.framework.numerics.compile_helper"]
+    subprocess.run(helper, env=environment, check=True, timeout=600)
+    completed = subprocess.run(
+        [sys.executable, "-c", HELPED_RUN], capture_output=True, text=True, env=environment, timeout=600
+    )
+    assert completed.returncode == 0, completed.stderr
+    (hits, misses), (iterations, objective) = (line.split() for line in completed.stdout.strip().split("\n")[-2:])
+    assert (int(hits), int(misses)) == (len(compile_helper.late_kernels()), 0)
+    assert int(iterations) == 46 and float(objective) == pytest.approx(110.5614, abs=1e-4)

@@ -52,6 +52,10 @@ _numba_config.reload_config()
 if _CHOOSE_LEVEL:  # on numba's config, before a compilation builds its LLVM passes at this level
     _numba_config.OPT = type(_numba_config.OPT)(KERNEL_OPT_LEVEL)
 
+from motionpred.framework.numerics.compile_helper import listen  # noqa: E402
+
+listen()  # a first compilation shares its work with a helper process
+
 
 def kernel(function: Function) -> Function:
     """Compile ``function`` as one of the project's kernels: with numba's ``njit``, cached on disk, without the
