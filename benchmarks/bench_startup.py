@@ -17,7 +17,7 @@ compiles: ``--repeats`` whole runs (``python -m motionpred.framework plots=false
 empty ``NUMBA_CACHE_DIR`` of its own, with their wall and CPU time (the compile helper's
 included), the run's ``kernel_seconds`` (numba holding its compiler lock: loading, here
 compiling) and whether the progress line was printed, with the compile helper and without
-(``MOTIONPRED_COMPILE_HELPER=0``); ``--base FOLDER`` runs the tree in ``FOLDER/motionpred``
+(``MOTIONPRED_COMPILE_HELPER=1`` and ``0``); ``--base FOLDER`` runs the tree in ``FOLDER/motionpred``
 (``git archive REV | tar -x -C FOLDER/motionpred``, put first on ``PYTHONPATH``) in turns with
 this one. Then one more process with an empty cache, without the helper, lists every function
 numba compiled in the seed run, with its CPU seconds less those of the functions compiled inside
@@ -172,8 +172,7 @@ def first_compile(folder: Path, base: Path | None, helper: bool, index: int) -> 
         if key not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "PYTHONPATH", "NUMBA_OPT")
     }
     environment["NUMBA_CACHE_DIR"] = str(cache)
-    if not helper:
-        environment[HELPER_VARIABLE] = "0"
+    environment[HELPER_VARIABLE] = "1" if helper else "0"
     if base is not None:
         environment["PYTHONPATH"] = str(base)
     output = folder / f"compile-{index}"
@@ -198,7 +197,7 @@ def first_compile(folder: Path, base: Path | None, helper: bool, index: int) -> 
 def first_compiles(folder: Path, base: Path | None, repeats: int) -> None:
     """``repeats`` first-ever compiles of this tree, with its compile helper and without (and of ``base``), in
     turns, then the list of one without the helper."""
-    trees = [("this tree", None, True), ("this tree, no compile helper", None, False)]
+    trees = [("this tree, compile helper on", None, True), ("this tree, no compile helper", None, False)]
     trees += [(f"base {base}", base, True)] if base is not None else []
     print("first-ever compile, whole run with an empty cache: wall s, CPU s, kernel_seconds, progress line")
     for repeat in range(repeats):

@@ -82,3 +82,42 @@ def test_a_run_loads_what_the_helper_compiled(tmp_path: Path) -> None:
     (hits, misses), (iterations, objective) = (line.split() for line in completed.stdout.strip().split("\n")[-2:])
     assert (int(hits), int(misses)) == (len(compile_helper.late_kernels()), 0)
     assert int(iterations) == 46 and float(objective) == pytest.approx(110.5614, abs=1e-4)
+
+
+class _Popen:
+    """Stands in for subprocess.Popen: records the command and its environment."""
+
+    started: list[tuple[list[str], dict[str, str]]] = []
+
+    def __init__(self, command: list[str], env: dict[str, str], **_) -> None:
+        _Popen.started.append((command, env))
+
+
+@pytest.mark.parametrize(
+    "chosen, load, module, starts",
+    [
+        (None, 0.6, "motionpred.framework.numerics.lifted_kernels", True),
+        (None, 1.4, "motionpred.framework.numerics.dh_numba", False),  # 2 cores, no spare one
+        ("1", 7.5, "motionpred.framework.numerics.lifted_kernels", True),
+        ("0", 0.0, "motionpred.framework.numerics.lifted_kernels", False),
+        (None, 0.0, "motionpred.framework.dynamics.dh_rnea", False),  # not a kernel the helper compiles
+    ],
+)
+def test_the_helper_starts_once_where_a_core_is_spare_or_as_asked(monkeypatch, chosen, load, module, starts) -> None:
+    monkeypatch.setattr(compile_helper, "_STARTED", [])
+    monkeypatch.setattr(compile_helper.subprocess, "Popen", _Popen)
+    monkeypatch.setattr(compile_helper.atexit, "register", lambda *_: None)
+    monkeypatch.setattr(compile_helper.os, "getloadavg", lambda: (load, load, load))
+    monkeypatch.setattr(compile_helper.os, "cpu_count", lambda: 2)
+    if chosen is None:
+        monkeypatch.delenv(compile_helper.HELPER_VARIABLE, raising=False)
+    else:
+        monkeypatch.setenv(compile_helper.HELPER_VARIABLE, chosen)
+    _Popen.started.clear()
+    compile_helper.start_helper(module)
+    compile_helper.start_helper(module)  # once per process
+    assert len(_Popen.started) == int(starts)
+    if starts:
+        command, environment = _Popen.started[0]
+        assert command[1:] == ["-m", "motionpred.framework.numerics.compile_helper"]
+        assert environment[compile_helper.HELPER_VARIABLE] == "0"  # the helper starts no helper of its own

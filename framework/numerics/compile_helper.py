@@ -3,9 +3,9 @@
 numba compiles a kernel in the process that first calls it, one at a time (under
 its compiler lock), and most of a compilation is Python (typing and lowering), so
 a first run's compilations use one core. When a run's first kernel compilation
-starts (an empty or outdated cache), :func:`start_helper` starts one helper
-process (``python -m motionpred.framework.numerics.compile_helper``) that compiles
-:func:`late_kernels`: the interior point's Newton direction first, the largest
+starts (an empty or outdated cache) and a core is spare (the load average at least
+one below the number of cores), :func:`start_helper` starts one helper process
+(``python -m motionpred.framework.numerics.compile_helper``) that compiles :func:`late_kernels`: the interior point's Newton direction first, the largest
 kernel, then the kernels of the line search and the safeguard, in the reverse of
 the order a solve first calls them. Each one the helper has cached when the run
 reaches it, the run loads (milliseconds) instead of compiling; one the run reaches
@@ -14,7 +14,9 @@ cache files by renaming). The helper is ended when the run's process exits. The
 signatures are those of the dense factorization; a banded problem compiles its
 Newton direction itself.
 
-Set ``MOTIONPRED_COMPILE_HELPER=0`` to compile in one process.
+On a loaded machine the helper would only take time from the run, so it is not
+started there. Set ``MOTIONPRED_COMPILE_HELPER=0`` to compile in one process, ``1`` to
+start the helper whatever the load.
 """
 
 from __future__ import annotations
@@ -26,7 +28,8 @@ import sys
 
 import numpy as np
 
-#: Set in the helper's environment (and read to turn the helper off: ``0``).
+#: ``0``: no helper (so in the helper's own environment); ``1``: a helper whatever the load; unset: where a core
+#: is spare.
 HELPER_VARIABLE = "MOTIONPRED_COMPILE_HELPER"
 #: The kernel modules whose first compilation starts the helper.
 KERNEL_MODULES = ("motionpred.framework.numerics.lifted_kernels", "motionpred.framework.numerics.dh_numba")
@@ -62,14 +65,24 @@ def compile_late_kernels() -> None:
         dispatcher.compile(tuple(typeof(argument) for argument in arguments))  # type: ignore[attr-defined]
 
 
+def spare_core() -> bool:
+    """Whether the load average (1 minute) leaves a core free beside this process's."""
+    try:
+        load = os.getloadavg()[0]
+    except (AttributeError, OSError):  # no load average (Windows): assume a spare core where there are two
+        load = 1.0
+    return (os.cpu_count() or 1) - load >= 1.0
+
+
 def start_helper(module: str) -> None:
-    """Start the helper process, once per process, where a kernel of :data:`KERNEL_MODULES` compiles, unless this is
-    the helper or ``MOTIONPRED_COMPILE_HELPER=0``."""
-    if _STARTED or module not in KERNEL_MODULES or os.environ.get(HELPER_VARIABLE) is not None:
+    """Start the helper process, once per process, where a kernel of :data:`KERNEL_MODULES` compiles, as
+    ``MOTIONPRED_COMPILE_HELPER`` says (unset: where :func:`spare_core`)."""
+    chosen = os.environ.get(HELPER_VARIABLE)
+    if _STARTED or module not in KERNEL_MODULES or chosen == "0" or (chosen != "1" and not spare_core()):
         return
     helper = subprocess.Popen(
         [sys.executable, "-m", "motionpred.framework.numerics.compile_helper"],
-        env={**os.environ, HELPER_VARIABLE: "1"},
+        env={**os.environ, HELPER_VARIABLE: "0"},
         stdin=subprocess.DEVNULL,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
