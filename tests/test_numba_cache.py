@@ -96,8 +96,8 @@ class _Popen:
 @pytest.mark.parametrize(
     "chosen, load, module, starts",
     [
-        (None, 0.6, "motionpred.framework.numerics.lifted_kernels", True),
-        (None, 1.4, "motionpred.framework.numerics.dh_numba", False),  # 2 cores, no spare one
+        (None, 1.4, "motionpred.framework.numerics.lifted_kernels", True),
+        (None, 1.6, "motionpred.framework.numerics.dh_numba", False),  # 2 cores, less than half a core spare
         ("1", 7.5, "motionpred.framework.numerics.lifted_kernels", True),
         ("0", 0.0, "motionpred.framework.numerics.lifted_kernels", False),
         (None, 0.0, "motionpred.framework.dynamics.dh_rnea", False),  # not a kernel the helper compiles

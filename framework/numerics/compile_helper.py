@@ -4,7 +4,7 @@ numba compiles a kernel in the process that first calls it, one at a time (under
 its compiler lock), and most of a compilation is Python (typing and lowering), so
 a first run's compilations use one core. When a run's first kernel compilation
 starts (an empty or outdated cache) and a core is spare (the load average at least
-one below the number of cores), :func:`start_helper` starts one helper process
+half a core below the number of cores), :func:`start_helper` starts one helper process
 (``python -m motionpred.framework.numerics.compile_helper``) that compiles :func:`late_kernels`: the interior point's Newton direction first, the largest
 kernel, then the kernels of the line search and the safeguard, in the reverse of
 the order a solve first calls them. Each one the helper has cached when the run
@@ -66,12 +66,12 @@ def compile_late_kernels() -> None:
 
 
 def spare_core() -> bool:
-    """Whether the load average (1 minute) leaves a core free beside this process's."""
+    """Whether the load average (1 minute) is at least half a core below the number of cores."""
     try:
         load = os.getloadavg()[0]
     except (AttributeError, OSError):  # no load average (Windows): assume a spare core where there are two
         load = 1.0
-    return (os.cpu_count() or 1) - load >= 1.0
+    return (os.cpu_count() or 1) - load >= 0.5
 
 
 def start_helper(module: str) -> None:
