@@ -94,21 +94,24 @@ class _Popen:
 
 
 @pytest.mark.parametrize(
-    "chosen, load, module, starts",
+    "chosen, load, module, starts, cores",
     [
-        (None, 1.4, "motionpred.framework.numerics.lifted_kernels", True),
-        (None, 1.6, "motionpred.framework.numerics.dh_numba", False),  # 2 cores, less than half a core spare
-        ("1", 7.5, "motionpred.framework.numerics.lifted_kernels", True),
-        ("0", 0.0, "motionpred.framework.numerics.lifted_kernels", False),
-        (None, 0.0, "motionpred.framework.dynamics.dh_rnea", False),  # not a kernel the helper compiles
+        (None, 1.4, "motionpred.framework.numerics.lifted_kernels", True, 2),
+        (None, 1.6, "motionpred.framework.numerics.dh_numba", False, 2),  # less than half a core spare
+        (None, 0.0, "motionpred.framework.numerics.dh_numba", False, 1),  # one core: nothing to share
+        ("1", 7.5, "motionpred.framework.numerics.lifted_kernels", True, 2),
+        ("0", 0.0, "motionpred.framework.numerics.lifted_kernels", False, 2),
+        (None, 0.0, "motionpred.framework.dynamics.dh_rnea", False, 2),  # not a kernel the helper compiles
     ],
 )
-def test_the_helper_starts_once_where_a_core_is_spare_or_as_asked(monkeypatch, chosen, load, module, starts) -> None:
+def test_the_helper_starts_once_where_a_core_is_spare_or_as_asked(
+    monkeypatch, chosen, load, module, starts, cores
+) -> None:
     monkeypatch.setattr(compile_helper, "_STARTED", [])
     monkeypatch.setattr(compile_helper.subprocess, "Popen", _Popen)
     monkeypatch.setattr(compile_helper.atexit, "register", lambda *_: None)
     monkeypatch.setattr(compile_helper.os, "getloadavg", lambda: (load, load, load))
-    monkeypatch.setattr(compile_helper.os, "cpu_count", lambda: 2)
+    monkeypatch.setattr(compile_helper.os, "cpu_count", lambda: cores)
     if chosen is None:
         monkeypatch.delenv(compile_helper.HELPER_VARIABLE, raising=False)
     else:

@@ -66,12 +66,14 @@ def compile_late_kernels() -> None:
 
 
 def spare_core() -> bool:
-    """Whether the load average (1 minute) is at least half a core below the number of cores."""
+    """Whether there are two cores or more and the load average (1 minute) is at least half a core below their
+    number."""
     try:
         load = os.getloadavg()[0]
     except (AttributeError, OSError):  # no load average (Windows): assume a spare core where there are two
         load = 1.0
-    return (os.cpu_count() or 1) - load >= 0.5
+    cores = os.cpu_count() or 1
+    return cores >= 2 and cores - load >= 0.5
 
 
 def start_helper(module: str) -> None:
