@@ -16,9 +16,8 @@ import math
 from typing import NamedTuple
 
 import numpy as np  # noqa: E402
-from motionpred.framework.numerics import numba_cache  # noqa: F401  (sets the cache folder before numba compiles)
 from motionpred.framework.numerics.banded import band_cholesky_solve
-from numba import njit  # noqa: E402
+from motionpred.framework.numerics.numba_cache import inner_kernel, kernel  # (sets the cache folder)
 
 
 class LiftedState(NamedTuple):
@@ -62,14 +61,14 @@ class Linearization(NamedTuple):
 class ReducedSystem(NamedTuple):
     """The factored reduced matrix K of the Newton step and the per-instant terms eliminated into it.
 
-    ``factor`` is the dense lower Cholesky factor (N, N) of K where ``order`` is empty, else the lower band
+    ``factor`` is the dense lower Cholesky factor (N, N) of K where ``order`` is None, else the lower band
     factor (width, N) of K permuted by ``order`` (N,) (:mod:`motionpred.framework.numerics.banded`);
     ``delta`` the inertia correction; ``S_j = s_scalar_j I + s_outer_j sigma_j sigma_j^T`` (each (T,)) and
     ``sigma_w = v / (b - w)`` (T,).
     """
 
     factor: np.ndarray
-    order: np.ndarray
+    order: np.ndarray | None
     delta: float
     s_scalar: np.ndarray
     s_outer: np.ndarray
@@ -105,7 +104,7 @@ class OptimalityParts(NamedTuple):
     products: np.ndarray
 
 
-@njit(cache=True)
+@kernel
 def joint_matrices(curvature, jacobian, sigma, scalar, outer):  # pragma: no cover - compiled
     """Per instant ``C_j + scalar_j J_j^T J_j + outer_j u_j u_j^T`` with ``u_j = J_j^T sigma_j``, shape (T, n, n),
     written over ``curvature`` (C), which is returned.
@@ -119,7 +118,7 @@ def joint_matrices(curvature, jacobian, sigma, scalar, outer):  # pragma: no cov
     scalar, outer : ndarray, shape (T,)
     """
     count, _, n = jacobian.shape
-    u = np.empty(n)
+    u = np.zeros(n)
     for t in range(count):
         for i in range(n):
             u[i] = jacobian[t, 0, i] * sigma[t, 0] + jacobian[t, 1, i] * sigma[t, 1] + jacobian[t, 2, i] * sigma[t, 2]
@@ -136,8 +135,8 @@ def joint_matrices(curvature, jacobian, sigma, scalar, outer):  # pragma: no cov
     return curvature
 
 
-@njit(cache=True)
-def jacobian_transpose(jacobian, values, basis):  # pragma: no cover - compiled
+@inner_kernel
+def _jacobian_transpose(jacobian, values, basis):  # pragma: no cover - compiled
     """``sum_j (J_j Phi_j)^T v_j``, shape (N,), for Jacobians (T, 3, n), v (T, 3) and basis (T, m)."""
     count, _, n = jacobian.shape
     m = basis.shape[1]
@@ -152,8 +151,14 @@ def jacobian_transpose(jacobian, values, basis):  # pragma: no cover - compiled
     return out
 
 
-@njit(cache=True)
-def jacobian_times(jacobian, step, basis):  # pragma: no cover - compiled
+@kernel
+def jacobian_transpose(jacobian, values, basis):  # pragma: no cover - compiled
+    """:func:`_jacobian_transpose`, callable from Python (the kernels call that one, which has no Python wrapper)."""
+    return _jacobian_transpose(jacobian, values, basis)
+
+
+@inner_kernel
+def _jacobian_times(jacobian, step, basis):  # pragma: no cover - compiled
     """``J_j Phi_j dz`` at every instant, shape (T, 3), for Jacobians (T, 3, n), dz (N,) and basis (T, m)."""
     count, _, n = jacobian.shape
     m = basis.shape[1]
@@ -168,12 +173,18 @@ def jacobian_times(jacobian, step, basis):  # pragma: no cover - compiled
     return out
 
 
-@njit(cache=True)
+@kernel
+def jacobian_times(jacobian, step, basis):  # pragma: no cover - compiled
+    """:func:`_jacobian_times`, callable from Python (the kernels call that one, which has no Python wrapper)."""
+    return _jacobian_times(jacobian, step, basis)
+
+
+@kernel
 def postures(offset, basis, z):  # pragma: no cover - compiled
     """``q[t, i] = offset[t, i] + sum_k basis[t, k] z[i m + k]``, shape (T, n)."""
     count, n = offset.shape
     m = basis.shape[1]
-    out = np.empty((count, n))
+    out = np.zeros((count, n))
     for t in range(count):
         for i in range(n):
             value = offset[t, i]
@@ -183,8 +194,8 @@ def postures(offset, basis, z):  # pragma: no cover - compiled
     return out
 
 
-@njit(cache=True)
-def cholesky_solve(factor, rhs):  # pragma: no cover - compiled
+@inner_kernel
+def _cholesky_solve(factor, rhs):  # pragma: no cover - compiled
     """Solve ``L L^T x = rhs`` with the lower triangle L of ``factor`` (N, N) (LAPACK dpotrf's, upper ignored)."""
     n = rhs.shape[0]
     x = rhs.copy()
@@ -201,7 +212,23 @@ def cholesky_solve(factor, rhs):  # pragma: no cover - compiled
     return x
 
 
-@njit(cache=True)
+@kernel
+def cholesky_solve(factor, rhs):  # pragma: no cover - compiled
+    """:func:`_cholesky_solve`, callable from Python (the kernels call that one, which has no Python wrapper)."""
+    return _cholesky_solve(factor, rhs)
+
+
+@inner_kernel
+def factored_solve(factor, order, rhs):  # pragma: no cover - compiled
+    """Solve ``K x = rhs`` (N,) with the factor of :class:`ReducedSystem`: dense where ``order`` is None, else
+    banded. numba compiles a kernel for each type of ``order`` and prunes the other branch, so that a dense
+    problem compiles no banded solve."""
+    if order is None:
+        return _cholesky_solve(factor, rhs)
+    return band_cholesky_solve(factor, order, rhs)
+
+
+@kernel
 def newton_direction(
     system, state, gaps, linearization, extra_rhs, mu, hand_residual, ball_residual
 ):  # pragma: no cover - compiled
@@ -238,8 +265,8 @@ def newton_direction(
     lower_gap, upper_gap, has_lower, has_upper, bound = gaps
     gradient, jacobian, basis = linearization
     count = sigma.shape[0]
-    weights = np.empty((count, 3))
-    k = np.empty((count, 3))
+    weights = np.zeros((count, 3))
+    k = np.zeros((count, 3))
     for t in range(count):
         gap = bound - w[t]
         central = (sigma_w[t] + delta) * ball_residual[t] + mu / gap
@@ -249,19 +276,19 @@ def newton_direction(
         for a in range(3):
             k[t, a] = 2.0 * sigma[t, a] * central
             weights[t, a] = s_scalar[t] * hand_residual[t, a] + s_outer[t] * sigma[t, a] * along + k[t, a]
-    rhs = extra_rhs - gradient - jacobian_transpose(jacobian, weights, basis)
+    rhs = extra_rhs - gradient - _jacobian_transpose(jacobian, weights, basis)
     n = rhs.shape[0]
     for i in range(n):
         if has_lower[i]:
             rhs[i] += mu / lower_gap[i]
         if has_upper[i]:
             rhs[i] -= mu / upper_gap[i]
-    dz = band_cholesky_solve(factor, order, rhs) if order.shape[0] else cholesky_solve(factor, rhs)
-    d_sigma = jacobian_times(jacobian, dz, basis)
-    dy = np.empty((count, 3))
-    dw = np.empty(count)
-    d_eta = np.empty(count)
-    dv = np.empty(count)
+    dz = factored_solve(factor, order, rhs)
+    d_sigma = _jacobian_times(jacobian, dz, basis)
+    dy = np.zeros((count, 3))
+    dw = np.zeros(count)
+    d_eta = np.zeros(count)
+    dv = np.zeros(count)
     for t in range(count):
         for a in range(3):
             d_sigma[t, a] += hand_residual[t, a]
@@ -282,7 +309,7 @@ def newton_direction(
     return Direction(dz, d_sigma, dw, dy, d_eta, dv, dz_lower, dz_upper)
 
 
-@njit(cache=True)
+@kernel
 def violation(hand, path, sigma, w):  # pragma: no cover - compiled
     """``sum_j ||x_j - p_j - s_j||_1 + sum_j | ||s_j||^2 - w_j |``: the lifted constraints' l1 violation."""
     total = 0.0
@@ -295,7 +322,7 @@ def violation(hand, path, sigma, w):  # pragma: no cover - compiled
     return total
 
 
-@njit(cache=True)
+@inner_kernel
 def _fraction(alpha, value, step, tau):  # pragma: no cover - compiled
     if step < 0.0:
         limit = -tau * value / step
@@ -304,7 +331,7 @@ def _fraction(alpha, value, step, tau):  # pragma: no cover - compiled
     return alpha
 
 
-@njit(cache=True)
+@kernel
 def primal_fraction(ball_gap, dw, lower_gap, upper_gap, dz, has_lower, has_upper, tau):  # pragma: no cover
     """The largest alpha in (0, 1] keeping ``b - w``, ``z - lower`` and ``upper - z`` above (1 - tau) times
     their values (the fraction-to-the-boundary rule)."""
@@ -319,7 +346,7 @@ def primal_fraction(ball_gap, dw, lower_gap, upper_gap, dz, has_lower, has_upper
     return alpha
 
 
-@njit(cache=True)
+@kernel
 def dual_fraction(v, dv, z_lower, dz_lower, z_upper, dz_upper, has_lower, has_upper, tau):  # pragma: no cover
     """As :func:`primal_fraction` for the bound multipliers v, z_L and z_U."""
     alpha = 1.0
@@ -333,7 +360,7 @@ def dual_fraction(v, dv, z_lower, dz_lower, z_upper, dz_upper, has_lower, has_up
     return alpha
 
 
-@njit(cache=True)
+@kernel
 def barrier_logs(ball_gap, lower_gap, upper_gap, has_lower, has_upper):  # pragma: no cover - compiled
     """``sum log(b - w) + sum log(z - lower) + sum log(upper - z)`` over the finite bounds; -inf where a gap
     is not positive (the barrier function is then +inf)."""
@@ -354,7 +381,7 @@ def barrier_logs(ball_gap, lower_gap, upper_gap, has_lower, has_upper):  # pragm
     return total
 
 
-@njit(cache=True)
+@kernel
 def optimality_parts(linearization, extra_dual, hand, path, state, gaps):  # pragma: no cover - compiled
     """The parts of IPOPT's optimality error at a point with hand positions ``hand`` (T, 3) cm on a path
     ``path`` (T, 3) cm, for the multipliers in ``state`` (:class:`LiftedState`) and the bounds in ``gaps``
@@ -369,7 +396,7 @@ def optimality_parts(linearization, extra_dual, hand, path, state, gaps):  # pra
     gradient, jacobian, basis = linearization
     sigma, w, y, eta, v, z_lower, z_upper = state
     lower_gap, upper_gap, has_lower, has_upper, bound = gaps
-    dual_z = gradient + extra_dual + jacobian_transpose(jacobian, y, basis)
+    dual_z = gradient + extra_dual + _jacobian_transpose(jacobian, y, basis)
     n = dual_z.shape[0]
     count = sigma.shape[0]
     products = np.zeros(count + 2 * n)
@@ -392,17 +419,27 @@ def optimality_parts(linearization, extra_dual, hand, path, state, gaps):  # pra
             used += 1
             bound_sum += z_upper[i]
             bound_count += 1
-        dual = max(dual, abs(value))
+        value = abs(value)
+        if value > dual:  # max(dual, value) as numba computes it (its builtin max is a compile of its own)
+            dual = value
     primal = 0.0
     for t in range(count):
         square = 0.0
         for a in range(3):
-            dual = max(dual, abs(-y[t, a] + 2.0 * eta[t] * sigma[t, a]))
-            primal = max(primal, abs(hand[t, a] - path[t, a] - sigma[t, a]))
+            stationarity = abs(-y[t, a] + 2.0 * eta[t] * sigma[t, a])
+            if stationarity > dual:
+                dual = stationarity
+            offset = abs(hand[t, a] - path[t, a] - sigma[t, a])
+            if offset > primal:
+                primal = offset
             square += sigma[t, a] * sigma[t, a]
             multipliers += abs(y[t, a])
-        primal = max(primal, abs(square - w[t]))
-        dual = max(dual, abs(-eta[t] + v[t]))
+        ball = abs(square - w[t])
+        if ball > primal:
+            primal = ball
+        slack = abs(-eta[t] + v[t])
+        if slack > dual:
+            dual = slack
         multipliers += abs(eta[t])
         products[used] = v[t] * (bound - w[t])
         used += 1
@@ -412,21 +449,19 @@ def optimality_parts(linearization, extra_dual, hand, path, state, gaps):  # pra
     return OptimalityParts(dual, primal, multipliers, 4 * count + bound_count, bound_sum, bound_count, products[:used])
 
 
-@njit(cache=True)
+@kernel
 def bound_gaps(z, lower, upper, has_lower, has_upper):  # pragma: no cover - compiled
     """``z - lower`` and ``upper - z``, each (N,), 1 where the bound is infinite."""
     n = z.shape[0]
-    lower_gap = np.ones(n)
-    upper_gap = np.ones(n)
+    lower_gap = np.zeros(n)
+    upper_gap = np.zeros(n)
     for i in range(n):
-        if has_lower[i]:
-            lower_gap[i] = z[i] - lower[i]
-        if has_upper[i]:
-            upper_gap[i] = upper[i] - z[i]
+        lower_gap[i] = z[i] - lower[i] if has_lower[i] else 1.0
+        upper_gap[i] = upper[i] - z[i] if has_upper[i] else 1.0
     return lower_gap, upper_gap
 
 
-@njit(cache=True)
+@kernel
 def bound_barrier_diagonal(z_lower, z_upper, lower_gap, upper_gap, has_lower, has_upper):  # pragma: no cover
     """The primal-dual barrier Hessian of the bounds on z, ``z_L / gap_L + z_U / gap_U`` (N,) (0 where none)."""
     n = z_lower.shape[0]
@@ -439,7 +474,7 @@ def bound_barrier_diagonal(z_lower, z_upper, lower_gap, upper_gap, has_lower, ha
     return out
 
 
-@njit(cache=True)
+@kernel
 def barrier_slope(gradient, dz, dw, lower_gap, upper_gap, ball_gap, has_lower, has_upper, mu):  # pragma: no cover
     """The directional derivative of the barrier function (bounds on z and the balls' slacks) along (dz, dw):
     ``g . dz - mu (sum dz / gap_L - sum dz / gap_U - sum dw / (b - w))``."""
@@ -456,19 +491,29 @@ def barrier_slope(gradient, dz, dw, lower_gap, upper_gap, ball_gap, has_lower, h
     return slope - mu * barrier
 
 
-@njit(cache=True)
+@inner_kernel
+def _clipped(value, low, high):  # pragma: no cover - compiled
+    """``min(max(value, low), high)``, as numba's min and max compare (without typing a tuple of two for each)."""
+    if low > value:
+        value = low
+    if high < value:
+        value = high
+    return value
+
+
+@kernel
 def safeguard(v, ball_gap, z_lower, lower_gap, z_upper, upper_gap, has_lower, has_upper, mu, kappa):  # pragma: no cover
     """Each bound multiplier clipped into ``[mu / (kappa gap), kappa mu / gap]`` (IPOPT's safeguard); the
     multipliers of infinite bounds are 0. Returns new v (T,), z_L (N,), z_U (N,)."""
-    v_out = np.empty(v.shape[0])
+    v_out = np.zeros(v.shape[0])
     for t in range(v.shape[0]):
-        v_out[t] = min(max(v[t], mu / (kappa * ball_gap[t])), kappa * mu / ball_gap[t])
+        v_out[t] = _clipped(v[t], mu / (kappa * ball_gap[t]), kappa * mu / ball_gap[t])
     n = z_lower.shape[0]
     lower_out = np.zeros(n)
     upper_out = np.zeros(n)
     for i in range(n):
         if has_lower[i]:
-            lower_out[i] = min(max(z_lower[i], mu / (kappa * lower_gap[i])), kappa * mu / lower_gap[i])
+            lower_out[i] = _clipped(z_lower[i], mu / (kappa * lower_gap[i]), kappa * mu / lower_gap[i])
         if has_upper[i]:
-            upper_out[i] = min(max(z_upper[i], mu / (kappa * upper_gap[i])), kappa * mu / upper_gap[i])
+            upper_out[i] = _clipped(z_upper[i], mu / (kappa * upper_gap[i]), kappa * mu / upper_gap[i])
     return v_out, lower_out, upper_out

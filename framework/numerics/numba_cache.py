@@ -5,8 +5,9 @@ numba's ``cache=True`` writes beside the source file by default, which fails
 from a wheel into a system or shared environment. Unless the user has set
 ``NUMBA_CACHE_DIR``, the kernels go to ``$XDG_CACHE_HOME/motionpred/numba``
 (``~/.cache/motionpred/numba`` without it); they are optimized at LLVM level
-:data:`KERNEL_OPT_LEVEL` unless ``NUMBA_OPT`` says otherwise (or numba was imported first, with
-its own level). Import this module before defining kernels; it also
+:data:`KERNEL_OPT_LEVEL` unless ``NUMBA_OPT`` says otherwise, set on numba's config rather than
+in the environment, so that the processes a run starts keep their own defaults. Import this module before defining kernels (with :func:`kernel`
+and :func:`inner_kernel`); it also
 starts the clock of kernel loading (:mod:`motionpred.framework.numerics.kernel_timing`), which also
 announces a first compilation (seconds, up to a minute on a loaded machine) so that a first run does not
 look stuck.
@@ -15,8 +16,10 @@ look stuck.
 from __future__ import annotations
 
 import os
-import sys
 from pathlib import Path
+from typing import Callable, TypeVar
+
+Function = TypeVar("Function", bound=Callable)
 
 
 def cache_folder() -> Path:
@@ -35,14 +38,38 @@ def cache_folder() -> Path:
 #: fast-math LLVM may not reorder floating-point operations at any level.
 KERNEL_OPT_LEVEL = "1"
 
+_CHOOSE_LEVEL = "NUMBA_OPT" not in os.environ
 os.environ.setdefault("NUMBA_CACHE_DIR", str(cache_folder()))
-os.environ.setdefault("NUMBA_OPT", KERNEL_OPT_LEVEL)  # read by numba when it is imported
-if "numba" in sys.modules:  # imported already (by another package): its config read the environment then
-    from numba.core import config as _numba_config
-
-    if not getattr(_numba_config, "CACHE_DIR", ""):  # read from the environment when numba was imported
-        setattr(_numba_config, "CACHE_DIR", os.environ["NUMBA_CACHE_DIR"])
 
 from motionpred.framework.numerics.kernel_timing import start_clock  # noqa: E402
 
-start_clock()
+start_clock()  # imports numba, which reads its environment
+from numba.core import config as _numba_config  # noqa: E402
+
+# Where numba was imported before this module, read NUMBA_CACHE_DIR now (a no-op otherwise): numba reads its
+# environment again only when a NUMBA_ variable has changed, which would then reset the level to its default.
+_numba_config.reload_config()
+if _CHOOSE_LEVEL:  # on numba's config, before a compilation builds its LLVM passes at this level
+    _numba_config.OPT = type(_numba_config.OPT)(KERNEL_OPT_LEVEL)
+
+from motionpred.framework.numerics.compile_helper import listen  # noqa: E402
+
+listen()  # a first compilation shares its work with a helper process
+
+
+def kernel(function: Function) -> Function:
+    """Compile ``function`` as one of the project's kernels: with numba's ``njit``, cached on disk, without the
+    C-callable wrapper (``no_cfunc_wrapper``) that numba otherwise compiles beside the Python one for
+    ``cfunc`` callers (there are none), which costs compile time and nothing else."""
+    from numba import njit
+
+    return njit(cache=True, no_cfunc_wrapper=True)(function)
+
+
+def inner_kernel(function: Function) -> Function:
+    """As :func:`kernel` for a kernel that only other kernels call: without the Python wrapper either
+    (``no_cpython_wrapper``), whose unboxing of every argument costs compile time; calling it from Python
+    raises numba's ``TypeError``."""
+    from numba import njit
+
+    return njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True)(function)
