@@ -128,10 +128,102 @@ def test_kkt_step_solves_the_kkt_system_on_the_free_joints(fixed):
     jacobian, residual = rng.normal(size=(3, n)), rng.normal(size=3)
     at_upper, at_lower = np.zeros(n, bool), np.zeros(n, bool)
     at_upper[list(fixed)] = True
-    step, multipliers = _kkt_step(hessian, gradient, jacobian, residual, at_upper, at_lower)
+    kkt = _kkt_step(hessian, gradient, jacobian, residual, at_upper, at_lower)
+    step, multipliers = kkt.step, kkt.multipliers
+    assert not kkt.convexified
     free = ~(at_upper | at_lower)
     np.testing.assert_array_equal(step[~free], 0.0)
     np.testing.assert_allclose(jacobian @ step, -residual, atol=1e-10)
     stationarity = hessian @ step + jacobian.T @ multipliers + gradient
     np.testing.assert_allclose(stationarity[free], 0.0, atol=1e-10)
     assert np.all(-stationarity[at_upper] >= 0.0)  # a joint kept at its upper bound pushes against it
+
+
+#: Targets of the reach envelope's grid (cm; 10 x 10 x 10 over the reach sphere's box) where Newton's method
+#: once stopped at a point that is no local minimum: SLSQP from it lowered the displacement 15.00 -> 5.53
+#: and 4.71 -> 4.27.
+NOT_MINIMA = [(59.90986853, -61.31933622, 55.54767577), (77.06542409, -44.16378067, 21.23656466)]
+
+
+def scipy_posture_from(model, target: np.ndarray, eps: float, start: np.ndarray) -> np.ndarray:
+    """SLSQP on ``min w (q - qN)^2  s.t.  ||x - target||^2 <= eps`` within the limits, from ``start``."""
+    w, neutral = model.weights, model.neutral
+    result = minimize(
+        lambda q: (float(np.sum(w * (q - neutral) ** 2)), 2.0 * w * (q - neutral)),
+        start,
+        jac=True,
+        method="SLSQP",
+        bounds=list(zip(model.lower, model.upper)),
+        constraints=[
+            {
+                "type": "ineq",
+                "fun": lambda q: float(eps - np.sum((model.fk(q) - target) ** 2)),
+                "jac": lambda q: -2.0 * (model.fk(q) - target) @ model.fk_jacobian(q)[1],
+            }
+        ],
+        options={"ftol": 1e-14, "maxiter": 2000},
+    )
+    return result.x
+
+
+@pytest.mark.parametrize("target", NOT_MINIMA)
+def test_prediction_ends_at_a_local_minimum_that_slsqp_cannot_lower(target):
+    santos = load_model("santos21")
+    target = np.array(target)
+    result = predict_posture(santos, target, eps=EPS)
+    assert result.distance**2 <= EPS
+    polished = scipy_posture_from(santos, target, EPS, result.q)
+    assert np.sum((santos.fk(polished) - target) ** 2) <= EPS * (1 + 1e-6)
+    lowest = float(np.sum(santos.weights * (polished - santos.neutral) ** 2))
+    assert result.objective <= lowest * (1 + 1e-4)
+
+
+def test_kkt_step_convexifies_an_indefinite_reduced_hessian():
+    """Where the KKT step has negative curvature (Z^T H Z has a negative eigenvalue and the gradient points
+    along it), the step still meets J d = -r, its tangential part is the Newton step of the model whose
+    reduced Hessian has the eigenvalues' magnitudes (scipy's null space), and it lowers the model."""
+    from scipy.linalg import null_space
+
+    rng = np.random.default_rng(3)
+    n = 6
+    jacobian, residual = rng.normal(size=(3, n)), 0.1 * rng.normal(size=3)
+    basis = null_space(jacobian)
+    hessian = 4.0 * np.eye(n) - 9.0 * np.outer(basis[:, 0], basis[:, 0])  # curvature -5 along basis[:, 0]
+    gradient = 3.0 * basis[:, 0] + 0.1 * rng.normal(size=n)
+    exact = np.linalg.solve(np.block([[hessian, jacobian.T], [jacobian, np.zeros((3, 3))]]), -np.r_[gradient, residual])
+    assert exact[:n] @ hessian @ exact[:n] < 0.0  # the KKT step climbs toward the model's saddle
+    kkt = _kkt_step(hessian, gradient, jacobian, residual, np.zeros(n, bool), np.zeros(n, bool))
+    assert kkt.convexified
+    np.testing.assert_allclose(jacobian @ kkt.step, -residual, atol=1e-10)
+    values, vectors = np.linalg.eigh(basis.T @ hessian @ basis)
+    assert values.min() == pytest.approx(-5.0)
+    normal = -np.linalg.pinv(jacobian) @ residual
+    convex = vectors @ np.diag(np.abs(values)) @ vectors.T
+    tangential = -basis @ np.linalg.solve(convex, basis.T @ (gradient + hessian @ normal))
+    np.testing.assert_allclose(kkt.step, normal + tangential, atol=1e-10)
+    assert (gradient + hessian @ normal) @ tangential < 0.0
+
+
+def test_kkt_step_fixes_a_joint_the_step_would_push_through_its_bound():
+    """A free joint on its upper bound that the unconstrained step raises is fixed there; the step is then the
+    KKT solution with that joint fixed (its multiplier holding it against the bound)."""
+    rng = np.random.default_rng(4)
+    n = 7
+    root = rng.normal(size=(n, n))
+    hessian, jacobian, residual = root @ root.T + n * np.eye(n), rng.normal(size=(3, n)), rng.normal(size=3)
+    gradient = rng.normal(size=n)
+    free_step = _kkt_step(hessian, gradient, jacobian, residual, np.zeros(n, bool), np.zeros(n, bool)).step
+    joint = int(np.argmax(free_step))
+    assert free_step[joint] > 0.0
+    on_upper = np.zeros(n, bool)
+    on_upper[joint] = True
+    at_upper, at_lower = np.zeros(n, bool), np.zeros(n, bool)
+    kkt = _kkt_step(hessian, gradient, jacobian, residual, at_upper, at_lower, on_upper, np.zeros(n, bool))
+    assert at_upper[joint] and kkt.step[joint] == 0.0
+    keep = np.arange(n) != joint
+    size = n - 1
+    system = np.block([[hessian[np.ix_(keep, keep)], jacobian[:, keep].T], [jacobian[:, keep], np.zeros((3, 3))]])
+    expected = np.linalg.solve(system, np.concatenate([-gradient[keep], -residual]))
+    np.testing.assert_allclose(kkt.step[keep], expected[:size], atol=1e-10)
+    np.testing.assert_allclose(kkt.multipliers, expected[size:], atol=1e-10)
+    assert -(gradient + hessian @ kkt.step + jacobian.T @ kkt.multipliers)[joint] >= 0.0

@@ -8,12 +8,26 @@ by an SQP with the exact Lagrangian Hessian
 (``KinematicModel.fk_hessian`` contracted with the multipliers, from the same
 pass of the chain as the hand and its Jacobian). Each step solves
 the KKT system on the free joints; a joint the line search leaves at a bound is
-fixed there and released when its bound multiplier changes sign (a primal
+fixed there and released when its bound multiplier changes sign, and a free joint on a
+bound that the step would push through it is fixed before the step is taken (a primal
 active set; steps stop at the first bound they reach). Far from the target the linearization is poor, so a step aims to
 reduce the hand residual by at most ``reach`` cm (doubled after a step that
 delivers at least half of that, halved otherwise): a continuation toward the
 target. Steps are accepted by backtracking on the l1 merit ``f + rho ||x - p||``;
 when the line search fails, the next step uses the convex model ``H = 2 W``.
+
+The globalization keeps the iteration on its way to a local minimum:
+
+* where the KKT step has no positive curvature ``d^T H d`` the step is solved in the null-space form with
+  the reduced Hessian ``Z^T H Z`` made positive definite (its eigenvalues' magnitudes), so that it lowers
+  the merit instead of climbing toward a saddle;
+* the Jacobian's directions of vanishing singular values (an arm stretched toward a target at the edge
+  of its reach) are dropped from that step, which then lowers the hand's distance as far as it can;
+* a full step the merit rejects near the target is given a second-order correction (the hand's error
+  after it, taken out along the Jacobian's rows), so that the constraint's curvature does not shrink
+  the steps (the Maratos effect);
+* convergence is declared on the full Newton step, never on a step the line search has shortened, and
+  only where the reduced Hessian is positive definite: a first-order point that is a local minimum.
 
 Three equality rows model the point target far better than one linearized
 distance row, whose curvature near a tight tolerance is huge: from the neutral
@@ -28,7 +42,7 @@ model then adds the term's own convex part (a Gauss-Newton matrix).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
 from motionpred.framework.model import KinematicModel
@@ -39,6 +53,11 @@ INITIAL_REACH = 10.0
 MIN_STEP = 1e-4
 #: After a step shorter than this, the next step uses the convex model ``H = 2 W``.
 CONVEX_AFTER = 1e-3
+#: Singular values of the Jacobian below this fraction of the largest count as zero (a direction the hand
+#: cannot move in: the arm stretched toward the target).
+RANK_CUTOFF = 1e-9
+#: Eigenvalues of the reduced Hessian below this fraction of the largest (at least 1) are raised to it.
+CURVATURE_FLOOR = 1e-8
 
 
 class PostureTerm(Protocol):
@@ -98,8 +117,9 @@ def newton_posture(
     weights : ndarray, shape (n,)
         W, the discomfort weights.
     tol : float
-        Converged when the hand is within ``tol`` cm of the target and the step
-        is below 1e-10 (relative, max norm).
+        Converged when the hand is within ``tol`` cm of the target and the step along the constraint's
+        tangent space (the step that lowers the objective) is below 1e-10 (relative, max norm) with the reduced
+        Hessian positive definite: a first-order point that is a local minimum.
     multipliers : ndarray, shape (3,), optional
         Start multipliers (those of a nearby solve); zero by default.
     max_iter : int
@@ -123,6 +143,14 @@ def newton_posture(
     held = None if term is None else term.newton_terms(q, True)
     evaluations = 1
     diagonal = np.diag_indices(n)
+
+    def merit(posture: np.ndarray, penalty: float) -> tuple[np.ndarray, float, float]:
+        """The hand (3,), its distance to the target (cm) and the merit at ``posture``."""
+        at = model.fk(posture)
+        gap = float(np.linalg.norm(at - target))
+        value = float(np.sum(weights * (posture - neutral) ** 2)) + penalty * gap
+        return at, gap, value if term is None else value + term.value(posture)
+
     for _ in range(max_iter):
         residual = hand - target
         distance = float(np.linalg.norm(residual))
@@ -132,28 +160,43 @@ def newton_posture(
             gradient += held[1]
             hessian += held[2]
         aim = min(1.0, reach / max(distance, 1e-300))
-        step, multipliers_new = _kkt_step(hessian, gradient, jacobian, aim * residual, at_upper, at_lower)
-        penalty = 1.5 * float(np.abs(multipliers_new).max()) + 1e-3
+        kkt = _kkt_step(hessian, gradient, jacobian, aim * residual, at_upper, at_lower, q >= upper, q <= lower)
+        step = kkt.step
+        modelled = exact and not kkt.convexified  # the exact Hessian's Newton step, not a convexified one
+        penalty = 1.5 * float(np.abs(kkt.multipliers).max()) + 1e-3
         current = float(np.sum(weights * (q - neutral) ** 2)) + penalty * distance
         if held is not None:
             current += held[0]
-        slope = float(gradient @ step) - penalty * aim * distance
+        slope = min(float(gradient @ step) - penalty * aim * distance, 0.0)
         to_bound = np.full(n, np.inf)  # step length to each joint's bound in the step's direction
         np.divide(upper - q, step, out=to_bound, where=step > 0)
         np.divide(lower - q, step, out=to_bound, where=step < 0)
         longest = min(1.0, float(np.min(to_bound, initial=np.inf)))
         alpha = longest
-        while True:
-            trial = np.clip(q + alpha * step, lower, upper)
-            trial_hand = model.fk(trial)
+        trial = np.clip(q + alpha * step, lower, upper)
+        trial_hand, trial_distance, trial_merit = merit(trial, penalty)
+        evaluations += 1
+        if trial_merit > current + 1e-4 * slope and aim == 1.0 and longest == 1.0:
+            # second-order correction: the full step's hand error taken out along the Jacobian's rows, so
+            # that curvature of the constraint does not stop full steps near the solution
+            correction = np.zeros(n)
+            correction[kkt.free] = np.linalg.lstsq(jacobian[:, kkt.free], trial_hand - target, rcond=None)[0]
+            corrected = np.clip(trial - correction, lower, upper)
+            corrected_hand, corrected_distance, corrected_merit = merit(corrected, penalty)
             evaluations += 1
-            trial_distance = float(np.linalg.norm(trial_hand - target))
-            trial_merit = float(np.sum(weights * (trial - neutral) ** 2)) + penalty * trial_distance
-            if term is not None:
-                trial_merit += term.value(trial)
-            if trial_merit <= current + 1e-4 * alpha * min(slope, 0.0) or alpha < MIN_STEP:
-                break
+            if corrected_merit <= current + 1e-4 * slope:
+                step, trial, trial_distance, trial_merit = corrected - q, corrected, corrected_distance, corrected_merit
+        while trial_merit > current + 1e-4 * alpha * slope and alpha >= MIN_STEP:
             alpha *= 0.5
+            trial = np.clip(q + alpha * step, lower, upper)
+            trial_hand, trial_distance, trial_merit = merit(trial, penalty)
+            evaluations += 1
+        if modelled and trial_distance <= tol and np.max(np.abs(step)) <= 1e-10 * (1.0 + float(np.max(np.abs(trial)))):
+            # first order: the full Newton step (not the line search's fraction of it) vanishes; second order:
+            # the reduced Hessian is positive definite, a local minimum (else not converged: a saddle)
+            curvature = _reduced_hessian_eigenvalues(hessian, jacobian, kkt.free)
+            minimum = bool(np.min(curvature, initial=np.inf) > 0.0)
+            return NewtonPosture(q=trial, multipliers=kkt.multipliers, converged=minimum, evaluations=evaluations)
         exact = alpha >= CONVEX_AFTER
         if aim < 1.0:
             reach = 2.0 * reach if distance - trial_distance >= 0.5 * aim * distance else max(0.5 * reach, 1.0)
@@ -161,8 +204,7 @@ def newton_posture(
             hit = to_bound <= longest * (1.0 + 1e-12)
             at_upper |= hit & (step > 0)
             at_lower |= hit & (step < 0)
-        moved = float(np.max(np.abs(trial - q)))
-        q, multipliers = trial, multipliers_new
+        q, multipliers = trial, kkt.multipliers
         if exact:
             hand, jacobian, hessian = model.fk_derivatives(q, multipliers)
         else:
@@ -170,9 +212,28 @@ def newton_posture(
         if term is not None:
             held = term.newton_terms(q, exact)
         evaluations += 1
-        if trial_distance <= tol and moved <= 1e-10 * (1.0 + float(np.max(np.abs(q)))):
-            return NewtonPosture(q=q, multipliers=multipliers, converged=True, evaluations=evaluations)
     return NewtonPosture(q=q, multipliers=multipliers, converged=False, evaluations=evaluations)
+
+
+class KKTStep(NamedTuple):
+    """One Newton step of :func:`_kkt_step`.
+
+    Attributes
+    ----------
+    step : ndarray, shape (n,)
+        Zero on the fixed joints.
+    multipliers : ndarray, shape (3,)
+    free : ndarray of bool, shape (n,)
+        The joints the step moves.
+    convexified : bool
+        Whether the reduced Hessian had an eigenvalue below the floor (the model is not a local minimum's):
+        its eigenvalues were then replaced by their magnitudes, at least the floor.
+    """
+
+    step: np.ndarray
+    multipliers: np.ndarray
+    free: np.ndarray
+    convexified: bool
 
 
 def _kkt_step(
@@ -182,40 +243,103 @@ def _kkt_step(
     residual: np.ndarray,
     at_upper: np.ndarray,
     at_lower: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:
+    on_upper: np.ndarray | None = None,
+    on_lower: np.ndarray | None = None,
+) -> KKTStep:
     """The Newton step on the free joints and the multipliers of ``J d = -residual``.
 
-    Joints fixed at a bound whose multiplier says they want to leave it are
-    released (``at_upper`` / ``at_lower`` are updated in place) and the step is
-    solved again. Returns the step (n,), zero on the fixed joints, and the
-    multipliers (3,).
+    The step solves the KKT system where its curvature ``d^T H d`` is positive; elsewhere it is solved in the
+    null-space form with the reduced Hessian ``Z^T H Z`` made positive definite (:func:`_convexified_step`):
+    a descent direction toward a local minimum, not toward a saddle.
+
+    Joints fixed at a bound whose multiplier says they want to leave it are released, and free joints on a
+    bound (``on_upper`` / ``on_lower``, default none) that the step would push through it are fixed
+    (``at_upper`` / ``at_lower`` are updated in place); the step is then solved again. A joint is released at
+    most once a call, so the rounds end.
     """
     n = gradient.shape[0]
+    on_upper = np.zeros(n, bool) if on_upper is None else on_upper
+    on_lower = np.zeros(n, bool) if on_lower is None else on_lower
+    released = np.zeros(n, bool)
     while True:
         free = ~(at_upper | at_lower)
-        size = int(free.sum())
-        kkt = np.zeros((size + 3, size + 3))
-        if size == n:
-            kkt[:n, :n] = hessian
-            kkt[:n, n:] = jacobian.T
-            kkt[n:, :n] = jacobian
-        else:
-            kkt[:size, :size] = hessian[np.ix_(free, free)]
-            kkt[:size, size:] = jacobian[:, free].T
-            kkt[size:, :size] = jacobian[:, free]
-        rhs = np.concatenate([-gradient[free], -residual])
-        try:
-            solution = np.linalg.solve(kkt, rhs)
-        except np.linalg.LinAlgError:
-            solution = np.linalg.lstsq(kkt, rhs, rcond=1e-12)[0]
-        step = np.zeros(n)
-        step[free] = solution[:size]
-        multipliers = solution[size:]
-        if size == n:  # no joint at a bound: none to release
-            return step, multipliers
+        step, multipliers, convexified = _free_step(hessian, gradient, jacobian, residual, free)
+        blocked = free & ((on_upper & (step > 0.0)) | (on_lower & (step < 0.0)))
+        if np.any(blocked):
+            at_upper |= blocked & on_upper
+            at_lower |= blocked & on_lower
+            continue
+        if np.all(free):  # no joint at a bound: none to release
+            return KKTStep(step, multipliers, free, convexified)
         bound_multipliers = -(gradient + hessian @ step + jacobian.T @ multipliers)
         leaving = (at_upper & (bound_multipliers < 0.0)) | (at_lower & (bound_multipliers > 0.0))
+        leaving &= ~released
         if not np.any(leaving):
-            return step, multipliers
+            return KKTStep(step, multipliers, free, convexified)
         at_upper &= ~leaving
         at_lower &= ~leaving
+        released |= leaving
+
+
+def _free_step(
+    hessian: np.ndarray, gradient: np.ndarray, jacobian: np.ndarray, residual: np.ndarray, free: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, bool]:
+    """The step (n, zero off ``free``), the multipliers (3,) and whether the model was convexified.
+
+    The KKT system first; where the step's curvature ``d^T H d`` is not positive (the model is not convex
+    along it, and the step need not lower the merit), :func:`_convexified_step` instead.
+    """
+    n = gradient.shape[0]
+    if np.all(free):
+        h, g, j = hessian, gradient, jacobian
+    else:
+        h, g, j = hessian[np.ix_(free, free)], gradient[free], jacobian[:, free]
+    size = h.shape[0]
+    kkt = np.zeros((size + 3, size + 3))
+    kkt[:size, :size] = h
+    kkt[:size, size:] = j.T
+    kkt[size:, :size] = j
+    rhs = np.concatenate([-g, -residual])
+    try:
+        solution = np.linalg.solve(kkt, rhs)
+    except np.linalg.LinAlgError:
+        solution = np.linalg.lstsq(kkt, rhs, rcond=1e-12)[0]
+    move, multipliers, convexified = solution[:size], solution[size:], False
+    if float(move @ (h @ move)) <= CURVATURE_FLOOR * max(1.0, float(np.max(np.abs(np.diag(h))))) * float(move @ move):
+        move, multipliers, convexified = _convexified_step(h, g, j, residual)
+    step = np.zeros(n)
+    step[free] = move
+    return step, multipliers, convexified
+
+
+def _reduced_hessian_eigenvalues(hessian: np.ndarray, jacobian: np.ndarray, free: np.ndarray) -> np.ndarray:
+    """The eigenvalues of ``Z^T H Z`` on the joints ``free``, ``Z`` a basis of the null space of their Jacobian
+    (the singular values below :data:`RANK_CUTOFF` of the largest count as zero)."""
+    j = jacobian[:, free]
+    _, singular, right = np.linalg.svd(j, full_matrices=True)
+    rank = int(np.sum(singular > RANK_CUTOFF * singular[0])) if singular[0] > 0.0 else 0
+    tangent = right[rank:].T
+    return np.linalg.eigvalsh(tangent.T @ hessian[np.ix_(free, free)] @ tangent)
+
+
+def _convexified_step(
+    hessian: np.ndarray, gradient: np.ndarray, jacobian: np.ndarray, residual: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, bool]:
+    """The null-space step (m,), the multipliers (3,) and whether the reduced Hessian was convexified.
+
+    The normal part ``-J^+ residual`` (the pseudo-inverse: singular values below :data:`RANK_CUTOFF` of the
+    largest count as zero, the directions an arm stretched toward a target beyond its reach cannot move
+    the hand in) and the tangential part minimizing the quadratic model on ``J d = 0`` with the reduced
+    Hessian's eigenvalues replaced by their magnitudes, at least :data:`CURVATURE_FLOOR` relative.
+    """
+    left, singular, right = np.linalg.svd(jacobian, full_matrices=True)
+    rank = int(np.sum(singular > RANK_CUTOFF * singular[0])) if singular[0] > 0.0 else 0
+    tangent = right[rank:].T
+    inverse = right[:rank].T @ (left[:, :rank] / singular[:rank]).T  # (m, 3)
+    normal = -inverse @ residual
+    values, vectors = np.linalg.eigh(tangent.T @ hessian @ tangent)
+    floor = CURVATURE_FLOOR * max(1.0, float(np.max(np.abs(values), initial=0.0)))
+    along = vectors.T @ (tangent.T @ (gradient + hessian @ normal))
+    move = normal - tangent @ (vectors @ (along / np.maximum(np.abs(values), floor)))
+    multipliers = -inverse.T @ (gradient + hessian @ move)
+    return move, multipliers, bool(np.any(values < floor))

@@ -79,8 +79,9 @@ def predict_posture(
     the reference posture and, where a reference is given, the neutral posture too,
     keeping the better; :mod:`motionpred.framework.numerics.posture_newton`): the hand on the target,
     then on the point of the tolerance ball the multipliers point to, where the
-    ball's optimum lies. Where that does not converge, by nlopt's LD_SLSQP with
-    exact gradients from ``start``, then from the zero posture and the middle
+    ball's optimum lies. Where that does not converge, by Newton's method from the zero
+    posture and then the middle of the limits; where none converges, by nlopt's LD_SLSQP
+    with exact gradients from ``start``, then from the zero posture and the middle
     of the limits.
 
     Parameters
@@ -163,6 +164,11 @@ def predict_posture(
         evaluations += used
         if other is not None and (best is None or _weighted(other, origin, w) < _weighted(best, origin, w)):
             best = other
+    for guess in starts[1:] if best is None else ():
+        best, used = _newton(model, target, tight, np.clip(guess, model.lower, model.upper), w, origin)
+        evaluations += used
+        if best is not None:
+            break
     if best is None:
         best, used = _slsqp_attempts(model, target, eps, tight, starts, w, max_evaluations, origin)
         evaluations += used
