@@ -258,18 +258,20 @@ def _kkt_step(
     most once a call, so the rounds end.
     """
     n = gradient.shape[0]
-    on_upper = np.zeros(n, bool) if on_upper is None else on_upper
-    on_lower = np.zeros(n, bool) if on_lower is None else on_lower
+    bounded = None if on_upper is None or on_lower is None or not np.any(on_upper | on_lower) else (on_upper, on_lower)
     released = np.zeros(n, bool)
     while True:
-        free = ~(at_upper | at_lower)
-        step, multipliers, convexified = _free_step(hessian, gradient, jacobian, residual, free)
-        blocked = free & ((on_upper & (step > 0.0)) | (on_lower & (step < 0.0)))
-        if np.any(blocked):
-            at_upper |= blocked & on_upper
-            at_lower |= blocked & on_lower
-            continue
-        if np.all(free):  # no joint at a bound: none to release
+        fixed = at_upper | at_lower
+        any_fixed = bool(np.any(fixed))
+        free = ~fixed
+        step, multipliers, convexified = _free_step(hessian, gradient, jacobian, residual, free if any_fixed else None)
+        if bounded is not None:
+            blocked = free & ((bounded[0] & (step > 0.0)) | (bounded[1] & (step < 0.0)))
+            if np.any(blocked):
+                at_upper |= blocked & bounded[0]
+                at_lower |= blocked & bounded[1]
+                continue
+        if not any_fixed:  # no joint at a bound: none to release
             return KKTStep(step, multipliers, free, convexified)
         bound_multipliers = -(gradient + hessian @ step + jacobian.T @ multipliers)
         leaving = (at_upper & (bound_multipliers < 0.0)) | (at_lower & (bound_multipliers > 0.0))
@@ -282,15 +284,15 @@ def _kkt_step(
 
 
 def _free_step(
-    hessian: np.ndarray, gradient: np.ndarray, jacobian: np.ndarray, residual: np.ndarray, free: np.ndarray
+    hessian: np.ndarray, gradient: np.ndarray, jacobian: np.ndarray, residual: np.ndarray, free: np.ndarray | None
 ) -> tuple[np.ndarray, np.ndarray, bool]:
-    """The step (n, zero off ``free``), the multipliers (3,) and whether the model was convexified.
+    """The step (n, zero off ``free``; None: every joint free), the multipliers (3,) and whether the model was
+    convexified.
 
     The KKT system first; where the step's curvature ``d^T H d`` is not positive (the model is not convex
     along it, and the step need not lower the merit), :func:`_convexified_step` instead.
     """
-    n = gradient.shape[0]
-    if np.all(free):
+    if free is None:
         h, g, j = hessian, gradient, jacobian
     else:
         h, g, j = hessian[np.ix_(free, free)], gradient[free], jacobian[:, free]
@@ -305,9 +307,11 @@ def _free_step(
     except np.linalg.LinAlgError:
         solution = np.linalg.lstsq(kkt, rhs, rcond=1e-12)[0]
     move, multipliers, convexified = solution[:size], solution[size:], False
-    if float(move @ (h @ move)) <= CURVATURE_FLOOR * max(1.0, float(np.max(np.abs(np.diag(h))))) * float(move @ move):
+    if move @ h @ move <= CURVATURE_FLOOR * max(1.0, h.diagonal().max()) * (move @ move):
         move, multipliers, convexified = _convexified_step(h, g, j, residual)
-    step = np.zeros(n)
+    if free is None:
+        return move, multipliers, convexified
+    step = np.zeros(gradient.shape[0])
     step[free] = move
     return step, multipliers, convexified
 
