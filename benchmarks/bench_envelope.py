@@ -11,6 +11,11 @@ the table and the slices alone on a synthetic summary of the same size (no solvi
     python benchmarks/bench_envelope.py --counts 22,22,21       # 10,164 targets
     python benchmarks/bench_envelope.py --counts 22,22,21 --ray-address 127.0.0.1:6379   # on a Ray cluster
     python benchmarks/bench_envelope.py --report-only           # the report of 99,452 rows alone
+    python benchmarks/bench_envelope.py --counts 10,10,10 --against OTHER/bin/python --turns 2
+
+``--against PYTHON`` runs the same batch with another installation's interpreter (e.g. a virtual
+environment of another version of motionpred) in turns with this one, ``--turns`` times each, and prints
+both rates and their ratio: on a shared machine only a ratio measured in turns means much.
 """
 
 from __future__ import annotations
@@ -51,11 +56,13 @@ def tree_rss_bytes(root: int) -> tuple[int, int]:
     return total, rss.get(root, 0)
 
 
-def run_envelope(counts: str, workers: int, ray_address: str | None, extra: list[str]) -> dict[str, float]:
-    """Run the envelope batch; returns its figures."""
+def run_envelope(
+    counts: str, workers: int, ray_address: str | None, extra: list[str], python: str = sys.executable
+) -> dict[str, float]:
+    """Run the envelope batch with the interpreter ``python``; returns its figures."""
     folder = Path(tempfile.mkdtemp(prefix="bench_envelope_")) / "batch"
     command = [
-        sys.executable,
+        python,
         "-m",
         "motionpred.framework.cli.batch",
         "+experiment=reach_envelope",
@@ -150,15 +157,38 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--ray-address", default=None, help="run on this Ray cluster (batch.executor=ray)")
     parser.add_argument("--report-only", action="store_true", help="time the table and slices of a synthetic summary")
+    parser.add_argument("--against", default=None, help="another interpreter to run the same batch with, in turns")
+    parser.add_argument("--turns", type=int, default=1, help="runs of each interpreter with --against (default 1)")
     parser.add_argument("overrides", nargs="*", help="further overrides, e.g. subject=male_p50")
     arguments = parser.parse_args()
     print(f"bench_envelope: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f}", flush=True)
+    if arguments.against:
+        compare(arguments)
+        return
     if arguments.report_only:
         figures = report_only(arguments.counts)
     else:
         figures = run_envelope(arguments.counts, arguments.workers, arguments.ray_address, arguments.overrides)
     for name, value in figures.items():
         print(f"  {name:34s} {value:.2f}" if isinstance(value, float) else f"  {name:34s} {value}")
+
+
+def compare(arguments: argparse.Namespace) -> None:
+    """Run the batch with ``--against`` and with this interpreter in turns; print each run and the rate ratio."""
+    rates: dict[str, list[float]] = {"against": [], "this": []}
+    for turn in range(arguments.turns):
+        for name, python in (("against", arguments.against), ("this", sys.executable)):
+            figures = run_envelope(
+                arguments.counts, arguments.workers, arguments.ray_address, arguments.overrides, python
+            )
+            rates[name].append(figures["targets/s"])
+            print(
+                f"  turn {turn + 1} {name:7s} {figures['targets/s']:6.2f} targets/s, {figures['reachable']} reachable, "
+                f"load {figures['load before (1 min)']:.1f}-{figures['load after (1 min)']:.1f} ({python})",
+                flush=True,
+            )
+    ratios = [this / against for this, against in zip(rates["this"], rates["against"])]
+    print(f"  this / against, targets/s, turn by turn: {', '.join(f'{ratio:.2f}x' for ratio in ratios)}")
 
 
 if __name__ == "__main__":
