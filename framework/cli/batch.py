@@ -85,6 +85,7 @@ from motionpred.framework.config.loading import CONF_DIR  # noqa: E402
 from motionpred.framework.config.plugin_configs import checked_config_dirs, use_plugin_configs  # noqa: E402
 from motionpred.framework.config.targets import SETTING, allowed_by_user  # noqa: E402
 from motionpred.framework.errors import UserError  # noqa: E402
+from motionpred.framework.report.in_advance import report_in_advance  # noqa: E402
 from motionpred.framework.results.aggregate import CRASHED, MISSING, SUMMARY_FILE  # noqa: E402
 from motionpred.framework.results.files import write_json  # noqa: E402
 from motionpred.framework.results.provenance import (  # noqa: E402
@@ -212,7 +213,9 @@ def batch(arguments: Sequence[str]) -> int:
     workers = settings["workers"] if settings["workers"] is not None else default_workers()
     directory = Path(settings["dir"]) if settings["dir"] else default_directory()
     digest = config_digest({**config, "target": None, "warm_start": settings["warm_start"]})
-    with held(directory, "batch.dir"):
+    # The sweep report's process is forked before the workers: it imports the report's modules while they solve.
+    in_advance = settings["report"] and envelope is None
+    with held(directory, "batch.dir"), report_in_advance(in_advance) as reporter:
         finished = claim_directory(directory, targets, digest, settings["resume"])
         info = {
             "command": [PROG, *arguments],
@@ -268,7 +271,9 @@ def batch(arguments: Sequence[str]) -> int:
         counts = {str(key): int(value) for key, value in summary["status"].value_counts().items()}
         info.update(status_counts=counts, solve_wall_seconds=solve_seconds, state="interrupted" if received else "done")
         reporting = time.perf_counter()
-        report = write_batch(directory, summary, info, report=settings["report"], envelope=envelope)
+        report = write_batch(directory, summary, info, report=settings["report"] and not in_advance, envelope=envelope)
+        if in_advance:
+            report = reporter.write(directory, summary)
         report_seconds = time.perf_counter() - reporting
         print(
             f"{PROG}: {len(targets)} targets: "

@@ -9,6 +9,9 @@ Forking is used where the batch executor also forks (``fork`` available and not 
 frameworks are not fork-safe), where this process may run on two or more cores, and only while it
 runs no other thread (a fork copies no thread, and a lock one of them held would stay locked in the
 child); elsewhere both pieces run here, one after the other.
+
+A child's outcome comes back through a pipe as a pickle (:func:`send_outcome`, :func:`read_outcome`):
+its result, or the exception it raised, which is raised again in the parent.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ import os
 import pickle
 import sys
 import threading
-from typing import Callable, TypeVar
+from typing import Any, Callable, TypeVar
 
 First = TypeVar("First")
 Second = TypeVar("Second")
@@ -42,29 +45,59 @@ def in_two_processes(first: Callable[[], First], second: Callable[[], Second]) -
     read_end, write_end = os.pipe()
     child = os.fork()
     if child == 0:  # the child: run ``first``, send its outcome, and leave without running any exit handler
-        os.close(read_end)
-        status = 0
+        status = 1
         try:
-            outcome = pickle.dumps((True, first()))
-        except BaseException as error:  # noqa: BLE001 - every failure goes back to the parent
-            status = 1
-            try:
-                outcome = pickle.dumps((False, error))
-            except Exception:  # noqa: BLE001 - an exception that does not pickle goes back as its text
-                outcome = pickle.dumps((False, RuntimeError(f"{type(error).__name__}: {error}")))
-        with os.fdopen(write_end, "wb") as stream:
-            stream.write(outcome)
-        os._exit(status)
+            os.close(read_end)
+            status = send_outcome(write_end, first)
+        finally:
+            os._exit(status)
     os.close(write_end)
     try:
         mine = second()
     finally:
-        with os.fdopen(read_end, "rb") as stream:
-            received = stream.read()
-        os.waitpid(child, 0)
+        received = read_outcome(read_end, child)
+    return received(), mine
+
+
+class ChildGone(RuntimeError):
+    """A forked child ended without sending its outcome (it was killed)."""
+
+
+def send_outcome(write_end: int, work: Callable[[], Any]) -> int:
+    """Run ``work`` and write its outcome (result or exception, pickled) to ``write_end``, then close it.
+
+    For a forked child; returns its exit status: 0 where ``work`` returned, 1 where it raised.
+    """
+    status = 0
+    try:
+        outcome = pickle.dumps((True, work()))
+    except BaseException as error:  # noqa: BLE001 - every failure goes back to the parent
+        status = 1
+        try:
+            outcome = pickle.dumps((False, error))
+        except Exception:  # noqa: BLE001 - an exception that does not pickle goes back as its text
+            outcome = pickle.dumps((False, RuntimeError(f"{type(error).__name__}: {error}")))
+    with os.fdopen(write_end, "wb") as stream:
+        stream.write(outcome)
+    return status
+
+
+def read_outcome(read_end: int, child: int) -> Callable[[], Any]:
+    """Read the outcome the forked ``child`` writes to ``read_end`` (closed here), and wait for the child.
+
+    Returns a function that gives the child's result or raises its exception (call it where the
+    outcome is wanted: after this process's own piece of work has finished).
+    """
+    with os.fdopen(read_end, "rb") as stream:
+        received = stream.read()
+    os.waitpid(child, 0)
     if not received:
-        raise RuntimeError("the forked process drawing half of the report ended without a result")
+        raise ChildGone("a forked process drawing the report ended without a result")
     succeeded, value = pickle.loads(received)
-    if not succeeded:
-        raise value
-    return value, mine
+
+    def outcome() -> Any:
+        if not succeeded:
+            raise value
+        return value
+
+    return outcome

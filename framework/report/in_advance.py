@@ -1,0 +1,118 @@
+"""A report process forked in advance: it imports the report's modules while the caller works (a batch solves).
+
+A batch's report begins with its imports, matplotlib most of them: about 0.5 s of one core on a
+quiet machine and over 1 s under load, a third of a small batch's report. :func:`report_in_advance`
+forks a child before the batch's workers start; the child imports the report's modules and loads
+the plugins (the posture snapshots rebuild a model), then waits.
+:meth:`ReportProcess.write` sends it the folder and the summary; the child writes the report
+(:func:`motionpred.framework.report.report.write_report`, which forks once more to draw half of the
+figures) and sends back the page's path, or the exception it raised, which is raised here.
+
+Where :func:`~motionpred.framework.report.forked.can_fork` is false, where no report is wanted, or
+where the child was killed before it sent the report, the report is written in this process. The child
+ignores SIGINT (the batch decides what an interrupt stops, and still writes the report of what
+finished) and is killed when the context ends without a report asked of it.
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Iterator
+
+import pandas as pd
+from motionpred.framework.report.forked import ChildGone, can_fork, read_outcome, send_outcome
+
+#: Bytes of the request's length, sent before the pickled request.
+LENGTH_BYTES = 8
+
+
+@contextmanager
+def report_in_advance(wanted: bool = True) -> Iterator[ReportProcess]:
+    """A :class:`ReportProcess`, forked now where ``wanted`` and :func:`can_fork`; ended with the context."""
+    process = ReportProcess.fork() if wanted and can_fork() else ReportProcess(None)
+    try:
+        yield process
+    finally:
+        process.close()
+
+
+class ReportProcess:
+    """Writes one report, in a child forked in advance (``child``: its pid, request and result pipe ends) or here."""
+
+    def __init__(self, child: tuple[int, int, int] | None) -> None:
+        self.child = child
+
+    @classmethod
+    def fork(cls) -> ReportProcess:
+        """Fork the child, which prepares the report's modules and then waits for :meth:`write`."""
+        request_read, request_write = os.pipe()
+        result_read, result_write = os.pipe()
+        pid = os.fork()
+        if pid == 0:  # the child: never returns into the caller's code, and runs no exit handler
+            status = 1
+            try:
+                os.close(request_write)
+                os.close(result_read)
+                status = serve(request_read, result_write)
+            finally:
+                os._exit(status)
+        os.close(request_read)
+        os.close(result_write)
+        return cls((pid, request_write, result_read))
+
+    def write(self, sweep_dir: Path, summary: pd.DataFrame) -> Path:
+        """Write ``<sweep_dir>/report.html`` and its figures from ``summary`` (as ``write_report``); returns its path."""
+        if self.child is not None:
+            pid, request, result = self.child
+            self.child = None
+            payload = pickle.dumps((Path(sweep_dir), summary))
+            try:
+                with os.fdopen(request, "wb") as stream:
+                    stream.write(len(payload).to_bytes(LENGTH_BYTES, "little") + payload)
+            except BrokenPipeError:  # the child is gone: its outcome is empty
+                pass
+            try:
+                return read_outcome(result, pid)()
+            except ChildGone:  # killed before or while it wrote the report: the report is written here
+                pass
+        from motionpred.framework.report.report import write_report
+
+        return write_report(sweep_dir, summary)
+
+    def close(self) -> None:
+        """End a child that was not asked for a report (a batch that failed, or wrote none)."""
+        if self.child is None:
+            return
+        pid, request, result = self.child
+        self.child = None
+        os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+        os.close(request)
+        os.close(result)
+
+
+def serve(request: int, result: int) -> int:
+    """The child's work: prepare, read one request from ``request``, write the report, send the outcome to ``result``.
+
+    Returns the child's exit status (0: the report was written, 1: the outcome is an exception).
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    def work() -> Path:
+        from motionpred.framework.registry import load_plugins
+        from motionpred.framework.report.report import write_report
+
+        load_plugins()
+        with os.fdopen(request, "rb") as stream:
+            length = int.from_bytes(stream.read(LENGTH_BYTES), "little")
+            payload = stream.read(length)
+        if len(payload) != length or not length:
+            raise RuntimeError("the report process got no complete request")
+        sweep_dir, summary = pickle.loads(payload)
+        return write_report(sweep_dir, summary)
+
+    return send_outcome(result, work)
