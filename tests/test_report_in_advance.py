@@ -103,3 +103,19 @@ def test_without_a_child_the_report_is_written_here(wanted, fork, tmp_path, monk
         assert process.child is None
         page = process.write(tmp_path / "batch", summary)
     assert 'src="report_targets.png"' in page.read_text()
+
+
+@needs_fork
+def test_an_interrupt_while_the_child_draws_ends_it_with_the_context(tmp_path, monkeypatch) -> None:
+    summary = batch_folder(tmp_path / "batch")
+
+    def interrupted(stream, child):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(in_advance, "read_outcome", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        with in_advance.report_in_advance() as process:
+            child = process.child[0]
+            process.write(tmp_path / "batch", summary)
+    with pytest.raises(ChildProcessError):
+        os.waitpid(child, os.WNOHANG)

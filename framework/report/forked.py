@@ -20,7 +20,7 @@ import os
 import pickle
 import sys
 import threading
-from typing import Any, Callable, TypeVar
+from typing import Any, BinaryIO, Callable, TypeVar
 
 First = TypeVar("First")
 Second = TypeVar("Second")
@@ -55,7 +55,7 @@ def in_two_processes(first: Callable[[], First], second: Callable[[], Second]) -
     try:
         mine = second()
     finally:
-        received = read_outcome(read_end, child)
+        received = read_outcome(os.fdopen(read_end, "rb"), child)
     return received(), mine
 
 
@@ -82,13 +82,13 @@ def send_outcome(write_end: int, work: Callable[[], Any]) -> int:
     return status
 
 
-def read_outcome(read_end: int, child: int) -> Callable[[], Any]:
-    """Read the outcome the forked ``child`` writes to ``read_end`` (closed here), and wait for the child.
+def read_outcome(stream: BinaryIO, child: int) -> Callable[[], Any]:
+    """Read the outcome the forked ``child`` writes to the pipe ``stream`` (closed here), and wait for the child.
 
     Returns a function that gives the child's result or raises its exception (call it where the
     outcome is wanted: after this process's own piece of work has finished).
     """
-    with os.fdopen(read_end, "rb") as stream:
+    with stream:
         received = stream.read()
     os.waitpid(child, 0)
     if not received:

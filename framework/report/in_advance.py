@@ -21,7 +21,7 @@ import pickle
 import signal
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator
+from typing import BinaryIO, Iterator
 
 import pandas as pd
 from motionpred.framework.report.forked import ChildGone, can_fork, read_outcome, send_outcome
@@ -41,9 +41,9 @@ def report_in_advance(wanted: bool = True) -> Iterator[ReportProcess]:
 
 
 class ReportProcess:
-    """Writes one report, in a child forked in advance (``child``: its pid, request and result pipe ends) or here."""
+    """Writes one report, in a child forked in advance (``child``: its pid, request and result pipes) or here."""
 
-    def __init__(self, child: tuple[int, int, int] | None) -> None:
+    def __init__(self, child: tuple[int, BinaryIO, BinaryIO] | None) -> None:
         self.child = child
 
     @classmethod
@@ -62,37 +62,42 @@ class ReportProcess:
                 os._exit(status)
         os.close(request_read)
         os.close(result_write)
-        return cls((pid, request_write, result_read))
+        return cls((pid, os.fdopen(request_write, "wb"), os.fdopen(result_read, "rb")))
 
     def write(self, sweep_dir: Path, summary: pd.DataFrame) -> Path:
         """Write ``<sweep_dir>/report.html`` and its figures from ``summary`` (as ``write_report``); returns its path."""
         if self.child is not None:
             pid, request, result = self.child
-            self.child = None
             payload = pickle.dumps((Path(sweep_dir), summary))
             try:
-                with os.fdopen(request, "wb") as stream:
-                    stream.write(len(payload).to_bytes(LENGTH_BYTES, "little") + payload)
+                with request:
+                    request.write(len(payload).to_bytes(LENGTH_BYTES, "little") + payload)
             except BrokenPipeError:  # the child is gone: its outcome is empty
                 pass
             try:
-                return read_outcome(result, pid)()
+                outcome = read_outcome(result, pid)
             except ChildGone:  # killed before or while it wrote the report: the report is written here
-                pass
+                outcome = None
+            self.child = None
+            if outcome is not None:
+                return outcome()
         from motionpred.framework.report.report import write_report
 
         return write_report(sweep_dir, summary)
 
     def close(self) -> None:
-        """End a child that was not asked for a report (a batch that failed, or wrote none)."""
+        """End a child that was not asked for a report, or was interrupted while it wrote one."""
         if self.child is None:
             return
         pid, request, result = self.child
         self.child = None
-        os.kill(pid, signal.SIGKILL)
-        os.waitpid(pid, 0)
-        os.close(request)
-        os.close(result)
+        try:
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+        except (ProcessLookupError, ChildProcessError):  # interrupted just after it was waited for
+            pass
+        request.close()
+        result.close()
 
 
 def serve(request: int, result: int) -> int:
