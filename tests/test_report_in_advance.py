@@ -5,6 +5,10 @@ from __future__ import annotations
 import json
 import os
 import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -92,7 +96,7 @@ def test_a_child_killed_before_the_report_leaves_it_to_this_process(tmp_path) ->
         os.kill(process.child[0], signal.SIGKILL)
         os.waitid(os.P_PID, process.child[0], os.WEXITED | os.WNOWAIT)  # gone (not yet waited for)
         page = process.write(tmp_path / "batch", summary)
-    assert 'src="report_joints.png"' in page.read_text()
+    assert 'src="report_targets.png"' in page.read_text()
 
 
 @pytest.mark.parametrize("wanted, fork", [(False, True), (True, False)])
@@ -119,3 +123,40 @@ def test_an_interrupt_while_the_child_draws_ends_it_with_the_context(tmp_path, m
             process.write(tmp_path / "batch", summary)
     with pytest.raises(ChildProcessError):
         os.waitpid(child, os.WNOHANG)
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir() or not forked.can_fork(), reason="forks, and looks for orphans in /proc")
+@pytest.mark.slow
+def test_ctrl_c_during_a_batch_still_writes_the_report_of_what_finished_and_leaves_no_process(tmp_path) -> None:
+    out = tmp_path / "interrupted-batch"
+    command = [sys.executable, "-m", "motionpred.framework.cli.batch", "n_time=9", "plots=false", "batch.x=30:40:0.5"]
+    command += [
+        "batch.y=-50,-40",
+        "batch.z=15,25",
+        "batch.workers=2",
+        "batch.chunk=4",
+        "batch.files=2",
+        f"batch.dir={out}",
+    ]
+    # its own session: the interrupt goes to the batch, its workers and its report process, as a terminal's Ctrl-C
+    process = subprocess.Popen(
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+    )
+    journal = out / "batch_rows.jsonl"
+    while process.poll() is None and (not journal.is_file() or len(journal.read_text().splitlines()) < 2):
+        time.sleep(0.05)
+    os.killpg(process.pid, signal.SIGINT)
+    stdout, _ = process.communicate(timeout=180)
+    assert process.returncode == 128 + signal.SIGINT
+    summary = pd.read_csv(out / "summary.csv")
+    missing = int((summary["status"] == "missing").sum())
+    assert 0 < missing < 84 and f"report: {out / report.REPORT_FILE}" in stdout
+    page = (out / report.REPORT_FILE).read_text()
+    assert f"{missing} missing" in page and 'src="report_targets.png"' in page
+    alive = []
+    for entry in Path("/proc").iterdir():  # the batch's processes carry its folder on their command line
+        try:
+            alive += [entry.name] if entry.name.isdigit() and str(out) in (entry / "cmdline").read_text() else []
+        except OSError:
+            continue
+    assert alive == []

@@ -110,6 +110,26 @@ def test_reach_figure_needs_several_reach_ratios(tmp_path: Path) -> None:
     assert reach_figure(summary.iloc[[0, 1]]) is None
 
 
+def test_past_six_directions_the_reach_figure_draws_every_point_as_one_line_of_markers() -> None:
+    ratios = np.array([0.9, 0.3, 1.1, 0.5, 0.7, 1.3, 0.4])
+    summary = pd.DataFrame(
+        {
+            "status": "success",
+            "reach_ratio": ratios,
+            "trunk_range_deg": 10 * ratios,
+            "trunk_net_deg": -5 * ratios,
+            "target_azimuth_deg": 10.0 * np.arange(7),  # seven directions: more than the six joined
+            "target_elevation_deg": 0.0,
+        }
+    )
+    fig, _ = reach_figure(summary)
+    for ax, factor in zip(fig.axes, (10.0, -5.0)):
+        points, arm = ax.lines
+        assert points.get_linestyle() == "None" and points.get_marker() == "o" and arm.get_label() == "arm's length"
+        np.testing.assert_allclose(points.get_xdata(), np.sort(ratios))
+        np.testing.assert_allclose(points.get_ydata(), factor * np.sort(ratios))
+
+
 def test_key_table_shows_the_realism_metrics_in_display_units() -> None:
     summary = pd.DataFrame({"wasted_motion_fraction": [0.25], "trunk_range_deg": [3.5], "trunk_leans": ["away"]})
     table = key_table(summary)

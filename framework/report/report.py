@@ -561,7 +561,9 @@ def reach_figure(finished: pd.DataFrame) -> tuple[Figure, str] | None:
         (("trunk_range_deg", "trunk range (deg)"), ("trunk_net_deg", "trunk net change (deg)"))
     ):
         ax = fig.add_subplot(1, 2, index + 1)
-        for number, (name, group) in enumerate(table.groupby("direction", sort=False)):
+        # Not joined, the points are one line of markers: a line per direction drew the same pixels, slower.
+        groups = table.groupby("direction", sort=False) if joined else [(None, table)]
+        for number, (name, group) in enumerate(groups):
             ax.plot(
                 group["reach_ratio"],
                 group[column],
@@ -569,7 +571,7 @@ def reach_figure(finished: pd.DataFrame) -> tuple[Figure, str] | None:
                 ms=4,
                 ls="-" if joined else "",
                 color=f"C{number % 10}" if joined else "C0",
-                label=name if joined else None,
+                label=name,
             )
         ax.axvline(1.0, color="0.4", ls="--", lw=1, label="arm's length")
         ax.set_xlabel("reach ratio (target distance from the shoulder / arm length)")
