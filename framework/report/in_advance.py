@@ -1,7 +1,7 @@
 """A report process forked in advance: it imports the report's modules while the caller works (a batch solves).
 
-A batch's report begins with its imports, matplotlib most of them: about 0.5 s of one core on a
-quiet machine and over 1 s under load, a third of a small batch's report. :func:`report_in_advance`
+A batch's report begins with its imports, matplotlib most of them: 1.3-1.4 s of CPU on a shared
+2-core machine, a third of the CPU of a small batch's report. :func:`report_in_advance`
 forks a child before the batch's workers start; the child imports the report's modules and loads
 the plugins (the posture snapshots rebuild a model), then waits.
 :meth:`ReportProcess.write` sends it the folder and the summary; the child writes the report
