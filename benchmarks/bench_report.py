@@ -9,6 +9,9 @@ way it is now, each with its wall seconds and the CPU seconds of this process an
 (``solve_wall_seconds`` of batch_info.json) or the sum of the jobs' ``total_seconds`` for a sweep.
 "Before" is the same code with every figure drawn here, one after the other, and none left out of
 a batch's report (its solve-time figure and metric bars). The folder's report is rewritten.
+Last, the wall and CPU seconds of the report's imports in a fresh process (``motionpred-batch``
+does them while it solves: :mod:`motionpred.framework.report.in_advance`), which the reports
+timed here do not include.
 """
 
 from __future__ import annotations
@@ -16,6 +19,8 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -86,6 +91,22 @@ def timed_report(folder: Path, summary: pd.DataFrame, pdf: bool) -> tuple[float,
     return time.perf_counter() - began, used
 
 
+#: A fresh process importing the report's modules and loading the plugins; it prints its wall and CPU seconds.
+IMPORTS = (
+    "import os, time; began, cpu = time.perf_counter(), os.times(); "
+    "import motionpred.framework.report.report; from motionpred.framework.registry import load_plugins; "
+    "load_plugins(); ended = os.times(); "
+    "print(time.perf_counter() - began, ended.user + ended.system - cpu.user - cpu.system)"
+)
+
+
+def import_seconds() -> tuple[float, float]:
+    """(wall s, CPU s) of the report's imports and the plugins' loading in a fresh process."""
+    printed = subprocess.run([sys.executable, "-c", IMPORTS], capture_output=True, text=True, check=True).stdout
+    wall, cpu = (float(value) for value in printed.split())
+    return wall, cpu
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("folder", type=Path)
@@ -103,6 +124,10 @@ def main() -> None:
         print(f"before: {kind}: {wall:.2f} s wall, {cpu:.2f} s CPU; load average {os.getloadavg()[0]:.1f}")
         wall, cpu = timed_report(args.folder, summary, args.pdf)
         print(f"now:    {kind}: {wall:.2f} s wall, {cpu:.2f} s CPU; load average {os.getloadavg()[0]:.1f}")
+    wall, cpu = import_seconds()
+    print(
+        f"the report's imports in a fresh process: {wall:.2f} s wall, {cpu:.2f} s CPU; load average {os.getloadavg()[0]:.1f}"
+    )
     info = args.folder / "batch_info.json"
     if info.is_file():
         print(f"the batch's solving: {json.loads(info.read_text())['solve_wall_seconds']:.2f} s wall")
