@@ -1,12 +1,15 @@
 """A report process forked in advance: it imports the report's modules while the caller works (a batch solves).
 
-A batch's report begins with its imports, matplotlib most of them: 1.3-1.4 s of CPU on a shared
-2-core machine, a third of the CPU of a small batch's report. :func:`report_in_advance`
-forks a child before the batch's workers start; the child imports the report's modules and loads
-the plugins (the posture snapshots rebuild a model), then waits.
-:meth:`ReportProcess.write` sends it the folder and the summary; the child writes the report
+A batch's report began with its imports, matplotlib most of them: 0.5 s of CPU in the batch's
+process (numpy and pandas loaded already), 1.2-3.3 s of wall time at a load of 4-7 on a shared
+2-core machine. :func:`report_in_advance` forks a child before the batch's workers start; the child
+imports the report's modules and loads the plugins (the posture snapshots rebuild a model), then
+waits. :meth:`ReportProcess.write` sends it the folder and the summary; the child writes the report
 (:func:`motionpred.framework.report.report.write_report`, which forks once more to draw half of the
-figures) and sends back the page's path, or the exception it raised, which is raised here.
+figures) and sends back the page's path, or the exception it raised, which is raised here. The
+child writes one report and ends, so it runs without garbage collection (its objects are freed at
+its end): the collector's scans of the objects it inherited and imported were a fifth of a report's
+CPU, and each scan copied pages that the fork had left shared.
 
 Where :func:`~motionpred.framework.report.forked.can_fork` is false, where no report is wanted, or
 where the child was killed before it sent the report, the report is written in this process. The child
@@ -16,6 +19,7 @@ finished) and is killed when the context ends without a report asked of it.
 
 from __future__ import annotations
 
+import gc
 import os
 import pickle
 import signal
@@ -112,6 +116,9 @@ def serve(request: int, result: int) -> int:
         from motionpred.framework.report.report import write_report
 
         load_plugins()
+        # One report and this process ends: no garbage collection (see the module's docstring).
+        gc.freeze()
+        gc.disable()
         with os.fdopen(request, "rb") as stream:
             length = int.from_bytes(stream.read(LENGTH_BYTES), "little")
             payload = stream.read(length)
