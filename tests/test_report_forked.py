@@ -83,6 +83,32 @@ def test_the_report_has_every_figure_drawn_in_two_processes_or_one(fork, tmp_pat
     assert "Joint trajectories per configuration" in page
 
 
+@pytest.mark.skipif(not forked.can_fork(), reason="no fork here (macOS, Windows, one core or threads)")
+def test_a_batch_report_drawn_in_two_processes_is_the_one_drawn_in_one(tmp_path, monkeypatch) -> None:
+    times = np.linspace(0.0, 1.0, 11)
+    summary = target_summary().assign(folder=[str(job) for job in range(8)])
+    pages = {}
+    for fork in (True, False):
+        folder = tmp_path / f"fork_{fork}"
+        for job in range(8):  # the joint, snapshot and convergence figures read each target's files
+            (folder / str(job)).mkdir(parents=True)
+            table = pd.DataFrame({"t": times, "shoulder_flexion_deg": (10 + job) * times, "hand_x_cm": 0.0})
+            table.assign(hand_y_cm=0.0, hand_z_cm=0.0).to_csv(folder / str(job) / "trajectory.csv", index=False)
+            (folder / str(job) / "problem.json").write_text(json.dumps({"model": {"parts": ["shoulder"]}}))
+            trace = [{"iteration": k, "objective": 9.0 - k, "infeasibility": 10.0**-k, "step": 1.0} for k in range(5)]
+            (folder / str(job) / "result.json").write_text(json.dumps({"convergence": trace}))
+        (folder / report.BATCH_INFO_FILE).write_text("{}")
+        monkeypatch.setattr(forked, "can_fork", lambda fork=fork: fork)
+        page = report.write_report(folder, summary).read_text()
+        pages[fork] = [line for line in page.splitlines() if line.startswith("<figure>")]
+        figures = {path.name: path.read_bytes() for path in folder.glob("report_*.png")}
+        assert sorted(figures) == ["report_convergence.png", "report_joints.png", "report_targets.png"]
+        pages[fork, "figures"] = figures
+    # the same figures in the same order on the page, and the same pixels, from either split
+    assert pages[True] == pages[False] and len(pages[True]) == 3
+    assert pages[True, "figures"] == pages[False, "figures"]
+
+
 def test_a_small_batch_report_leaves_out_solve_time_against_size_and_metric_bars(tmp_path) -> None:
     (tmp_path / report.BATCH_INFO_FILE).write_text("{}")
     (tmp_path / "report_solve_time.png").write_bytes(b"an earlier report's figure")

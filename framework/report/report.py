@@ -145,6 +145,10 @@ OPTUNA_RESULTS = "optimization_results.yaml"
 #: The figures drawn in a forked process while this one draws the others: the two that read every job's trajectory
 #: (about half of a report's drawing time).
 FORKED_FIGURES = ("report_joints.png", "report_snapshots.png")
+#: A batch's figures drawn in the forked process. Its joint figure overlays its targets and its snapshots are
+#: four panels, so the two are no longer half of its drawing time: with the convergence figure (and the metric
+#: histograms past :data:`MAX_BARS` targets) each process draws about half.
+BATCH_FORKED_FIGURES = ("report_metrics.png", "report_joints.png", "report_convergence.png")
 
 
 def write_report(sweep_dir: Path, summary: pd.DataFrame, pdf: bool = False) -> Path:
@@ -183,13 +187,15 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame, pdf: bool = False) -> P
         ("report_convergence.png", lambda: sweep_convergence_figure(sweep_dir, finished)),
         ("report_ranking_profiles.png", lambda: profiles_figure(sweep_dir, summary)),
     ]
+    forked_names = FORKED_FIGURES
     if is_batch(sweep_dir):
         makers = [(name, (lambda: None) if batch_leaves_out(name, finished) else make) for name, make in makers]
+        forked_names = BATCH_FORKED_FIGURES
     if pdf:  # the PDF's pages are the figures themselves: all drawn here
         outcomes = draw_figures(sweep_dir, makers, keep=True)
     else:
-        forked = [maker for maker in makers if maker[0] in FORKED_FIGURES]
-        here = [maker for maker in makers if maker[0] not in FORKED_FIGURES]
+        forked = [maker for maker in makers if maker[0] in forked_names]
+        here = [maker for maker in makers if maker[0] not in forked_names]
         theirs, mine = in_two_processes(
             lambda: draw_figures(sweep_dir, forked, keep=False), lambda: draw_figures(sweep_dir, here, keep=False)
         )
