@@ -187,7 +187,7 @@ def write_report(sweep_dir: Path, summary: pd.DataFrame, pdf: bool = False) -> P
         ("report_convergence.png", lambda: sweep_convergence_figure(sweep_dir, finished)),
         ("report_ranking_profiles.png", lambda: profiles_figure(sweep_dir, summary)),
     ]
-    forked_names = FORKED_FIGURES
+    forked_names: tuple[str, ...] = FORKED_FIGURES
     if is_batch(sweep_dir):
         makers = [(name, (lambda: None) if batch_leaves_out(name, finished) else make) for name, make in makers]
         forked_names = BATCH_FORKED_FIGURES
