@@ -162,6 +162,29 @@ class SampleHessian:
     blocks: np.ndarray | None = field(default=None)
 
 
+@dataclass(frozen=True)
+class SampleInequalities:
+    """Inequality constraints ``c_r <= 0`` that a term imposes instead of being minimized, each on one instant.
+
+    Attributes
+    ----------
+    values : ndarray, shape (C,)
+        ``c_r``, in the term's unit (cm for a clearance).
+    instant : ndarray of int, shape (C,)
+        The instant of each row; the same rows in the same order at every point of one problem.
+    gradient : ndarray, shape (C, n)
+        d c_r / d q(t_r), the positions of the row's instant.
+    curvature : ndarray, shape (C, n, n), or None
+        A positive semidefinite part of d^2 c_r / d q(t_r)^2, for the solvers that form the Lagrangian's Hessian;
+        None where not asked for.
+    """
+
+    values: np.ndarray
+    instant: np.ndarray
+    gradient: np.ndarray
+    curvature: np.ndarray | None
+
+
 class Objective(ABC):
     """One term of the objective, ``weight * value(samples)``.
 
@@ -179,6 +202,10 @@ class Objective(ABC):
     needs_dynamics: bool = False
     #: True for a term of the arm's clearance: the problem's context then carries the scene's geometry.
     needs_scene: bool = False
+    #: True for a term imposed as inequality constraints (:meth:`inequalities`) rather than minimized: the
+    #: problem leaves it out of the objective, and only a solver that takes such constraints
+    #: (:attr:`~motionpred.framework.solver.Solver.term_constraints`) may solve the problem.
+    as_constraint: bool = False
 
     def __init__(self, weight: float = 1.0) -> None:
         if not isinstance(weight, (int, float)) or not np.isfinite(weight) or weight < 0:
@@ -196,3 +223,13 @@ class Objective(ABC):
         term that gives none from finite differences of its gradient.
         """
         return None
+
+    @property
+    def minimized(self) -> bool:
+        """Whether the term is part of the objective: a weight above 0 and not imposed as constraints."""
+        return self.weight != 0.0 and not self.as_constraint
+
+    def inequalities(self, samples: Samples, curvature: bool = False) -> SampleInequalities:
+        """The term's constraints at the samples (``curvature`` True: with their curvature), where
+        :attr:`as_constraint`; a term that never is one has none."""
+        raise NotImplementedError(f"objective {self.plugin_name} is not imposed as constraints")

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from motionpred.framework.model import KinematicModel
-from motionpred.framework.objective import MotionContext, Objective, SampleGradient, Samples
+from motionpred.framework.objective import MotionContext, Objective, SampleGradient, SampleInequalities, Samples
 from motionpred.framework.trajectory import TrajectoryMaps
 
 
@@ -17,7 +17,8 @@ class MotionProblem:
     Constraints: ``||x(q(t_j)) - p_j||^2 - eps <= 0`` at every constrained instant
     (``context.constrained``; every instant unless the path is ``free``) (cm^2), the
     bounds ``maps.lower <= z <= maps.upper`` and, when ``maps.sampled_limits``,
-    ``lower <= q(t_j) <= upper`` as linear inequalities.
+    ``lower <= q(t_j) <= upper`` as linear inequalities, and the rows ``c_r <= 0`` of the terms imposed as
+    constraints (:attr:`Objective.as_constraint`, e.g. the arm's clearances; :meth:`term_constraints`).
 
     Attributes
     ----------
@@ -68,7 +69,7 @@ class MotionProblem:
         total = 0.0
         grads = np.zeros_like(samples.q)
         for term in self.objectives if terms is None else terms:
-            if term.weight == 0.0:
+            if not term.minimized:
                 continue
             value, grad = term.evaluate(samples)
             total += term.weight * value
@@ -86,7 +87,7 @@ class MotionProblem:
         problem and kept.
         """
         samples = self.samples(z)
-        active = [term for term in (self.objectives if terms is None else terms) if term.weight != 0.0]
+        active = [term for term in (self.objectives if terms is None else terms) if term.minimized]
         constant = [term for term in active if term.constant_hessian]
         key = tuple((id(term), term.weight) for term in constant)
         if key not in self._constant_hessians:
@@ -181,6 +182,32 @@ class MotionProblem:
         jac = (per_joint[:, :, None] * self.maps.basis[0][rows][:, None, :]).reshape(len(values), -1)
         return values, jac
 
+    @property
+    def constraint_terms(self) -> list[Objective]:
+        """The terms imposed as inequality constraints (:attr:`Objective.as_constraint`), not minimized."""
+        return [term for term in self.objectives if term.as_constraint]
+
+    def term_constraints(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The constraint terms' rows ``c_r <= 0`` (C,) and their Jacobian in z (C, N); C = 0 without such terms."""
+        rows = self.term_inequalities(self.samples(z))
+        if rows is None:
+            return np.zeros(0), np.zeros((0, self.n_design))
+        basis = self.maps.basis[0][rows.instant]  # (C, m)
+        return rows.values, (rows.gradient[:, :, None] * basis[:, None, :]).reshape(len(rows.values), -1)
+
+    def term_inequalities(self, samples: Samples, curvature: bool = False) -> SampleInequalities | None:
+        """The rows of every constraint term at the samples, stacked (``curvature`` True: with their curvature);
+        None without such terms."""
+        parts = [term.inequalities(samples, curvature) for term in self.constraint_terms]
+        if not parts:
+            return None
+        return SampleInequalities(
+            values=np.concatenate([part.values for part in parts]),
+            instant=np.concatenate([part.instant for part in parts]),
+            gradient=np.concatenate([part.gradient for part in parts]),
+            curvature=np.concatenate([part.curvature for part in parts]) if curvature else None,  # type: ignore[misc]
+        )
+
     def limit_constraints(self) -> tuple[np.ndarray, np.ndarray]:
         """Sampled joint limits as ``A z <= b``: A (2 T n, N), b (2 T n,); empty when bounds suffice."""
         if not self.maps.sampled_limits:
@@ -202,7 +229,8 @@ class MotionProblem:
         return float(np.sqrt(np.max(np.einsum("tk,tk->t", gap, gap))))
 
     def max_violation(self, z: np.ndarray) -> float:
-        """Largest violation of any constraint at z (cm^2 for the path, rad or cm for the limits)."""
+        """Largest violation of any constraint at z (cm^2 for the path, rad or cm for the limits, the terms' units for
+        the constraint terms: cm for a clearance)."""
         values, _ = self.distance_constraints(z)
         worst = max(0.0, float(np.max(values)))
         worst = max(
@@ -211,6 +239,8 @@ class MotionProblem:
         a, b = self.limit_constraints()
         if a.shape[0]:
             worst = max(worst, float(np.max(a @ z - b)))
+        if self.constraint_terms:
+            worst = max(worst, float(np.max(self.term_constraints(z)[0], initial=0.0)))
         return worst
 
     def _sample_gradient(self, samples: Samples, grad: SampleGradient) -> np.ndarray:

@@ -174,12 +174,16 @@ class Solver(ABC):
     every_instant : bool
         Whether the solver holds the hand to the path at every instant (its lifted or norm form), not only at
         the instants ``problem.context.constrained`` names; such a solver cannot solve a free path.
+    term_constraints : bool
+        Whether the solver imposes the rows of the terms given as constraints
+        (:meth:`MotionProblem.term_constraints`, e.g. ``objective.clearance.as_constraint=true``).
     """
 
     plugin_name: str
     formulation: ClassVar[Formulation] = Formulation.CONSTRAINED
     objective_scaling: ClassVar[bool] = False
     every_instant: ClassVar[bool] = False
+    term_constraints: ClassVar[bool] = False
 
     @abstractmethod
     def solve(
@@ -241,11 +245,13 @@ def make_result(problem: MotionProblem, outcome: SolverOutcome, solve_seconds: f
     message = outcome.message
     if outcome.converged and not feasible:
         path_excess = max(0.0, float(np.max(problem.distance_constraints(z)[0])))
-        unit = (
-            "cm^2 (||hand - path||^2 above eps)"
-            if path_excess >= violation
-            else "rad or cm (a joint limit; cm for a prismatic joint)"
-        )
+        term_excess = float(np.max(problem.term_constraints(z)[0], initial=0.0))
+        if path_excess >= violation:
+            unit = "cm^2 (||hand - path||^2 above eps)"
+        elif term_excess >= violation:
+            unit = f"in the unit of a constraint term ({', '.join(t.plugin_name for t in problem.constraint_terms)})"
+        else:
+            unit = "rad or cm (a joint limit; cm for a prismatic joint)"
         message = f"{message}; but a constraint is violated by {violation:.3g} {unit}"
     return SolveResult(
         z=np.array(z, copy=True),

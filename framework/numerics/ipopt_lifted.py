@@ -7,12 +7,18 @@ Variables ``x = (z, s)``: the design vector z (N,) and the hand offsets
     x_j(z) - p_j - s_j = 0        3 T rows, Jacobian [J_j Phi_j, -I]
     ||s_j||^2 <= eps              T rows, Jacobian 2 s_j^T
     A z <= b                      L rows (the sampled joint limits), Jacobian A
+    c_r(q(t_r)) <= 0              C rows of the terms imposed as constraints (the arm's clearances),
+                                  Jacobian dc_r/dq Phi_r
     lower <= z <= upper           IPOPT's variable bounds
 
 The Hessian of the Lagrangian is exact for the kinematics:
 ``obj_factor H_f + sum_j Phi_j^T (sum_a y_ja d2 x_ja / dq^2) Phi_j`` in z (the
 objective Hessian H_f is :meth:`LiftedProblem.objective_hessian`: exact for the
-quadratic terms) and ``2 lambda_j I`` on s_j, passed as its lower triangle.
+quadratic terms) and ``2 lambda_j I`` on s_j, passed as its lower triangle; the constraint terms add
+``sum_r mu_r Phi_r^T K_r Phi_r`` with K_r the positive semidefinite part of their curvature that they give
+(:class:`~motionpred.framework.objective.SampleInequalities`; for the clearances, their aggregate's own,
+without the distances' second derivatives: IPOPT then converges on the exact constraints with an inexact
+Hessian).
 
 cyipopt is an optional dependency (``pip install 'motionpred[ipopt]'``);
 :func:`require_cyipopt` checks that it imports.
@@ -25,6 +31,7 @@ from typing import Mapping
 import numpy as np
 from motionpred.framework.errors import UserError
 from motionpred.framework.numerics.lifted_problem import LiftedProblem
+from motionpred.framework.objective import SampleInequalities
 from motionpred.framework.solver import Iteration, IterationCallback, SolverOutcome, SolveStatus
 
 #: IPOPT's ApplicationReturnStatus codes (IpReturnCodes_inc.h) by value: the status names a result reports.
@@ -89,7 +96,7 @@ class LiftedNLP:
     Attributes
     ----------
     n_variables, n_constraints : int
-        N + 3 T and 4 T + L.
+        N + 3 T and 4 T + L + C.
     lower, upper : ndarray, shape (n_variables,)
         Variable bounds (infinite on s).
     constraint_lower, constraint_upper : ndarray, shape (n_constraints,)
@@ -104,14 +111,21 @@ class LiftedNLP:
         self.lifted = lifted
         n_design, n_time, m = lifted.n_design, lifted.n_time, lifted.n_free
         limits = lifted.limit_rows.shape[0]
+        problem = lifted.problem
+        rows = problem.term_inequalities(problem.samples(problem.maps.z0))
+        #: The instant of each row of the constraint terms (C,), the same at every point.
+        self._term_instant = np.zeros(0, dtype=int) if rows is None else rows.instant
+        terms = self._term_instant.size
         self.n_design, self.n_time = n_design, n_time
         self.n_variables = n_design + 3 * n_time
-        self.n_constraints = 4 * n_time + limits
+        self.n_constraints = 4 * n_time + limits + terms
         free = np.full(3 * n_time, np.inf)
         self.lower = np.concatenate([lifted.lower, -free])
         self.upper = np.concatenate([lifted.upper, free])
-        self.constraint_lower = np.concatenate([np.zeros(3 * n_time), np.full(n_time + limits, -np.inf)])
-        self.constraint_upper = np.concatenate([np.zeros(3 * n_time), np.full(n_time, lifted.eps), lifted.limit_bound])
+        self.constraint_lower = np.concatenate([np.zeros(3 * n_time), np.full(n_time + limits + terms, -np.inf)])
+        self.constraint_upper = np.concatenate(
+            [np.zeros(3 * n_time), np.full(n_time, lifted.eps), lifted.limit_bound, np.zeros(terms)]
+        )
         # hand rows: entry (3 j + a, i m + k) = J[j, a, i] basis[j, k], for the coefficients k that instant j uses
         instant, coefficient = np.nonzero(lifted.basis)
         self._instant = np.repeat(instant, 3 * lifted.n_joints)
@@ -121,12 +135,25 @@ class LiftedNLP:
         offsets = n_design + np.arange(3 * n_time)
         limit_row, limit_column = np.nonzero(lifted.limit_rows)
         self._limit_values = lifted.limit_rows[limit_row, limit_column]
+        # term rows: entry (r, i m + k) = dc_r/dq_i basis[t_r, k], for the coefficients k that instant t_r uses
+        term_row, term_coefficient = np.nonzero(lifted.basis[self._term_instant])
+        self._term_row = np.repeat(term_row, lifted.n_joints)
+        self._term_joint = np.tile(np.arange(lifted.n_joints), term_row.size)
+        self._term_coefficient = np.repeat(term_coefficient, lifted.n_joints)
         self._jacobian_structure = (
             np.concatenate(
                 [3 * self._instant + self._axis, np.arange(3 * n_time), 3 * n_time + np.arange(3 * n_time) // 3]
-                + [4 * n_time + limit_row]
+                + [4 * n_time + limit_row, 4 * n_time + limits + self._term_row]
             ),
-            np.concatenate([self._joint * m + self._coefficient, offsets, offsets, limit_column]),
+            np.concatenate(
+                [
+                    self._joint * m + self._coefficient,
+                    offsets,
+                    offsets,
+                    limit_column,
+                    self._term_joint * m + self._term_coefficient,
+                ]
+            ),
         )
         self._tril = np.tril_indices(n_design)
         self._hessian_structure = (
@@ -167,7 +194,16 @@ class LiftedNLP:
         parts = [(hand - self.lifted.path - offset).ravel(), np.einsum("ta,ta->t", offset, offset)]
         if self._limit_values.size:
             parts.append(self.lifted.limit_rows @ z)
+        if self._term_instant.size:
+            parts.append(self._term_rows(x).values)
         return np.concatenate(parts)
+
+    def _term_rows(self, x: np.ndarray, curvature: bool = False) -> SampleInequalities:
+        """The constraint terms' rows at x (:meth:`MotionProblem.term_inequalities`)."""
+        problem = self.lifted.problem
+        rows = problem.term_inequalities(problem.samples(np.ascontiguousarray(x[: self.n_design])), curvature)
+        assert rows is not None, "called only where the problem has constraint terms"
+        return rows
 
     def jacobianstructure(self) -> tuple[np.ndarray, np.ndarray]:
         return self._jacobian_structure
@@ -176,7 +212,12 @@ class LiftedNLP:
         jacobian = self._at(x)[1]
         hand = jacobian[self._instant, self._axis, self._joint] * self.lifted.basis[self._instant, self._coefficient]
         offset = self.split(x)[1]
-        return np.concatenate([hand, -np.ones(3 * self.n_time), 2.0 * offset.ravel(), self._limit_values])
+        parts = [hand, -np.ones(3 * self.n_time), 2.0 * offset.ravel(), self._limit_values]
+        if self._term_instant.size:
+            gradient = self._term_rows(x).gradient
+            basis = self.lifted.basis[self._term_instant[self._term_row], self._term_coefficient]
+            parts.append(gradient[self._term_row, self._term_joint] * basis)
+        return np.concatenate(parts)
 
     def hessianstructure(self) -> tuple[np.ndarray, np.ndarray]:
         return self._hessian_structure
@@ -187,6 +228,11 @@ class LiftedNLP:
         count = self.n_time
         hand_multipliers = np.ascontiguousarray(multipliers[: 3 * count].reshape(count, 3))
         curvature = self.lifted.contracted_hessians(chain, jacobian, hand_multipliers)
+        if self._term_instant.size:
+            rows = self._term_rows(x, curvature=True)
+            assert rows.curvature is not None, "asked for"
+            weights = multipliers[self.n_constraints - self._term_instant.size :]
+            np.add.at(curvature, self._term_instant, weights[:, None, None] * rows.curvature)
         design = obj_factor * self.lifted.objective_hessian(z) + self.lifted.pull_back(curvature)
         ball = np.repeat(2.0 * multipliers[3 * count : 4 * count], 3)
         return np.concatenate([design[self._tril], ball])

@@ -100,7 +100,7 @@ class LiftedProblem:
         )
         # products of basis entries per instant, (T, m * m), for pulling joint-space matrices back to z
         self._basis_pairs = np.einsum("tk,th->tkh", self.basis, self.basis).reshape(self.n_time, -1)
-        active = [term for term in problem.objectives if term.weight != 0.0]
+        active = [term for term in problem.objectives if term.minimized]
         self.quadratic = all(term.constant_hessian for term in active)
         self._anchor: tuple[np.ndarray, float, np.ndarray, np.ndarray] | None = None
         self._hessian_band: np.ndarray | None = None

@@ -17,7 +17,7 @@ from motionpred.framework.dynamics.inverse import InverseDynamics
 from motionpred.framework.errors import UserError
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.numerics.kernel_timing import kernel_seconds
-from motionpred.framework.objective import MotionContext
+from motionpred.framework.objective import MotionContext, Objective
 from motionpred.framework.part_weights import checked_part_weights, weights_by_part
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import REGISTRY
@@ -30,7 +30,7 @@ from motionpred.framework.run_record import Plugins, Run
 from motionpred.framework.scene.clearance import ClearanceGeometry
 from motionpred.framework.scene.obstacles import checked_obstacles
 from motionpred.framework.solve_strategy import SolveStrategy
-from motionpred.framework.solver import SolveResult
+from motionpred.framework.solver import Solver, SolveResult
 
 INITIAL_POSTURES = ("zeros", "neutral", "predict")
 #: The objective term a run with obstacles gets, with its defaults, where none of its terms is one of the scene.
@@ -58,13 +58,26 @@ def build_plugins(config: Mapping[str, Any]) -> Plugins:
     terms = [REGISTRY.create("objective", term, allow_target=allow) for term in objectives.values()]
     if any(checked_obstacles(config.get("obstacles")).values()) and not any(term.needs_scene for term in terms):
         terms.append(REGISTRY.create("objective", {"name": SCENE_TERM}))
+    solver = REGISTRY.create("solver", config.get("solver"), allow_target=allow)
+    check_term_constraints(terms, solver)
     return Plugins(
         model=model,
         path=REGISTRY.create("path", config.get("path"), allow_target=allow),
         trajectory=REGISTRY.create("trajectory", config.get("trajectory"), allow_target=allow),
         objectives=terms,
-        solver=REGISTRY.create("solver", config.get("solver"), allow_target=allow),
+        solver=solver,
     )
+
+
+def check_term_constraints(terms: list[Objective], solver: Solver) -> None:
+    """Refuse, in one line, a term imposed as constraints (``as_constraint``) for a solver that imposes none."""
+    constrained = [term.plugin_name for term in terms if term.as_constraint]
+    if constrained and not solver.term_constraints:
+        takers = [name for name in REGISTRY.names("solver") if REGISTRY.get("solver", name).term_constraints]
+        raise UserError(
+            f"objective.{constrained[0]}.as_constraint=true needs a solver that imposes it: {', '.join(takers)}; "
+            f"solver={solver.plugin_name} takes it only as a penalty (as_constraint=false)"
+        )
 
 
 def instants(n_time: int) -> np.ndarray:

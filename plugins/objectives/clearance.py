@@ -1,13 +1,22 @@
-"""Collision avoidance as a penalty: the arm's squared intrusion into a margin around the scene and the body."""
+"""Collision avoidance: the arm's squared intrusion into a margin around the scene and the body as a penalty, or
+the clearances as inequality constraints."""
 
 from __future__ import annotations
 
 import numpy as np
 from motionpred.framework.checks import positive
 from motionpred.framework.errors import UserError
-from motionpred.framework.objective import MotionContext, Objective, SampleGradient, SampleHessian, Samples
+from motionpred.framework.objective import (
+    MotionContext,
+    Objective,
+    SampleGradient,
+    SampleHessian,
+    SampleInequalities,
+    Samples,
+)
 from motionpred.framework.registry import register
 from motionpred.framework.scene.clearance import ClearanceGeometry, Contacts
+from motionpred.framework.scene.clearance_constraints import clearance_rows
 
 
 @register("objective", "clearance")
@@ -27,23 +36,46 @@ class Clearance(Objective):
     (``g`` the gradient of an intruding distance in the joints). A run with obstacles gets this term
     with its defaults where its objective has none (docs/scene.md).
 
+    With ``as_constraint`` the term is no penalty but inequality constraints of the solvers that take them
+    (:attr:`~motionpred.framework.solver.Solver.term_constraints`: ``scipy_slsqp``, ``nlopt_slsqp``, ``ipopt``):
+    at every instant but the two ends (the end postures are fixed) and for each solid, the
+    Kreisselmeier-Steinhauser aggregate of the spheres' ``m - d`` at most 0, and for a pair nearer than ``margin``
+    at an end posture its own ``m - d`` (:mod:`motionpred.framework.scene.clearance_constraints`), so every sphere
+    keeps at least its margin ``m``;
+    ``weight`` then plays no part.
+
     Parameters
     ----------
     weight : float
     margin : float
-        cm, > 0: the clearance below which the term acts.
+        cm, > 0: the clearance below which the term acts (as a constraint: the clearance kept).
     body : bool
         Whether the arm's clearance to the trunk and thighs counts too.
+    as_constraint : bool
+        Impose the clearances as inequality constraints instead of penalizing them.
+    sharpness : float
+        1/cm, > 0: rho of the constraints' aggregate; it overestimates the largest intrusion by at most
+        ``log(1 + A) / rho`` for A spheres equally near.
     """
 
     needs_scene = True
 
-    def __init__(self, weight: float = 1.0e4, margin: float = 1.0, body: bool = True) -> None:
+    def __init__(
+        self,
+        weight: float = 1.0e4,
+        margin: float = 1.0,
+        body: bool = True,
+        as_constraint: bool = False,
+        sharpness: float = 50.0,
+    ) -> None:
         super().__init__(weight)
         self.margin = positive("objective.clearance.margin", margin)
-        if not isinstance(body, bool):
-            raise UserError(f"objective.clearance.body must be true or false; got {body!r}")
+        for field, value in (("body", body), ("as_constraint", as_constraint)):
+            if not isinstance(value, bool):
+                raise UserError(f"objective.clearance.{field} must be true or false; got {value!r}")
         self.body = body
+        self.as_constraint = as_constraint
+        self.sharpness = positive("objective.clearance.sharpness", sharpness)
         self._last: tuple[np.ndarray, Contacts] | None = None
         self._ends: tuple[MotionContext, np.ndarray] | None = None
 
@@ -61,6 +93,25 @@ class Clearance(Objective):
         blocks = np.zeros((count, dof, dof))
         _sum_by_instant(blocks, contacts.instant, 2.0 * contacts.gradient[:, :, None] * contacts.gradient[:, None, :])
         return SampleHessian(q=np.zeros_like(samples.q), blocks=blocks[:, None, :, None, :])
+
+    def inequalities(self, samples: Samples, curvature: bool = False) -> SampleInequalities:
+        """Per instant but the two ends (instant-major): the aggregate of ``m - d`` of each solid, then ``m - d`` of
+        each pair nearer than ``margin`` at an end posture (cm)."""
+        count, dof = samples.q.shape[1], samples.q.shape[2]
+        margins = self._margins(samples)
+        single = margins < self.margin
+        if not self.body:
+            single[:, _geometry(samples.context).n_obstacles :] = False
+        rows = clearance_rows(
+            _geometry(samples.context), samples.q[0, 1:-1], margins, self.sharpness, single, self.body, curvature
+        )
+        per_instant = rows.values.shape[1]
+        return SampleInequalities(
+            values=rows.values.ravel(),
+            instant=np.repeat(np.arange(1, count - 1), per_instant),
+            gradient=rows.gradient.reshape(-1, dof),
+            curvature=None if rows.curvature is None else rows.curvature.reshape(-1, dof, dof),
+        )
 
     def _contacts(self, samples: Samples) -> Contacts:
         """The contacts within the margin at the samples' postures, kept for the next call at the same postures."""

@@ -13,7 +13,8 @@ from motionpred.framework.solver import IterationCallback, Solver, SolveResult, 
 
 @register("solver", "ipopt")
 class IpoptSolver(Solver):
-    """Minimize the objectives subject to the path constraints and the joint limits by IPOPT itself.
+    """Minimize the objectives subject to the path constraints, the joint limits and the terms imposed as
+    constraints (``objective.clearance.as_constraint=true``) by IPOPT itself.
 
     The same lifted problem as ``interior_point`` solves, so that IPOPT's result is the reference the interior
     point is measured against. Needs the optional cyipopt (``pip install 'motionpred[ipopt]'``), checked
@@ -33,6 +34,7 @@ class IpoptSolver(Solver):
 
     objective_scaling = True
     every_instant = True
+    term_constraints = True
 
     def __init__(
         self, tol: float = 1e-8, max_iter: int = 1000, acceptable_tol: float = 1e-6, acceptable_iter: int = 15

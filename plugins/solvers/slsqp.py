@@ -11,20 +11,28 @@ from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import register
 from motionpred.framework.solver import IterationCallback, Solver, SolveResult, iterate_reporter, make_result, start_of
 
+#: nlopt's tolerances on the sampled joint limits (rad, cm) and on the rows of the constraint terms (cm for a
+#: clearance); the path's is 1e-3 eps.
+LIMIT_TOLERANCE = 1e-9
+TERM_TOLERANCE = 1e-6
+
 
 def inequalities(problem: MotionProblem) -> list[Inequality]:
-    """The path constraints and the sampled joint limits as ``c(z) <= 0`` (the limits only where there are
-    some)."""
+    """The path constraints, the sampled joint limits and the rows of the terms imposed as constraints (e.g. the
+    arm's clearances) as ``c(z) <= 0`` (the limits and the terms' rows only where there are some)."""
     constraints: list[Inequality] = [problem.distance_constraints]
     a, b = problem.limit_constraints()
     if a.shape[0]:
         constraints.append(lambda z: (a @ z - b, a))
+    if problem.constraint_terms:
+        constraints.append(problem.term_constraints)
     return constraints
 
 
 @register("solver", "scipy_slsqp")
 class ScipySLSQPSolver(Solver):
-    """scipy's SLSQP (``scipy.optimize.minimize(method="SLSQP")``) on the path constraints and joint limits.
+    """scipy's SLSQP (``scipy.optimize.minimize(method="SLSQP")``) on the path constraints, the joint limits and
+    the terms imposed as constraints.
 
     Parameters
     ----------
@@ -33,6 +41,8 @@ class ScipySLSQPSolver(Solver):
     maxiter : int
         scipy's ``maxiter`` (default 1000).
     """
+
+    term_constraints = True
 
     def __init__(self, ftol: float = 1e-6, maxiter: int = 1000) -> None:
         self.ftol = positive("solver.ftol", ftol)
@@ -59,7 +69,8 @@ class ScipySLSQPSolver(Solver):
 
 @register("solver", "nlopt_slsqp")
 class NloptSLSQPSolver(Solver):
-    """nlopt's LD_SLSQP on the path constraints (tolerance 1e-3 eps) and the joint limits (1e-9).
+    """nlopt's LD_SLSQP on the path constraints (tolerance 1e-3 eps), the joint limits (1e-9) and the terms
+    imposed as constraints (1e-6).
 
     nlopt reports no iterations: no convergence trace.
 
@@ -71,6 +82,8 @@ class NloptSLSQPSolver(Solver):
         nlopt's evaluation limit (default 1000).
     """
 
+    term_constraints = True
+
     def __init__(self, ftol_rel: float = 1e-6, xtol_rel: float = 1e-8, maxeval: int = 1000) -> None:
         self.ftol_rel = positive("solver.ftol_rel", ftol_rel)
         self.xtol_rel = positive("solver.xtol_rel", xtol_rel)
@@ -80,14 +93,17 @@ class NloptSLSQPSolver(Solver):
         self, problem: MotionProblem, z0: np.ndarray | None = None, callback: IterationCallback | None = None
     ) -> SolveResult:
         began = time.perf_counter()
-        tolerances = (1e-3 * problem.eps, 1e-9)
+        constraints = inequalities(problem)
+        tolerances = [1e-3 * problem.eps] + [LIMIT_TOLERANCE] * (len(constraints) - 1)
+        if problem.constraint_terms:
+            tolerances[-1] = TERM_TOLERANCE
         outcome = nlopt_minimize(
             "LD_SLSQP",
             problem.objective,
             start_of(problem, z0),
             problem.maps.lower,
             problem.maps.upper,
-            list(zip(inequalities(problem), tolerances)),
+            list(zip(constraints, tolerances)),
             ftol_rel=self.ftol_rel,
             xtol_rel=self.xtol_rel,
             max_evaluations=self.maxeval,
