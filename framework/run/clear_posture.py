@@ -5,7 +5,9 @@ motion's end posture is fixed, so no term of the motion can move it. Where the p
 overlaps an obstacle or the body, :func:`cleared_posture` solves the posture prediction again with
 the clearances as inequality constraints (nlopt's LD_SLSQP, exact gradients, as
 :func:`~motionpred.framework.run.posture.least_displacement`): the least weighted
-displacement from the same reference, the hand within eps of the target, and every sphere of the
+displacement from the same reference, plus the same static effort where the prediction weighs one
+(``posture_effort``, :class:`~motionpred.framework.run.static_effort.StaticEffort`), the hand within eps of
+the target, and every sphere of the
 arm at least :data:`CLEARANCE_AIM` from each solid nearer than :data:`WATCHED_CM` at the predicted
 posture; from the predicted posture, then from the reference and the middle of the limits, the
 first clear result kept.
@@ -16,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.run.posture import least_displacement
+from motionpred.framework.run.static_effort import StaticEffort
 from motionpred.framework.scene.clearance import ClearanceGeometry
 
 #: The clearance the moved posture keeps, cm.
@@ -35,6 +38,7 @@ def cleared_posture(
     weights: np.ndarray,
     reference: np.ndarray,
     max_evaluations: int = 500,
+    effort: StaticEffort | None = None,
 ) -> np.ndarray:
     """``q`` (n,) where it overlaps nothing, else the nearest clear posture that reaches ``target`` (see the module).
 
@@ -51,6 +55,8 @@ def cleared_posture(
     weights, reference : ndarray, shape (n,)
         The posture prediction's weights and the posture its displacement counts from.
     max_evaluations : int
+    effort : StaticEffort, optional
+        The static effort the prediction weighed (``posture_effort``), weighed here the same; None for none.
 
     Returns
     -------
@@ -69,7 +75,15 @@ def cleared_posture(
 
     for start in (q, reference, 0.5 * (model.lower + model.upper)):
         moved, _ = least_displacement(
-            model, target, eps, start, weights, max_evaluations, reference, [(clear, CLEARANCE_TOLERANCE_CM)]
+            model,
+            target,
+            eps,
+            start,
+            weights,
+            max_evaluations,
+            reference,
+            [(clear, CLEARANCE_TOLERANCE_CM)],
+            effort,
         )
         reached = float(np.sum((model.fk(moved) - target) ** 2)) <= eps
         if reached and geometry.contacts(moved[None]).distance.min() >= 0.0:

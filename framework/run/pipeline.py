@@ -158,6 +158,7 @@ def build_problem(
             f"point; set initial_posture=predict"
         )
     dynamics = problem_dynamics(config, plugins, settings)
+    effort = posture_effort(settings, dynamics)
     q_final = predict_posture(
         model,
         points[-1],
@@ -166,7 +167,7 @@ def build_problem(
         aim=END_POSTURE_TIGHTENING,
         reference=q_init if settings.final_posture_reference == "initial" else None,
         orientation=plugins.path.orientation,
-        effort=posture_effort(settings, dynamics),
+        effort=effort,
     ).q
     needs_scene = any(term.needs_scene for term in plugins.objectives)
     geometry = ClearanceGeometry.of_model(model, config.get("obstacles")) if needs_scene else None
@@ -174,7 +175,7 @@ def build_problem(
     if geometry is not None and any(term.needs_scene and term.weight > 0 for term in plugins.objectives):
         reference = q_init if settings.final_posture_reference == "initial" else model.neutral
         q_final = cleared_posture(
-            model, geometry, q_final, points[-1], END_POSTURE_TIGHTENING * eps, weights, reference
+            model, geometry, q_final, points[-1], END_POSTURE_TIGHTENING * eps, weights, reference, effort=effort
         )
     posture_seconds = time.perf_counter() - began - (kernel_seconds() - loaded)
     maps = plugins.trajectory.maps(q_init, q_final, times, model.lower, model.upper)

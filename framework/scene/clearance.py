@@ -20,9 +20,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import partial
-from typing import Any, Callable, Mapping, cast
+from typing import Any, Callable, Mapping
 
 import numpy as np
+from motionpred.framework.kinematics.dh import frame_poses
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.scene.collision_body import CollisionBody, collision_body
 from motionpred.framework.scene.obstacles import checked_obstacles
@@ -131,22 +132,27 @@ class ClearanceGeometry:
         it are not computed: ``inf`` in :attr:`Contacts.distance`.
         """
         q = np.atleast_2d(np.asarray(q, dtype=float))
-        position, _ = self.body.points(q, self._ends, jacobian=False)
-        jacobians = (
-            (lambda: cast(np.ndarray, self.body.points(q, self._ends)[1])) if gradient and margin is not None else None
+        poses = frame_poses(self.body.table, q)
+        position = self.body.positions(poses, self._ends)
+
+        def jacobians(at: np.ndarray) -> np.ndarray:
+            return self.body.jacobians(poses[at], position[at], self._ends)
+
+        return self._contacts_at(
+            position, jacobians if gradient and margin is not None else None, q.shape[1], margin, body
         )
-        return self._contacts_at(position, jacobians, q.shape[1], margin, body)
 
     def _contacts_at(
         self,
         position: np.ndarray,
-        jacobians: Callable[[], np.ndarray] | None,
+        jacobians: Callable[[np.ndarray], np.ndarray] | None,
         dof: int,
         margin: float | np.ndarray | None,
         body: bool = True,
     ) -> Contacts:
         """:meth:`contacts` from the positions (T, P, 3) of the capsules' ends and what gives their Jacobians
-        (T, P, 3, n), called only where a contact needs them (None: no gradients)."""
+        (U, P, 3, n) at U given instants (U,), called only where a contact needs them, for the instants that hold
+        one (None: no gradients)."""
         arm, obstacles = 2 * len(self.body.arm), self.n_obstacles
         count, spheres = position.shape[0], len(self.segment)
         solids = obstacles + len(self.body.body)
@@ -180,14 +186,15 @@ class ClearanceGeometry:
             return Contacts(distance, instant, sphere, solid, np.zeros((0, dof)))
         if not near.size:
             return Contacts(distance, instant, sphere, solid, np.zeros((0, dof)))
-        jacobian = jacobians()
+        present, local = np.unique(instant, return_inverse=True)
+        jacobian = jacobians(present)  # (U, P, 3, n)
         s = s[near][:, :, None]
-        centre_jac = (1.0 - s) * jacobian[instant, first] + s * jacobian[instant, last]  # (A', 3, n)
+        centre_jac = (1.0 - s) * jacobian[local, first] + s * jacobian[local, last]  # (A', 3, n)
         gradient = np.einsum("ac,acn->an", grad_centre[near], centre_jac)
         on_body = np.flatnonzero(solid >= obstacles)
         if on_body.size:
             capsule = solid[on_body] - obstacles
-            ends_jac = jacobian[instant[on_body, None], arm + 2 * capsule[:, None] + np.arange(2)]  # (B', 2, 3, n)
+            ends_jac = jacobian[local[on_body, None], arm + 2 * capsule[:, None] + np.arange(2)]  # (B', 2, 3, n)
             gradient[on_body] += np.einsum("aec,aecn->an", grad_ends[near[on_body]], ends_jac)
         return Contacts(distance, instant, sphere, solid, gradient)
 

@@ -91,13 +91,20 @@ class CollisionBody:
         """Positions (T, P, 3) cm and Jacobians (T, P, 3, n) of ``points`` at postures ``q`` (T, n); the Jacobians
         None where ``jacobian`` is False."""
         poses = frame_poses(self.table, np.asarray(q, dtype=float))
+        position = self.positions(poses, points)
+        return position, (self.jacobians(poses, position, points) if jacobian else None)
+
+    @staticmethod
+    def positions(poses: np.ndarray, points: list[FramePoint]) -> np.ndarray:
+        """Positions (T, P, 3) cm of ``points`` in the frames ``poses`` (T, n + 1, 4, 4) of the chain."""
         frames = np.array([point.frame for point in points])
         local = np.array([point.local for point in points])
         carried = poses[:, frames]  # (T, P, 4, 4)
-        rotation, origin = carried[:, :, :3, :3], carried[:, :, :3, 3]
-        position = np.einsum("tpij,pj->tpi", rotation, local) + origin
-        if not jacobian:
-            return position, None
+        return np.einsum("tpij,pj->tpi", carried[:, :, :3, :3], local) + carried[:, :, :3, 3]
+
+    def jacobians(self, poses: np.ndarray, position: np.ndarray, points: list[FramePoint]) -> np.ndarray:
+        """Jacobians (T, P, 3, n) of ``points`` at their positions (T, P, 3) in the frames ``poses`` (T, n + 1, 4, 4)."""
+        frames = np.array([point.frame for point in points])
         axes, origins = poses[:, :-1, :3, 2], poses[:, :-1, :3, 3]  # (T, n, 3) joint axes and origins
         lever = position[:, :, None, :] - origins[:, None, :, :]  # (T, P, n, 3)
         columns = np.where(
@@ -105,7 +112,7 @@ class CollisionBody:
         )  # (T, P, n, 3)
         before = np.arange(self.table.dof)[None, :] < frames[:, None]  # joint i moves frames i + 1 ... n
         columns = columns * before[None, :, :, None]
-        return position, np.swapaxes(columns, 2, 3)
+        return np.swapaxes(columns, 2, 3)
 
 
 def collision_body(model: KinematicModel) -> CollisionBody:
