@@ -99,8 +99,8 @@ class CollisionBody:
         """Positions (T, P, 3) cm of ``points`` in the frames ``poses`` (T, n + 1, 4, 4) of the chain."""
         frames = np.array([point.frame for point in points])
         local = np.array([point.local for point in points])
-        carried = poses[:, frames]  # (T, P, 4, 4)
-        return np.einsum("tpij,pj->tpi", carried[:, :, :3, :3], local) + carried[:, :, :3, 3]
+        carried = poses[:, frames, :3]  # (T, P, 3, 4)
+        return (carried[..., :3] @ local[:, :, None])[..., 0] + carried[..., 3]
 
     def jacobians(self, poses: np.ndarray, position: np.ndarray, points: list[FramePoint]) -> np.ndarray:
         """Jacobians (T, P, 3, n) of ``points`` at their positions (T, P, 3) in the frames ``poses`` (T, n + 1, 4, 4)."""
