@@ -37,6 +37,7 @@ class MotionProblem:
     eps: float
     _last: tuple[np.ndarray, Samples] | None = field(default=None, init=False, repr=False)
     _constant_hessians: dict[tuple, np.ndarray] = field(default_factory=dict, init=False, repr=False)
+    _limits: tuple[np.ndarray, np.ndarray] | None = field(default=None, init=False, repr=False)
 
     @property
     def n_design(self) -> int:
@@ -209,7 +210,16 @@ class MotionProblem:
         )
 
     def limit_constraints(self) -> tuple[np.ndarray, np.ndarray]:
-        """Sampled joint limits as ``A z <= b``: A (2 T n, N), b (2 T n,); empty when bounds suffice."""
+        """Sampled joint limits as ``A z <= b``: A (2 T n, N), b (2 T n,); empty when bounds suffice. Built once
+        per problem and shared, read-only."""
+        if self._limits is None:
+            self._limits = self._sampled_limits()
+            for array in self._limits:
+                array.setflags(write=False)
+        return self._limits
+
+    def _sampled_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`limit_constraints`, built."""
         if not self.maps.sampled_limits:
             return np.zeros((0, self.n_design)), np.zeros(0)
         n, m = self.maps.n_joints, self.maps.n_free
