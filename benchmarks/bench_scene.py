@@ -3,8 +3,8 @@
 Per target it prints the solve time (the median of ``--repeats`` solves in this process, after a first
 one), the smallest clearance to the table on the 10x grid (cm, negative: through it; for the run
 without the scene, measured against the same table afterwards), the smallest clearance to the body,
-and the literature criteria met; then the seed 21-DOF example's solve time in the same process, for
-the ratio.
+and the literature criteria met; then the seed 21-DOF example's solve time (the median of as many solves, in the
+same process, just after: the machine's load drifts over a run) and the ratio.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bench_scene.py
     OPENBLAS_NUM_THREADS=1 python benchmarks/bench_scene.py --shelf     # also targets above and below the shelf
@@ -53,6 +53,8 @@ def main() -> None:
     scenes = {name: yaml.safe_load((CONF_DIR / "scene" / f"{name}.yaml").read_text()) for name in ("table", "shelf")}
     cases = [("table", target) for target in TARGETS]
     cases += [("shelf", target) for target in SHELF_TARGETS] if args.shelf else []
+    seed = composed_config(["plots=false"])
+    run(seed)
     ratios = []
     for scene, target in cases:
         base = ["+experiment=predictive", "plots=false", f"target=[{target[0]},{target[1]},{target[2]}]"]
@@ -61,12 +63,12 @@ def main() -> None:
         print(line("without scene", plain, plain_seconds, scenes[scene]))
         with_scene, scene_seconds = solved([*base, f"scene={scene}"], args.repeats)
         print(line(f"scene={scene}", with_scene, scene_seconds, scenes[scene]))
-        ratios.append(scene_seconds)
-    _, seed_seconds = solved(["plots=false"], args.repeats)
-    print(
-        f"seed 21-DOF example: solve {1000 * seed_seconds:.1f} ms; with a scene {1000 * min(ratios):.1f} to "
-        f"{1000 * max(ratios):.1f} ms, {min(ratios) / seed_seconds:.2f} to {max(ratios) / seed_seconds:.2f} x it"
-    )
+        seed_seconds = statistics.median(run(seed).result.solve_seconds for _ in range(args.repeats))
+        ratios.append(scene_seconds / seed_seconds)
+        print(
+            f"  seed 21-DOF example just after: solve {1000 * seed_seconds:.1f} ms; with the scene {ratios[-1]:.2f} x it"
+        )
+    print(f"with a scene: {min(ratios):.2f} to {max(ratios):.2f} x the seed 21-DOF example's solve measured beside it")
 
 
 if __name__ == "__main__":
