@@ -40,7 +40,7 @@ def dense_clearance(problem: MotionProblem, z: np.ndarray) -> float:
 
 def test_the_rows_by_hand() -> None:
     """Each aggregate is g_0 + log(1 + sum exp(rho (g_i - g_0))) / rho over every pair (all distances computed), and
-    each pair of its own is m - d."""
+    each pair of its own the same of its g alone: m - d where near the bound."""
     problem = small_problem(objectives=[{"name": "clearance", "as_constraint": True}])
     term = problem.objectives[0]
     z = random_design(problem, seed=4, scale=0.6)
@@ -59,7 +59,10 @@ def test_the_rows_by_hand() -> None:
     solids = margins.shape[1]
     np.testing.assert_allclose(rows.values[:, :solids], expected, atol=1e-12)
     sphere, solid = np.nonzero(single)
-    np.testing.assert_allclose(rows.values[:, solids:], intrusion[:, sphere, solid], atol=1e-12)
+    own = intrusion[:, sphere, solid]
+    np.testing.assert_allclose(rows.values[:, solids:], floor + np.log1p(np.exp(rho * (own - floor))) / rho, atol=1e-12)
+    near = own > floor / 2  # m - d itself where near the bound
+    np.testing.assert_allclose(rows.values[:, solids:][near], own[near], atol=1e-5)
 
 
 @pytest.mark.parametrize("body", [True, False])

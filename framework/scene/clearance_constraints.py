@@ -15,9 +15,10 @@ are left out before their distances are computed (their weight in KS is below ``
 change below 1e-12 cm), so a row of a solid far from the arm costs nothing and is the floor, with zero gradient.
 
 A pair of a sphere and a solid nearer than its margin at an end posture (the forearm lying on the table at
-``rest``) gets a row of its own at each instant instead, ``m - d`` (its margin m the nearer end's distance), since
-the aggregate of many equally near spheres would ask more than the margin at the first and last instants, where
-a movement that starts and ends at rest has hardly moved.
+``rest``) gets a row of its own at each instant instead: the aggregate of its ``m - d`` (m the nearer end's
+distance) and the floor alone, ``m - d`` itself within 1e-11 cm wherever it is near 0. The aggregate of many
+equally near spheres would ask more than the margin at the motion's first and last instants, where a movement
+that starts and ends at rest has hardly moved.
 
 The gradient is exact: ``sum_i w_i dg_i/dq`` with ``w_i = exp(rho (g_i - KS))``. The curvature handed to the
 solvers that form the Lagrangian's Hessian is KS's own, ``rho (sum_i w_i G_i G_i^T - G G^T)`` (``G_i = dg_i/dq``,
@@ -42,12 +43,12 @@ class ClearanceRows:
     Attributes
     ----------
     values : ndarray, shape (T', K' + P)
-        cm (<= 0: clear by the margin): KS of each solid, then ``m - d`` of each pair of ``single``.
+        cm (<= 0: clear by the margin): KS of each solid, then KS of each pair of ``single`` with the floor.
     gradient : ndarray, shape (T', K' + P, n)
         d value / d q at the instant (cm/rad).
     curvature : ndarray, shape (T', K' + P, n, n) or None
-        The positive semidefinite part of the aggregates' second derivatives in q (see the module; zero for the
-        pairs of their own); None where not asked for.
+        The positive semidefinite part of the aggregates' second derivatives in q (see the module); None where
+        not asked for.
     """
 
     values: np.ndarray
@@ -66,8 +67,8 @@ def clearance_rows(
 ) -> ClearanceRows:
     """The rows (see the module) of postures ``q`` (T', n) for margins (S, K) cm and ``sharpness`` rho (1/cm).
 
-    ``single`` (S, K) of bool marks the P pairs that get a row of their own at each instant, ``m - d``, and are
-    left out of the aggregates (the pairs that touch at an end posture, where an aggregate of many equally near
+    ``single`` (S, K) of bool marks the P pairs that get a row of their own at each instant, the aggregate of
+    ``m - d`` and the floor alone, and are left out of the solids' aggregates (the pairs that touch at an end posture, where an aggregate of many equally near
     spheres would ask more than the margin of the motion's first and last instants). ``body`` False leaves the
     body's capsules out: K' is then the obstacles' count, else all K solids. ``curvature`` True also gives the
     aggregates' curvature.
@@ -75,30 +76,28 @@ def clearance_rows(
     q = np.atleast_2d(np.asarray(q, dtype=float))
     count, dof = q.shape
     solids = len(geometry.solids) + (len(geometry.body.body) if body else 0)
+    pairs = np.flatnonzero(single.ravel())
+    rows = solids + pairs.size
     floor = -REACH / sharpness
-    contacts = geometry.contacts(q, np.where(single, np.inf, margins - 2.0 * floor), body)
+    contacts = geometry.contacts(q, margins - 2.0 * floor, body)
     instant, sphere, solid = contacts.instant, contacts.sphere, contacts.solid
     intrusion = margins[sphere, solid] - contacts.distance[instant, sphere, solid]  # (A,): g_i
     slope = -contacts.gradient  # (A, n): d g_i / d q
     own = single[sphere, solid]
-    pairs = np.flatnonzero(single.ravel())
-    values = np.zeros((count, solids + pairs.size))
-    gradient = np.zeros((count, solids + pairs.size, dof))
-    column = solids + np.searchsorted(pairs, sphere[own] * single.shape[1] + solid[own])
-    values[instant[own], column] = intrusion[own]
-    gradient[instant[own], column] = slope[own]
-    instant, solid, intrusion, slope = instant[~own], solid[~own], intrusion[~own], slope[~own]
-    top = np.full((count, solids), floor)
-    np.maximum.at(top, (instant, solid), intrusion)
-    lifted = np.exp(sharpness * (intrusion - top[instant, solid]))  # (A',)
+    row = solid.copy()  # each contact's row: its solid's aggregate, or its pair's own
+    row[own] = solids + np.searchsorted(pairs, sphere[own] * single.shape[1] + solid[own])
+    top = np.full((count, rows), floor)
+    np.maximum.at(top, (instant, row), intrusion)
+    lifted = np.exp(sharpness * (intrusion - top[instant, row]))  # (A,)
     total = np.exp(sharpness * (floor - top))
-    np.add.at(total, (instant, solid), lifted)
-    values[:, :solids] = top + np.log(total) / sharpness
-    weight = lifted / total[instant, solid]  # (A',): each pair's share, the floor's the rest
-    np.add.at(gradient, (instant, solid), weight[:, None] * slope)
+    np.add.at(total, (instant, row), lifted)
+    values = top + np.log(total) / sharpness
+    weight = lifted / total[instant, row]  # (A,): each pair's share, the floor's the rest
+    gradient = np.zeros((count, rows, dof))
+    np.add.at(gradient, (instant, row), weight[:, None] * slope)
     if not curvature:
         return ClearanceRows(values, gradient, None)
-    second = np.zeros((count, solids + pairs.size, dof, dof))
-    np.add.at(second, (instant, solid), weight[:, None, None] * slope[:, :, None] * slope[:, None, :])
-    second[:, :solids] -= gradient[:, :solids, :, None] * gradient[:, :solids, None, :]
+    second = np.zeros((count, rows, dof, dof))
+    np.add.at(second, (instant, row), weight[:, None, None] * slope[:, :, None] * slope[:, None, :])
+    second -= gradient[..., :, None] * gradient[..., None, :]
     return ClearanceRows(values, gradient, sharpness * second)
