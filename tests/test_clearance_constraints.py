@@ -12,7 +12,8 @@ import pytest
 from motionpred.framework.errors import UserError
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import REGISTRY
-from motionpred.framework.run.pipeline import build_plugins
+from motionpred.framework.results.metrics import compute_metrics, dense_trajectory
+from motionpred.framework.run.pipeline import build_plugins, run
 from motionpred.framework.scene.clearance import ClearanceGeometry
 from motionpred.framework.scene.clearance_constraints import REACH, clearance_rows
 from motionpred.framework.testing import SmallSpline, composed_config, random_design, small_problem
@@ -160,3 +161,20 @@ def test_a_bad_constraint_setting_is_one_line(field: str, value, message: str) -
     with pytest.raises(UserError, match=re.escape(message)) as caught:
         REGISTRY.create("objective", {"name": "clearance", field: value})
     assert "\n" not in str(caught.value)
+
+
+@pytest.mark.slow
+def test_over_the_table_the_constraints_keep_clear_what_a_light_penalty_lets_in() -> None:
+    """From rest to (60, -40, 0) over scene=table: the penalty at weight 0.3 takes the hand 1.08 cm into the table;
+    scipy_slsqp with the clearances as constraints stays clear on the 10x grid (its nearest, 0.001 cm, the forearm
+    lying on the table at the start) and reaches the target within eps."""
+    base = ["+experiment=predictive", "scene=table", "target=[60,-40,0]", "plots=false"]
+    light = run(composed_config([*base, "objective.clearance.weight=0.3"]))
+    light_metrics = compute_metrics(light, dense_trajectory(light))
+    assert light_metrics["clearance_scene_cm"] == pytest.approx(-1.084, abs=0.01)
+    assert light_metrics["collision_free"] is False
+    kept = run(composed_config([*base, "solver=scipy_slsqp", "objective.clearance.as_constraint=true"]))
+    metrics = compute_metrics(kept, dense_trajectory(kept))
+    assert kept.result.success and metrics["eps_met_dense_10x"] and metrics["collision_free"]
+    assert metrics["clearance_scene_cm"] == pytest.approx(0.0013, abs=1e-4)
+    assert metrics["clearance_scene_at"] == "forearm - boxes[0]" and metrics["clearance_body_cm"] > 2.0
