@@ -1,9 +1,9 @@
 """The scene's cost and effect: ``+experiment=predictive`` with and without ``scene=table`` (and ``scene=shelf``).
 
-Per target it prints the solve time (the median of ``--repeats`` solves in this process, after a first
-one), the smallest clearance to the table on the 10x grid (cm, negative: through it; for the run
+Per target it prints the solve time (the least of ``--repeats`` solves in this process, after a first
+one: on a shared machine the other processes only ever add to a time), the smallest clearance to the table on the 10x grid (cm, negative: through it; for the run
 without the scene, measured against the same table afterwards), the smallest clearance to the body,
-and the literature criteria met; then the seed 21-DOF example's solve time (the median of as many solves, in the
+and the literature criteria met; then the seed 21-DOF example's solve time (the least of as many solves, in the
 same process, just after: the machine's load drifts over a run) and the ratio.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bench_scene.py
@@ -13,7 +13,6 @@ same process, just after: the machine's load drifts over a run) and the ratio.
 from __future__ import annotations
 
 import argparse
-import statistics
 
 import yaml
 from motionpred.framework.config.loading import CONF_DIR
@@ -27,11 +26,11 @@ SHELF_TARGETS = ((45, -30, 40), (50, -30, 15))
 
 
 def solved(overrides: list[str], repeats: int):
-    """The run of ``overrides`` and the median solve time (s) of ``repeats`` more."""
+    """The run of ``overrides`` and the least solve time (s) of ``repeats`` more."""
     config = composed_config(overrides)
     result = run(config)
     times = [run(config).result.solve_seconds for _ in range(repeats)]
-    return result, statistics.median(times)
+    return result, min(times)
 
 
 def line(name: str, result, seconds: float, scene: dict) -> str:
@@ -63,7 +62,7 @@ def main() -> None:
         print(line("without scene", plain, plain_seconds, scenes[scene]))
         with_scene, scene_seconds = solved([*base, f"scene={scene}"], args.repeats)
         print(line(f"scene={scene}", with_scene, scene_seconds, scenes[scene]))
-        seed_seconds = statistics.median(run(seed).result.solve_seconds for _ in range(args.repeats))
+        seed_seconds = min(run(seed).result.solve_seconds for _ in range(args.repeats))
         ratios.append(scene_seconds / seed_seconds)
         print(
             f"  seed 21-DOF example just after: solve {1000 * seed_seconds:.1f} ms; with the scene {ratios[-1]:.2f} x it"

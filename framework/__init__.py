@@ -29,6 +29,7 @@ _MODULES = {
     "Objective": "objective",
     "SampleGradient": "objective",
     "SampleHessian": "objective",
+    "SampleInequalities": "objective",
     "Samples": "objective",
     "MotionProblem": "problem",
     "FEASIBILITY_SLACK": "solver",
