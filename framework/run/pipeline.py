@@ -171,8 +171,9 @@ def build_problem(
     ).q
     needs_scene = any(term.needs_scene for term in plugins.objectives)
     geometry = ClearanceGeometry.of_model(model, config.get("obstacles")) if needs_scene else None
-    # weight 0: the scene is measured and drawn, not avoided
-    if geometry is not None and any(term.needs_scene and term.weight > 0 for term in plugins.objectives):
+    # weight 0: the scene is measured and drawn, not avoided (unless imposed as constraints, whatever the weight)
+    avoided = [term for term in plugins.objectives if term.needs_scene and (term.weight > 0 or term.as_constraint)]
+    if geometry is not None and avoided:
         reference = q_init if settings.final_posture_reference == "initial" else model.neutral
         q_final = cleared_posture(
             model, geometry, q_final, points[-1], END_POSTURE_TIGHTENING * eps, weights, reference, effort=effort
