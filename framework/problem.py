@@ -206,7 +206,7 @@ class MotionProblem:
             values=np.concatenate([part.values for part in parts]),
             instant=np.concatenate([part.instant for part in parts]),
             gradient=np.concatenate([part.gradient for part in parts]),
-            curvature=np.concatenate([part.curvature for part in parts]) if curvature else None,  # type: ignore[misc]
+            curvature=np.concatenate([part.curvature for part in parts]) if curvature else None,
         )
 
     def limit_constraints(self) -> tuple[np.ndarray, np.ndarray]:
