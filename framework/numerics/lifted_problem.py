@@ -101,7 +101,7 @@ class LiftedProblem:
         )
         # products of basis entries per instant, (T, m * m), for pulling joint-space matrices back to z
         self._basis_pairs = np.einsum("tk,th->tkh", self.basis, self.basis).reshape(self.n_time, -1)
-        active = [term for term in problem.objectives if term.weight != 0.0]
+        active = [term for term in problem.objectives if term.minimized]
         self._constant = [term for term in active if term.constant_hessian]
         self._varying = [term for term in active if not term.constant_hessian]
         self.quadratic = not self._varying

@@ -17,7 +17,7 @@ from motionpred.framework.dynamics.inverse import InverseDynamics
 from motionpred.framework.errors import UserError
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.numerics.kernel_timing import kernel_seconds
-from motionpred.framework.objective import MotionContext
+from motionpred.framework.objective import MotionContext, Objective
 from motionpred.framework.part_weights import checked_part_weights, weights_by_part
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import REGISTRY
@@ -30,7 +30,7 @@ from motionpred.framework.run_record import Plugins, Run
 from motionpred.framework.scene.clearance import ClearanceGeometry
 from motionpred.framework.scene.obstacles import checked_obstacles
 from motionpred.framework.solve_strategy import SolveStrategy
-from motionpred.framework.solver import SolveResult
+from motionpred.framework.solver import Solver, SolveResult
 
 INITIAL_POSTURES = ("zeros", "neutral", "predict")
 #: The objective term a run with obstacles gets, with its defaults, where none of its terms is one of the scene.
@@ -58,13 +58,26 @@ def build_plugins(config: Mapping[str, Any]) -> Plugins:
     terms = [REGISTRY.create("objective", term, allow_target=allow) for term in objectives.values()]
     if any(checked_obstacles(config.get("obstacles")).values()) and not any(term.needs_scene for term in terms):
         terms.append(REGISTRY.create("objective", {"name": SCENE_TERM}))
+    solver = REGISTRY.create("solver", config.get("solver"), allow_target=allow)
+    check_term_constraints(terms, solver)
     return Plugins(
         model=model,
         path=REGISTRY.create("path", config.get("path"), allow_target=allow),
         trajectory=REGISTRY.create("trajectory", config.get("trajectory"), allow_target=allow),
         objectives=terms,
-        solver=REGISTRY.create("solver", config.get("solver"), allow_target=allow),
+        solver=solver,
     )
+
+
+def check_term_constraints(terms: list[Objective], solver: Solver) -> None:
+    """Refuse, in one line, a term imposed as constraints (``as_constraint``) for a solver that imposes none."""
+    constrained = [term.plugin_name for term in terms if term.as_constraint]
+    if constrained and not solver.term_constraints:
+        takers = [name for name in REGISTRY.names("solver") if REGISTRY.get("solver", name).term_constraints]
+        raise UserError(
+            f"objective.{constrained[0]}.as_constraint=true needs a solver that imposes it: {', '.join(takers)}; "
+            f"solver={solver.plugin_name} takes it only as a penalty (as_constraint=false)"
+        )
 
 
 def instants(n_time: int) -> np.ndarray:
@@ -145,6 +158,7 @@ def build_problem(
             f"point; set initial_posture=predict"
         )
     dynamics = problem_dynamics(config, plugins, settings)
+    effort = posture_effort(settings, dynamics)
     q_final = predict_posture(
         model,
         points[-1],
@@ -153,15 +167,16 @@ def build_problem(
         aim=END_POSTURE_TIGHTENING,
         reference=q_init if settings.final_posture_reference == "initial" else None,
         orientation=plugins.path.orientation,
-        effort=posture_effort(settings, dynamics),
+        effort=effort,
     ).q
     needs_scene = any(term.needs_scene for term in plugins.objectives)
     geometry = ClearanceGeometry.of_model(model, config.get("obstacles")) if needs_scene else None
-    # weight 0: the scene is measured and drawn, not avoided
-    if geometry is not None and any(term.needs_scene and term.weight > 0 for term in plugins.objectives):
+    # weight 0: the scene is measured and drawn, not avoided (unless imposed as constraints, whatever the weight)
+    avoided = [term for term in plugins.objectives if term.needs_scene and (term.weight > 0 or term.as_constraint)]
+    if geometry is not None and avoided:
         reference = q_init if settings.final_posture_reference == "initial" else model.neutral
         q_final = cleared_posture(
-            model, geometry, q_final, points[-1], END_POSTURE_TIGHTENING * eps, weights, reference
+            model, geometry, q_final, points[-1], END_POSTURE_TIGHTENING * eps, weights, reference, effort=effort
         )
     posture_seconds = time.perf_counter() - began - (kernel_seconds() - loaded)
     maps = plugins.trajectory.maps(q_init, q_final, times, model.lower, model.upper)
