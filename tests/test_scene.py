@@ -96,6 +96,22 @@ def test_the_sphere_chain_covers_the_capsule_by_at_most_its_bound(santos21) -> N
 
 
 @pytest.mark.parametrize("label", ["santos15", "santos21"])
+def test_the_smallest_clearances_are_those_of_every_pair(label: str) -> None:
+    model = load_model(label)
+    geometry = ClearanceGeometry(collision_body(model), scene.checked_obstacles(EVERY_KIND))
+    for seed in range(4):
+        q = np.random.default_rng(seed).uniform(model.lower, model.upper, (60, model.dof))
+        every = geometry.contacts(q).distance  # (T, S, K), every pair
+        found = geometry.smallest(q)
+        obstacles = geometry.n_obstacles
+        assert found["clearance_scene_cm"] == every[:, :, :obstacles].min()
+        assert found["clearance_body_cm"] == every[:, :, obstacles:].min()
+        _, sphere, solid = np.unravel_index(np.argmin(every[:, :, obstacles:]), every[:, :, obstacles:].shape)
+        arm = geometry.body.arm[geometry.segment[sphere]].name
+        assert found["clearance_body_at"] == f"{arm} - {geometry.body.body[solid].name}"
+
+
+@pytest.mark.parametrize("label", ["santos15", "santos21"])
 def test_the_natural_starts_are_clear(label: str) -> None:
     model = load_model(label)
     geometry = ClearanceGeometry.of_model(model, TABLE)

@@ -30,6 +30,7 @@ from motionpred.framework.scene.obstacles import checked_obstacles
 from motionpred.framework.scene.segment_bounds import (
     segment_box_bound,
     segment_half_space_distance,
+    segment_segment_closest,
     segment_segment_distance,
 )
 from motionpred.framework.scene.signed_distance import (
@@ -109,6 +110,7 @@ class ClearanceGeometry:
         #: Per arm segment: its first sphere, its count of spheres and their radius (cm).
         self._first, self._count = np.concatenate([[0], np.cumsum(counts)[:-1]]), counts
         self._segment_radius = self.radius[self._first]
+        self._arm_radius = np.array([capsule.radius for capsule in body.arm])
 
     @classmethod
     def of_model(cls, model: KinematicModel, obstacles: Mapping[str, Any] | None) -> ClearanceGeometry:
@@ -233,8 +235,9 @@ class ClearanceGeometry:
     def smallest(self, q: np.ndarray) -> dict[str, Any]:
         """The smallest clearances over postures ``q`` (T, n) and where they are.
 
-        Searched with margins 4, 16, 64, ... cm until one holds a pair: the smallest distance found below a
-        margin is the smallest of all, every pair left out being beyond it.
+        To the scene, searched with margins 4, 16, 64, ... cm until one holds a pair: the smallest distance
+        found below a margin is the smallest of all, every pair left out being beyond it. To the body, from
+        the two spheres around each arm segment's closest point to each capsule (:meth:`_smallest_to_body`).
 
         Returns
         -------
@@ -253,6 +256,11 @@ class ClearanceGeometry:
             result[f"clearance_{key}_cm"], result[f"clearance_{key}_at"] = float("nan"), ""
             if columns.start == columns.stop:
                 continue
+            if key == "body":
+                distance, sphere, solid = self._smallest_to_body(position)
+                result["clearance_body_cm"] = distance
+                result["clearance_body_at"] = f"{names[self.segment[sphere]]} - {solids[solid]}"
+                continue
             reach = SEARCH_START_CM
             while True:
                 limit = np.full((spheres, len(solids)), -np.inf)
@@ -267,6 +275,36 @@ class ClearanceGeometry:
             where = f"{names[self.segment[found.sphere[best]]]} - {solids[found.solid[best]]}"
             result[f"clearance_{key}_at"] = where
         return result
+
+    def _smallest_to_body(self, position: np.ndarray) -> tuple[float, int, int]:
+        """The smallest distance (cm) of the arm's spheres to the body's capsules at the postures whose capsule ends
+        are ``position`` (T, P, 3), its sphere and its solid (an index of the K solids of :class:`Contacts`).
+
+        Along an arm segment's chain of equal spheres, a sphere's distance to a capsule is its centre's distance
+        to the capsule's axis (a convex function of the place on the segment) less the two radii, so the chain's
+        smallest is at one of the two spheres around the segment's closest point to the axis. The chain lies at
+        most its spheres' excess radius over the segment's (0.8 % of it) closer than its capsule, so only the
+        pairs of segment and capsule whose capsule distance is within that excess of the smallest are computed.
+        """
+        count, arm = position.shape[0], 2 * len(self.body.arm)
+        arm_ends = position[:, :arm].reshape(count, -1, 2, 3)  # (T, A, 2, 3)
+        body_ends = position[:, arm:].reshape(count, -1, 2, 3)  # (T, B, 2, 3)
+        axis, place = segment_segment_closest(
+            arm_ends[:, :, None, 0], arm_ends[:, :, None, 1], body_ends[:, None, :, 0], body_ends[:, None, :, 1]
+        )  # (T, A, B)
+        gap = axis - self._body_radius - self._arm_radius[:, None]
+        excess = (self._segment_radius - self._arm_radius)[:, None]
+        at, segment, capsule = np.nonzero(gap - excess <= gap.min() + BOUND_SLACK)
+        steps = self._count[segment] - 1
+        low = np.minimum(np.floor(place[at, segment, capsule] * steps).astype(int), steps - 1)
+        sphere = (self._first[segment] + low)[:, None] + np.arange(2)  # (E, 2): the spheres around the place
+        instant, sphere, solid = np.repeat(at, 2), sphere.ravel(), np.repeat(capsule, 2) + self.n_obstacles
+        s = self.fraction[sphere][:, None]
+        first, last = 2 * self.segment[sphere], 2 * self.segment[sphere] + 1
+        centre = (1.0 - s) * position[instant, first] + s * position[instant, last]
+        found = self._distances(centre, body_ends, instant, solid)[0] - self.radius[sphere]
+        best = int(np.argmin(found))
+        return float(found[best]), int(sphere[best]), int(solid[best])
 
 
 def collision_metrics(geometry: ClearanceGeometry | None, q: np.ndarray) -> dict[str, float | str | bool]:

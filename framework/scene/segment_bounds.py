@@ -3,7 +3,7 @@
 For segments ``a b`` given as arrays (..., 3); each function returns (...,), never more than the
 smallest signed distance of a point of the segment to the solid:
 
-* to a segment (a capsule's axis): the exact distance between the two segments;
+* to a segment (a capsule's axis): the exact distance between the two segments (and where it is);
 * to a half-space: the smaller of its ends' distances (exact: the segment is convex);
 * to a box: the largest over the box's three axes of the gap between the segment's and the box's
   extents along that axis (the box lies within each of its slabs), or minus the box's smallest
@@ -20,6 +20,14 @@ DEGENERATE = 1e-12
 
 def segment_segment_distance(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> np.ndarray:
     """The distance between segments ``a b`` and ``c d`` (each end (..., 3), broadcast), cm (Ericson 2005, 5.1.9)."""
+    return segment_segment_closest(a, b, c, d)[0]
+
+
+def segment_segment_closest(
+    a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The distance between segments ``a b`` and ``c d`` (each end (..., 3), broadcast), cm, and the place
+    s in [0, 1] (...,) of a closest point on ``a b``, ``a + s (b - a)`` (Ericson 2005, 5.1.9)."""
     d1, d2, r = b - a, d - c, a - c
     length1, length2 = np.sum(d1 * d1, axis=-1), np.sum(d2 * d2, axis=-1)
     f, cross = np.sum(d2 * r, axis=-1), np.sum(d1 * d2, axis=-1)
@@ -39,7 +47,7 @@ def segment_segment_distance(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.
     s, t = np.where(point2, np.clip(-e / safe1, 0.0, 1.0), s), np.where(point2, 0.0, t)
     s, t = np.where(point1, 0.0, s), np.where(point1, np.clip(f / safe2, 0.0, 1.0), t)
     gap = (a + s[..., None] * d1) - (c + t[..., None] * d2)
-    return np.linalg.norm(gap, axis=-1)
+    return np.linalg.norm(gap, axis=-1), s
 
 
 def segment_half_space_distance(a: np.ndarray, b: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarray:
