@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -10,7 +11,7 @@ from motionpred.framework.errors import UserError
 from motionpred.framework.kinematics.body_frames import arm_length, shoulder_centre, trunk_motion
 from motionpred.framework.kinematics.hand_orientation import orientation_error_deg
 from motionpred.framework.measures import discomfort, displacement, inconsistency
-from motionpred.framework.model import BODY_PARTS
+from motionpred.framework.model import BODY_PARTS, KinematicModel
 from motionpred.framework.results import realism
 from motionpred.framework.results.criteria import criteria_metrics
 from motionpred.framework.results.dynamics_outputs import dynamics_metrics
@@ -34,6 +35,10 @@ PEAK_CHECK_DEG = 10.0
 PEAK_DIP_SHARE = 0.1
 #: Trunk-top moves below this (cm) toward or away from the target count as no lean.
 LEAN_TOLERANCE_CM = 0.5
+
+
+#: The body's collision shapes of each model in use, for runs whose problem has none.
+_BODY_GEOMETRY: weakref.WeakKeyDictionary[KinematicModel, ClearanceGeometry | None] = weakref.WeakKeyDictionary()
 
 
 @dataclass(frozen=True)
@@ -160,14 +165,18 @@ def compute_metrics(
 
 def scene_geometry(run: Run) -> ClearanceGeometry | None:
     """The run's collision shapes: its problem's (with the scene's obstacles) where a term used them, else the
-    body's alone; None for a model that gives none (not a DH model with shoulder, elbow and wrist joints)."""
+    body's alone, built once per model (a batch's targets share it); None for a model that gives none (not a DH
+    model with shoulder, elbow and wrist joints)."""
     geometry = run.problem.context.clearance
     if geometry is not None:
         return geometry
-    try:
-        return ClearanceGeometry.of_model(run.problem.model, None)
-    except UserError:
-        return None
+    model = run.problem.model
+    if model not in _BODY_GEOMETRY:
+        try:
+            _BODY_GEOMETRY[model] = ClearanceGeometry.of_model(model, None)
+        except UserError:
+            _BODY_GEOMETRY[model] = None
+    return _BODY_GEOMETRY[model]
 
 
 def realism_metrics(run: Run, dense: DenseTrajectory, settings: RealismSettings) -> dict[str, float | int | str]:
