@@ -1,19 +1,14 @@
 """``envelope.html``: the reach boundary of a synthetic envelope (a ball of reachable targets) as an isosurface.
 
-The mesh is checked against the ball's radius; the page in headless Chromium (Playwright, the
-viewer tests' fixtures and marks) makes no network request, logs no error, and its view buttons
-change the drawing.
+The mesh is checked against the ball's radius, the page's data against the mesh and the body,
+and the batch's report writes the page. The page in a browser: tests/test_envelope_viewer_browser.py.
 """
 
 from __future__ import annotations
 
-import io
 import json
 import logging
-import os
 import re
-import shutil
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -35,7 +30,14 @@ def ball_summary(counts: tuple[int, int, int], radius: float = RADIUS, centre: n
     x, y, z = (grid.ravel() for grid in np.meshgrid(*axes, indexing="ij"))
     inside = np.sqrt((x - centre[0]) ** 2 + (y - centre[1]) ** 2 + (z - centre[2]) ** 2) < radius
     summary = pd.DataFrame(
-        {"job": np.arange(x.size), "target_x": x, "target_y": y, "target_z": z, "status": "success", "reachable": inside}
+        {
+            "job": np.arange(x.size),
+            "target_x": x,
+            "target_y": y,
+            "target_z": z,
+            "status": "success",
+            "reachable": inside,
+        }
     )
     return summary.sample(frac=1.0, random_state=0)
 
@@ -128,56 +130,13 @@ def test_without_scikit_image_the_page_is_skipped_with_one_line(tmp_path, monkey
     assert not (tmp_path / envelope_viewer.PAGE_FILE).exists()
 
 
-CHROMIUM = next((shutil.which(name) for name in ("chromium", "chromium-browser") if shutil.which(name)), None)
-ARTIFACTS = Path(__file__).resolve().parent.parent / "test-artifacts"
-
-
-@pytest.fixture(scope="module")
-def browser():
-    sync_api = pytest.importorskip("playwright.sync_api", reason="the playwright package is not installed (extra: test)")
-    with sync_api.sync_playwright() as playwright:
-        launched = playwright.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
-        yield launched
-        launched.close()
-
-
-@pytest.mark.slow
-@pytest.mark.skipif(CHROMIUM is None, reason="no chromium executable on PATH (apt-get install -y chromium)")
-def test_the_page_loads_offline_and_the_view_buttons_turn_the_surface(browser, tmp_path):
-    from PIL import Image, ImageChops
+def test_the_envelope_batch_writes_the_page_beside_the_slices(tmp_path):
+    from motionpred.framework.run.batch.driver import write_batch
 
     model = REGISTRY.create("model", composed_config([])["model"])
-    path = envelope_viewer.write_envelope_page(tmp_path, ball_summary((10, 10, 10)), model, title="ball envelope")
-    page = browser.new_page(viewport={"width": 1280, "height": 900})
-    outside: list[str] = []
-    errors: list[str] = []
-
-    def refuse(route) -> None:
-        outside.append(route.request.url)
-        route.abort()
-
-    page.route(lambda url: not url.startswith("file:"), refuse)
-    page.on("console", lambda message: errors.append(message.text) if message.type == "error" else None)
-    page.on("pageerror", lambda error: errors.append(str(error)))
-    page.goto(path.as_uri())
-    page.wait_for_load_state("load")
-    assert page.locator("#title").inner_text() == "ball envelope"
-    assert "targets reachable on a 10 x 10 x 10 grid" in page.locator("#facts").inner_text()
-    orbit = Image.open(io.BytesIO(page.locator("#view").screenshot())).convert("RGB")
-    # the surface is drawn: many pixels of the surface's blue family (blue above red and green)
-    blue = sum(n for n, (r, g, b) in orbit.getcolors(1 << 20) if b > r + 40 and b > g + 10)
-    assert blue > 20000
-    page.get_by_role("button", name="Top").click()
-    top = Image.open(io.BytesIO(page.locator("#view").screenshot())).convert("RGB")
-    assert ImageChops.difference(orbit, top).getbbox() is not None
-    page.get_by_role("button", name="Front").click()
-    front = Image.open(io.BytesIO(page.locator("#view").screenshot())).convert("RGB")
-    assert ImageChops.difference(top, front).getbbox() is not None
-    page.get_by_role("button", name="3-D").click()
-    again = Image.open(io.BytesIO(page.locator("#view").screenshot())).convert("RGB")
-    assert ImageChops.difference(orbit, again).getbbox() is None
-    page.screenshot(path=str(tmp_path / "envelope.png"), full_page=True)
-    if os.environ.get("MOTIONPRED_ARTIFACTS"):
-        ARTIFACTS.mkdir(exist_ok=True)
-        shutil.copy(tmp_path / "envelope.png", ARTIFACTS / "envelope.png")
-    assert outside == [] and errors == []
+    envelope = {"mode": "posture", "model": model.label, "centre": CENTRE.tolist()}
+    report = write_batch(tmp_path, ball_summary((6, 6, 6)), {"targets": 216}, envelope=envelope, model=model)
+    assert report == tmp_path / "envelope_slices.png"
+    data = page_json((tmp_path / envelope_viewer.PAGE_FILE).read_text(encoding="utf-8"))
+    assert data["title"] == f"Reach envelope of {model.label} (posture mode)"
+    assert data["targets"] == 216 and len(data["body"]["points"]) > model.dof + 1 and data["faces"]

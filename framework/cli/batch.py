@@ -271,7 +271,10 @@ def batch(arguments: Sequence[str]) -> int:
         counts = {str(key): int(value) for key, value in summary["status"].value_counts().items()}
         info.update(status_counts=counts, solve_wall_seconds=solve_seconds, state="interrupted" if received else "done")
         reporting = time.perf_counter()
-        report = write_batch(directory, summary, info, report=settings["report"] and not in_advance, envelope=envelope)
+        model = build_plugins(config).model if envelope is not None else None
+        report = write_batch(
+            directory, summary, info, report=settings["report"] and not in_advance, envelope=envelope, model=model
+        )
         if in_advance:
             report = reporter.write(directory, summary)
         report_seconds = time.perf_counter() - reporting

@@ -39,6 +39,7 @@ import pandas as pd
 from motionpred.framework.checks import non_negative_integer, one_of, positive_integer
 from motionpred.framework.config.input_files import require_regular_file
 from motionpred.framework.errors import UserError
+from motionpred.framework.model import KinematicModel
 from motionpred.framework.results.aggregate import CRASHED, LEADING_COLUMNS, MISSING, SUMMARY_FILE
 from motionpred.framework.results.files import plugin_choices, write_csv, write_json
 from motionpred.framework.results.provenance import git_commit, package_versions, versions_text
@@ -330,13 +331,15 @@ def write_batch(
     info: Mapping[str, Any],
     report: bool = True,
     envelope: Mapping[str, Any] | None = None,
+    model: KinematicModel | None = None,
 ) -> Path | None:
     """Write ``summary.csv`` and ``batch_info.json`` (atomically), then the report; returns the report's path.
 
     The report is the sweep report (report.html); for a reach envelope (``envelope``: its ``mode``
     and the shoulder ``centre``, cm) also the envelope's table and slices
-    (:func:`motionpred.framework.report.envelope_plots.write_envelope`), and in ``posture`` mode only
-    those (the sweep report's figures are a motion's): the slices' path is returned then.
+    (:func:`motionpred.framework.report.envelope_plots.write_envelope`) and its isosurface page with
+    ``model``'s body (:func:`motionpred.framework.report.envelope_viewer.write_envelope_page`), and in
+    ``posture`` mode only those (the sweep report's figures are a motion's): the slices' path is returned then.
     """
     directory = Path(directory)
     write_csv(directory / SUMMARY_FILE, summary)
@@ -345,9 +348,13 @@ def write_batch(
         return None
     if envelope is not None:
         from motionpred.framework.report.envelope_plots import write_envelope
+        from motionpred.framework.report.envelope_viewer import write_envelope_page
 
-        title = f"Reach zones of {envelope.get('model', 'the model')} ({envelope['mode']} mode) through the shoulder centre (+)"
-        slices = write_envelope(directory, summary, envelope["centre"], title)[1]
+        label = f"{envelope.get('model', 'the model')} ({envelope['mode']} mode)"
+        slices = write_envelope(
+            directory, summary, envelope["centre"], f"Reach zones of {label} through the shoulder centre (+)"
+        )[1]
+        write_envelope_page(directory, summary, model, f"Reach envelope of {label}")
         if envelope["mode"] == "posture":
             return slices
     from motionpred.framework.report.report import write_report
