@@ -140,3 +140,15 @@ def test_the_envelope_batch_writes_the_page_beside_the_slices(tmp_path):
     data = page_json((tmp_path / envelope_viewer.PAGE_FILE).read_text(encoding="utf-8"))
     assert data["title"] == f"Reach envelope of {model.label} (posture mode)"
     assert data["targets"] == 216 and len(data["body"]["points"]) > model.dof + 1 and data["faces"]
+
+
+def test_an_uneven_grid_puts_each_vertex_halfway_between_its_targets():
+    # reachable where x <= 3 on x = 0, 1, 3, 7: the boundary's vertices halfway between 3 and 7
+    x, y, z = (grid.ravel() for grid in np.meshgrid([0.0, 1.0, 3.0, 7.0], [0.0, 2.0], [0.0], indexing="ij"))
+    table = pd.DataFrame({"job": np.arange(x.size), "target_x": x, "target_y": y, "target_z": z, "reachable": x <= 3})
+    vertices, _ = envelope_viewer.reach_surface(*envelope_viewer.reach_field(table))
+    # the padding lies a step past the ends (x = -1 and 11, y = -2 and 4, z = -1 and 1: 1 cm on an axis of one point);
+    # the other vertices lie on the grid's own coordinates
+    np.testing.assert_allclose(sorted(set(vertices[:, 0])), [-0.5, 0.0, 1.0, 3.0, 5.0])
+    np.testing.assert_allclose(sorted(set(vertices[:, 1])), [-1.0, 0.0, 2.0, 3.0])
+    np.testing.assert_allclose(sorted(set(vertices[:, 2])), [-0.5, 0.0, 0.5])

@@ -58,8 +58,10 @@ def reach_field(table: pd.DataFrame) -> tuple[list[np.ndarray], np.ndarray]:
 def reach_surface(axes: list[np.ndarray], field: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The 0.5 level of ``field`` on the grid ``axes`` (from :func:`reach_field`), closed at the box.
 
-    Needs scikit-image. Each axis' spacing is its mean step (the envelope's grid is uniform
-    per axis); an axis of one point gets a spacing of 1 cm.
+    Needs scikit-image. Marching cubes runs on the grid's indices; a vertex's index along each
+    axis is then mapped linearly onto the axis' coordinates between its two grid points (the padding's
+    points a step beyond the ends, a step of 1 cm on an axis of one point), so a grid need not be
+    uniform.
 
     Returns
     -------
@@ -74,10 +76,12 @@ def reach_surface(axes: list[np.ndarray], field: np.ndarray) -> tuple[np.ndarray
     padded = np.pad(field, 1)
     if padded.max() <= 0.5:
         return np.zeros((0, 3)), np.zeros((0, 3), dtype=int)
-    spacing = np.array([(axis[-1] - axis[0]) / (axis.size - 1) if axis.size > 1 else 1.0 for axis in axes])
-    vertices, faces, _, _ = marching_cubes(padded, level=0.5, spacing=tuple(spacing))
-    origin = np.array([axis[0] for axis in axes]) - spacing
-    return vertices + origin, faces
+    vertices, faces, _, _ = marching_cubes(padded, level=0.5)
+    for k, axis in enumerate(axes):
+        low, high = (axis[1] - axis[0], axis[-1] - axis[-2]) if axis.size > 1 else (1.0, 1.0)
+        padded_axis = np.concatenate([[axis[0] - low], axis, [axis[-1] + high]])
+        vertices[:, k] = np.interp(vertices[:, k], np.arange(padded_axis.size), padded_axis)
+    return vertices, faces
 
 
 def page_data(table: pd.DataFrame, model: KinematicModel | None = None, title: str = "") -> dict[str, Any]:
