@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Callable, TypeVar
+from typing import Any, Callable, TypeVar
 
 Function = TypeVar("Function", bound=Callable)
 
@@ -50,7 +50,7 @@ from numba.core import config as _numba_config  # noqa: E402
 # environment again only when a NUMBA_ variable has changed, which would then reset the level to its default.
 _numba_config.reload_config()
 if _CHOOSE_LEVEL:  # on numba's config, before a compilation builds its LLVM passes at this level
-    _numba_config.OPT = type(_numba_config.OPT)(KERNEL_OPT_LEVEL)
+    _numba_config.OPT = type(_numba_config.OPT)(KERNEL_OPT_LEVEL)  # type: ignore[attr-defined]
 
 from motionpred.framework.numerics.compile_helper import listen  # noqa: E402
 
@@ -63,7 +63,8 @@ def kernel(function: Function) -> Function:
     ``cfunc`` callers (there are none), which costs compile time and nothing else."""
     from numba import njit
 
-    return njit(cache=True, no_cfunc_wrapper=True)(function)
+    options: dict[str, Any] = {"cache": True, "no_cfunc_wrapper": True}  # options numba's stubs do not list
+    return njit(**options)(function)
 
 
 def inner_kernel(function: Function) -> Function:
@@ -72,4 +73,5 @@ def inner_kernel(function: Function) -> Function:
     raises numba's ``TypeError``."""
     from numba import njit
 
-    return njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True)(function)
+    options: dict[str, Any] = {"cache": True, "no_cfunc_wrapper": True, "no_cpython_wrapper": True}
+    return njit(**options)(function)
