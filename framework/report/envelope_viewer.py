@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import json
 import logging
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +28,7 @@ import pandas as pd
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.report.body_shape import body_shape
 from motionpred.framework.report.envelope_plots import AXES, envelope_table
+from motionpred.framework.report.viewer import page_template
 from motionpred.framework.results.atomic import write_atomic
 
 PAGE_FILE = "envelope.html"
@@ -121,7 +121,7 @@ def page_data(table: pd.DataFrame, model: KinematicModel | None = None, title: s
 
 def page(data: dict[str, Any]) -> str:
     """The page holding ``data`` (from :func:`page_data`)."""
-    template = resources.files("motionpred.framework.report").joinpath(TEMPLATE).read_text(encoding="utf-8")
+    template = page_template(TEMPLATE)
     text = json.dumps(data, separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
     return template.replace("/*ENVELOPE_DATA*/", text)
 

@@ -35,6 +35,8 @@ from motionpred.framework.scene.obstacles import checked_load, checked_obstacles
 
 VIEWER_FILE = "viewer.html"
 TEMPLATE = "viewer_page.html"
+#: The 3-D drawing of the viewer and the envelope's page, spliced into both.
+DRAWING_SCRIPT = "drawing3d.js"
 #: Most frames of the body the page holds (the curves keep every sample).
 MAX_FRAMES = 121
 #: Most jobs a sweep's page holds.
@@ -148,9 +150,17 @@ def thinned(job: Mapping[str, Any], frames: int = SWEEP_FRAMES, samples: int = S
     }
 
 
+def page_template(name: str) -> str:
+    """The page template ``name`` (package data beside this module) with the 3-D drawing the pages share
+    (``drawing3d.js``) in its place, ``/*DRAWING_3D*/``."""
+    folder = resources.files("motionpred.framework.report")
+    drawing = folder.joinpath(DRAWING_SCRIPT).read_text(encoding="utf-8")
+    return folder.joinpath(name).read_text(encoding="utf-8").replace("/*DRAWING_3D*/", drawing)
+
+
 def page(jobs: Sequence[Mapping[str, Any]]) -> str:
     """The page holding ``jobs`` (each from :func:`viewer_job`, with a ``name`` for a sweep's menu)."""
-    template = resources.files("motionpred.framework.report").joinpath(TEMPLATE).read_text(encoding="utf-8")
+    template = page_template(TEMPLATE)
     data = json.dumps({"jobs": list(jobs)}, separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
     return template.replace("/*MOTION_DATA*/", data)
 
