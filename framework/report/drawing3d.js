@@ -1,4 +1,4 @@
-// The 3-D drawing both pages share (viewer.html, envelope.html): vectors, the orbit camera and the shaded
+// The 3-D drawing both pages share (viewer.html, envelope.html): vectors, the orbit camera and its controls, the shaded
 // capsules, spheres and axes, drawn on the page's canvas `view` (2-D context `vctx`) at the page's `azimuth`
 // and `elevation` (deg). A projected point is [x, y, depth, pixels per cm].
 function sub(a, b) { return [a[0] - b[0], a[1] - b[1], a[2] - b[2]]; }
@@ -46,4 +46,20 @@ function drawAxes(cam) {
     vctx.strokeStyle = colours[k]; vctx.lineWidth = 2; vctx.beginPath(); vctx.moveTo(o[0], o[1]); vctx.lineTo(x, y); vctx.stroke();
     vctx.fillStyle = colours[k]; vctx.font = "11px system-ui, sans-serif"; vctx.fillText(names[k], x + 3, y + 3);
   });
+}
+
+function orbitControls(redraw) {
+  // The front, side, top and 3-D buttons (data-view, angles in VIEWS) and dragging on the view turn the camera.
+  document.querySelectorAll("[data-view]").forEach(button => button.onclick = () => {
+    [azimuth, elevation] = VIEWS[button.dataset.view];
+    document.querySelectorAll("[data-view]").forEach(b => b.classList.toggle("on", b === button)); redraw();
+  });
+  let drag = null;
+  view.onpointerdown = e => { drag = [e.clientX, e.clientY]; view.setPointerCapture(e.pointerId); };
+  view.onpointerup = () => { drag = null; };
+  view.onpointermove = e => {
+    if (!drag) return;
+    azimuth -= 0.5 * (e.clientX - drag[0]); elevation = Math.max(-89.9, Math.min(89.9, elevation + 0.5 * (e.clientY - drag[1])));
+    drag = [e.clientX, e.clientY]; redraw();
+  };
 }
