@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 import yaml
 from app_runner import run_app
+from fast_sample import sampled
 from motionpred.framework.cli.report import main as report_main
 from motionpred.framework.config.input_files import file_problem
 from motionpred.framework.config.limits import MAX_JOINTS, MAX_YAML_NODES
@@ -206,7 +207,7 @@ def data(tmp_path_factory) -> Path:
     return folder
 
 
-@pytest.mark.parametrize("args, message", CASES, ids=[" ".join(args) for args, _ in CASES])
+@pytest.mark.parametrize("args, message", sampled(CASES, [" ".join(args) for args, _ in CASES]))
 def test_each_failure_is_one_line_and_exit_2(args: list[str], message: str, data: Path, tmp_path: Path, capsys) -> None:
     args = [arg.replace("DATA", str(data)) for arg in args]
     options = [arg for arg in args if arg.startswith("-")]

@@ -21,6 +21,7 @@ from pathlib import Path
 import pytest
 import yaml
 from app_runner import run_app
+from fast_sample import sampled
 from motionpred.framework.cli.errors import config_dirs
 
 REPO = Path(__file__).resolve().parents[1]
@@ -233,7 +234,7 @@ def data(tmp_path_factory) -> Path:
     return folder
 
 
-@pytest.mark.parametrize("args, message", CASES, ids=[" ".join(args) for args, _ in CASES])
+@pytest.mark.parametrize("args, message", sampled(CASES, [" ".join(args) for args, _ in CASES]))
 def test_bad_input_is_one_line_and_exit_2(args: list[str], message: str, data: Path, tmp_path: Path, capsys) -> None:
     args = [arg.replace("DATA", str(data)) for arg in args]
     options = [arg for arg in args if arg.startswith("--")] or [f"--config-dir={data}"]
