@@ -29,8 +29,9 @@ REACH_TARGETS = [
 EPS = 1e-4
 
 
-def scipy_posture(model, target: np.ndarray, eps: float) -> np.ndarray:
-    """SLSQP on ``min w (q - qN)^2  s.t.  ||x - target||^2 <= eps``, from the neutral posture."""
+def scipy_posture(model, target: np.ndarray, eps: float, start: np.ndarray | None = None) -> np.ndarray:
+    """SLSQP on ``min w (q - qN)^2  s.t.  ||x - target||^2 <= eps`` within the limits, from ``start`` (default: the
+    neutral posture)."""
     w, neutral = model.weights, model.neutral
 
     def reach(q: np.ndarray) -> float:
@@ -42,7 +43,7 @@ def scipy_posture(model, target: np.ndarray, eps: float) -> np.ndarray:
 
     result = minimize(
         lambda q: (float(np.sum(w * (q - neutral) ** 2)), 2.0 * w * (q - neutral)),
-        neutral,
+        neutral if start is None else start,
         jac=True,
         method="SLSQP",
         bounds=list(zip(model.lower, model.upper)),
@@ -145,34 +146,13 @@ def test_kkt_step_solves_the_kkt_system_on_the_free_joints(fixed):
 NOT_MINIMA = [(59.90986853, -61.31933622, 55.54767577), (77.06542409, -44.16378067, 21.23656466)]
 
 
-def scipy_posture_from(model, target: np.ndarray, eps: float, start: np.ndarray) -> np.ndarray:
-    """SLSQP on ``min w (q - qN)^2  s.t.  ||x - target||^2 <= eps`` within the limits, from ``start``."""
-    w, neutral = model.weights, model.neutral
-    result = minimize(
-        lambda q: (float(np.sum(w * (q - neutral) ** 2)), 2.0 * w * (q - neutral)),
-        start,
-        jac=True,
-        method="SLSQP",
-        bounds=list(zip(model.lower, model.upper)),
-        constraints=[
-            {
-                "type": "ineq",
-                "fun": lambda q: float(eps - np.sum((model.fk(q) - target) ** 2)),
-                "jac": lambda q: -2.0 * (model.fk(q) - target) @ model.fk_jacobian(q)[1],
-            }
-        ],
-        options={"ftol": 1e-14, "maxiter": 2000},
-    )
-    return result.x
-
-
 @pytest.mark.parametrize("target", NOT_MINIMA)
 def test_prediction_ends_at_a_local_minimum_that_slsqp_cannot_lower(target):
     santos = load_model("santos21")
     target = np.array(target)
     result = predict_posture(santos, target, eps=EPS)
     assert result.distance**2 <= EPS
-    polished = scipy_posture_from(santos, target, EPS, result.q)
+    polished = scipy_posture(santos, target, EPS, result.q)
     assert np.sum((santos.fk(polished) - target) ** 2) <= EPS * (1 + 1e-6)
     lowest = float(np.sum(santos.weights * (polished - santos.neutral) ** 2))
     assert result.objective <= lowest * (1 + 1e-4)
