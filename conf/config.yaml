@@ -18,6 +18,7 @@ initial_posture: zeros        # zeros | neutral | predict | a posture the model 
 final_posture_reference: neutral  # the final posture moves least (weighted) from: neutral (the seed) | initial
 posture_weights: null         # weights by body part of the predicted postures, e.g. {torso: 200, clavicle: 5}; null: the model's
 posture_effort: null          # weight (>= 0) of the static effort sum (tau/strength)^2 in the final posture; null: 3 with dynamics, else 0
+posture_straightness: 0.0     # weight (>= 0) of the hand's bow from the start-target line along the joint-space line to the final posture, in that posture; 0: none
 n_time: 43                    # instants on the path
 eps: 1.0e-4                   # cm^2: ||hand - path||^2 <= eps at every instant (0.1 mm)
 duration: 1.0                 # s: the movement's duration (normalized time t is duration * t seconds), for speeds

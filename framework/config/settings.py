@@ -56,6 +56,10 @@ class Settings:
         Weight (>= 0, dimensionless) of the static effort ``sum_i (tau_i / S_i)^2`` in the final posture's
         prediction (:mod:`motionpred.framework.run.static_effort`); None: :data:`DEFAULT_POSTURE_EFFORT`
         where the run carries dynamics, else none; 0: the displacement alone.
+    posture_straightness : float
+        Weight (>= 0, dimensionless) of the hand's bow from the start-target line along the joint-space line
+        from the initial to the final posture, in the final posture's prediction
+        (:mod:`motionpred.framework.run.line_straightness`); 0: none (the seed's).
     n_time : int
         Instants on the path, 2 to :data:`~motionpred.framework.config.limits.MAX_N_TIME`.
     eps : float
@@ -83,6 +87,7 @@ class Settings:
     final_posture_reference: str = "neutral"
     posture_weights: Any = None
     posture_effort: float | None = None
+    posture_straightness: float = 0.0
     n_time: int = 43
     eps: float = 1.0e-4
     duration: float = 1.0
@@ -125,6 +130,7 @@ class Settings:
             ),
             posture_weights=values["posture_weights"],
             posture_effort=effort_weight(values["posture_effort"]),
+            posture_straightness=straightness_weight(values["posture_straightness"]),
             n_time=n_time(values["n_time"]),
             eps=positive("eps", values["eps"]),
             duration=positive("duration", values["duration"]),
@@ -164,6 +170,16 @@ def effort_weight(value: Any) -> float | None:
         raise UserError(
             f"posture_effort must be a number >= 0 (the static effort's weight in the end posture) or null; "
             f"got {value!r}"
+        )
+    return float(value)
+
+
+def straightness_weight(value: Any) -> float:
+    """``posture_straightness``: a finite number >= 0."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value) or value < 0:
+        raise UserError(
+            f"posture_straightness must be a number >= 0 (the weight of the hand line's bow in the end posture; "
+            f"0: none); got {value!r}"
         )
     return float(value)
 

@@ -23,6 +23,7 @@ from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import REGISTRY
 from motionpred.framework.run.clear_posture import cleared_posture
 from motionpred.framework.run.end_velocity import check_end_velocities
+from motionpred.framework.run.line_straightness import LineStraightness
 from motionpred.framework.run.posture import predict_posture
 from motionpred.framework.run.static_effort import StaticEffort
 from motionpred.framework.run.threads import limited_threads
@@ -168,6 +169,7 @@ def build_problem(
         reference=q_init if settings.final_posture_reference == "initial" else None,
         orientation=plugins.path.orientation,
         effort=effort,
+        line=straight_line(model, q_init, points[-1], settings.posture_straightness),
     ).q
     needs_scene = any(term.needs_scene for term in plugins.objectives)
     geometry = ClearanceGeometry.of_model(model, config.get("obstacles")) if needs_scene else None
@@ -204,6 +206,14 @@ def build_problem(
     )
     problem = MotionProblem(model=model, maps=maps, context=context, objectives=plugins.objectives, eps=eps)
     return problem, points[-1], posture_seconds
+
+
+def straight_line(
+    model: KinematicModel, q_init: np.ndarray, target: np.ndarray, weight: float
+) -> LineStraightness | None:
+    """The final posture's line-straightness term (``posture_straightness``) toward ``target`` (3,) cm from
+    ``q_init`` (n,); None at weight 0."""
+    return LineStraightness(model, q_init, target, weight) if weight > 0 else None
 
 
 def problem_dynamics(config: Mapping[str, Any], plugins: Plugins, settings: Settings) -> InverseDynamics | None:

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import copy
 import time
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Protocol, Sequence
 
 import numpy as np
 from motionpred.framework.errors import UserError
@@ -15,7 +16,8 @@ from motionpred.framework.kinematics.hand_orientation import (
 )
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.numerics.optimizers import Inequality, nlopt_minimize
-from motionpred.framework.numerics.posture_newton import newton_posture
+from motionpred.framework.numerics.posture_newton import PostureTerm, newton_posture
+from motionpred.framework.run.line_straightness import LineStraightness
 from motionpred.framework.run.static_effort import StaticEffort
 
 #: Newton's method puts the hand this fraction of eps (squared) inside the tolerance ball.
@@ -23,6 +25,31 @@ BALL_AIM = 0.98
 #: Evaluation limit of each L-BFGS closest-posture search of ``screen_cm`` (a far target's gap settles in
 #: 15-130 evaluations on santos21; the search stops earlier where it converges).
 SCREEN_EVALUATIONS = 300
+#: The straight-line end posture's continuation: Newton's method with the line term at these fractions of its
+#: weight in turn, each from the last posture found (a posture bowing the hand's line less at each, instead of
+#: the nearest local optimum of the full weight).
+LINE_CONTINUATION = (0.01, 0.1, 1.0)
+#: The straight-line end posture keeps every joint this share of its range from its limits (beyond the realism
+#: criterion's 5 %), unless the least-displacement posture lies nearer already (it then moves no nearer).
+LINE_LIMIT_MARGIN = 0.06
+#: The straight-line end posture keeps the joints of these body parts within this much (rad) of the posture of
+#: least displacement: the trunk where the displacement leans it (the line reshapes the arm) and the forearm's
+#: rotation within 30 deg, so that the hand keeps its orientation near the predicted one (free, the forearm
+#: turns the palm up, by 53-85 deg on santos21's reaches from rest; docs/predictive.md).
+LINE_HELD_PARTS = {"torso": 0.0, "forearm": float(np.radians(30.0))}
+
+
+class PostureCost(Protocol):
+    """A smooth term of the posture prediction's objective beside the displacement (the static effort, the line
+    straightness), for SLSQP."""
+
+    def value(self, q: np.ndarray) -> float:
+        """The term at posture ``q`` (n,)."""
+        ...
+
+    def value_gradient(self, q: np.ndarray) -> tuple[float, np.ndarray]:
+        """The term and its gradient (n,) at ``q`` (n,)."""
+        ...
 
 
 class OutOfReach(UserError):
@@ -71,6 +98,7 @@ def predict_posture(
     orientation: HandOrientation | None = None,
     screen_cm: float | None = None,
     effort: StaticEffort | None = None,
+    line: LineStraightness | None = None,
 ) -> PostureResult:
     """The posture of least weighted displacement from ``reference`` with the hand within ``eps`` of ``target``.
 
@@ -121,6 +149,13 @@ def predict_posture(
         ``min sum_i w_i (q_i - qR_i)^2 + effort(q)`` with the hand within eps of the target by nlopt's
         from the posture of least displacement: by Newton's method with the effort's exact gradient and
         Hessian, else by nlopt's LD_SLSQP; keeping that posture where the solve ends outside eps or higher. Default None: displacement alone (the seed's).
+    line : LineStraightness, optional
+        Also weigh how far the hand bows from the start-target line along the joint-space line from the initial
+        posture (:mod:`motionpred.framework.run.line_straightness`): from the posture of least displacement (plus
+        effort), Newton's method with the term at the weights of :data:`LINE_CONTINUATION` in turn, the trunk
+        held where that posture has it, the forearm's rotation within 30 deg of it (:data:`LINE_HELD_PARTS`) and
+        every joint :data:`LINE_LIMIT_MARGIN` of its range from its limits (:func:`_straightened`). Default None:
+        no such term.
 
     Returns
     -------
@@ -185,15 +220,20 @@ def predict_posture(
     if effort is not None:
         best, used = _with_effort(model, target, eps, tight, best, w, max_evaluations, origin, effort)
         evaluations += used
+    terms = [term for term in (effort, line) if term is not None]
+    cost = None if not terms else terms[0] if len(terms) == 1 else _Summed(tuple(terms))
+    if line is not None:
+        best, used = _straightened(model, target, tight, best, w, origin, line, effort)
+        evaluations += used
     if orientation is not None and not _oriented(model, best, orientation):
         best, used = _oriented_posture(
-            model, target, tight, [best, *starts], w, max_evaluations, origin, orientation, effort
+            model, target, tight, [best, *starts], w, max_evaluations, origin, orientation, cost
         )
         evaluations += used
     return PostureResult(
         q=best,
         distance=float(np.sqrt(_squared_distance(model, best, target))),
-        objective=_weighted(best, origin, w) + (0.0 if effort is None else effort.value(best)),
+        objective=_weighted(best, origin, w) + (0.0 if cost is None else cost.value(best)),
         evaluations=evaluations,
         seconds=time.perf_counter() - began,
     )
@@ -214,10 +254,10 @@ def _newton(
     start: np.ndarray,
     w: np.ndarray,
     reference: np.ndarray,
-    effort: StaticEffort | None = None,
+    effort: PostureTerm | None = None,
 ) -> tuple[np.ndarray | None, int]:
     """Newton's posture within ``eps`` of ``target`` (None where it does not converge) and the evaluations used;
-    with ``effort``, of least displacement plus static effort.
+    with ``effort``, of least displacement plus that term (the static effort, the line straightness).
 
     The optimum of the ball constraint puts the hand on the ball's surface where
     the target's multipliers point (moving the target by ``delta`` changes the
@@ -292,6 +332,65 @@ def _with_effort(
     return start, evaluations
 
 
+def _straightened(
+    model: KinematicModel,
+    target: np.ndarray,
+    eps: float,
+    start: np.ndarray,
+    w: np.ndarray,
+    reference: np.ndarray,
+    line: LineStraightness,
+    effort: StaticEffort | None,
+) -> tuple[np.ndarray, int]:
+    """The end posture that trades displacement (plus ``effort``) against the bow of the hand's line, from
+    ``start`` (the posture of least displacement), and the evaluations used.
+
+    Newton's method (:func:`_newton`, within ``eps``) with ``line`` at each weight of :data:`LINE_CONTINUATION` in
+    turn, from the last posture found; every joint :data:`LINE_LIMIT_MARGIN` of its range from the limits, or no
+    nearer than ``start`` where it lies nearer, and those of :data:`LINE_HELD_PARTS` within their freedom of
+    ``start``. Where a stage does not converge, the last posture found.
+    """
+    span = model.upper - model.lower
+    lower = np.minimum(model.lower + LINE_LIMIT_MARGIN * span, start)
+    upper = np.maximum(model.upper - LINE_LIMIT_MARGIN * span, start)
+    freedom = np.array([LINE_HELD_PARTS.get(part, np.inf) for part in model.parts])
+    bounded = copy.copy(model)
+    bounded.lower = np.maximum(lower, start - freedom)
+    bounded.upper = np.minimum(upper, start + freedom)
+    best, evaluations = start, 0
+    for fraction in LINE_CONTINUATION:
+        stage = LineStraightness(line.model, line.q_init, line.target, fraction * line.weight)
+        term: PostureTerm = stage if effort is None else _Summed((stage, effort))
+        q, used = _newton(bounded, target, eps, best, w, reference, term)
+        evaluations += used
+        if q is None:
+            break
+        best = q
+    return best, evaluations
+
+
+@dataclass(frozen=True)
+class _Summed:
+    """The sum of posture terms (each with ``value``, ``value_gradient`` and ``newton_terms``)."""
+
+    terms: tuple[StaticEffort | LineStraightness, ...]
+
+    def value(self, q: np.ndarray) -> float:
+        return sum(term.value(q) for term in self.terms)
+
+    def value_gradient(self, q: np.ndarray) -> tuple[float, np.ndarray]:
+        parts = [term.value_gradient(q) for term in self.terms]
+        return sum(value for value, _ in parts), sum(gradient for _, gradient in parts)
+
+    def newton_terms(self, q: np.ndarray, exact: bool) -> tuple[float, np.ndarray, np.ndarray]:
+        parts = [term.newton_terms(q, exact) for term in self.terms]
+        return (
+            sum(value for value, _, _ in parts),
+            sum(gradient for _, gradient, _ in parts),
+            sum(hessian for _, _, hessian in parts),
+        )
+
+
 def _oriented(model: KinematicModel, q: np.ndarray, orientation: HandOrientation) -> bool:
     """Whether the hand axis at ``q`` is within the tolerance (to 1e-9 in cosine)."""
     return float(orientation_constraint(model, q, orientation)[0][0]) <= 1e-9
@@ -306,10 +405,10 @@ def _oriented_posture(
     limit: int,
     reference: np.ndarray,
     orientation: HandOrientation,
-    effort: StaticEffort | None = None,
+    effort: PostureCost | None = None,
 ) -> tuple[np.ndarray, int]:
     """SLSQP with the hand within ``eps`` of ``target`` and the hand axis within the tolerance, from each start
-    in turn: the first posture that meets both (least displacement, plus ``effort`` where given).
+    in turn: the first posture that meets both (least displacement, plus ``effort``, the further terms, where given).
 
     Raises
     ------
@@ -364,9 +463,10 @@ def least_displacement(
     limit: int,
     reference: np.ndarray,
     inequalities: Sequence[tuple[Inequality, float]] = (),
-    effort: StaticEffort | None = None,
+    effort: PostureCost | None = None,
 ) -> tuple[np.ndarray, int]:
-    """nlopt's LD_SLSQP on ``min sum_i w_i (q_i - reference_i)^2`` (plus ``effort(q)`` where given) with the
+    """nlopt's LD_SLSQP on ``min sum_i w_i (q_i - reference_i)^2`` (plus ``effort(q)``, the static effort or any
+    further term, where given) with the
     hand within ``eps`` of ``target`` (and any further ``inequalities``, each ``c(q) -> (values, jacobian)``
     with its tolerance: ``c <= tolerance``)."""
 

@@ -1,0 +1,161 @@
+"""The end posture for a straight joint-space line: the term's value, derivatives, a known optimum, the config."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from motionpred.framework.config.loading import load_model
+from motionpred.framework.config.settings import Settings
+from motionpred.framework.errors import UserError
+from motionpred.framework.kinematics.dh import DHTable, NumpyKinematics
+from motionpred.framework.model import KinematicModel
+from motionpred.framework.results.realism import path_straightness
+from motionpred.framework.run.line_straightness import LINE_FRACTIONS, LineStraightness
+from motionpred.framework.run.pipeline import build_plugins, build_problem
+from motionpred.framework.run.posture import LINE_HELD_PARTS, predict_posture
+from motionpred.framework.testing import composed_config, small_model
+
+#: Link length of the equal-link planar arm, cm.
+LINK = 20.0
+
+
+def equal_link_arm(weights: tuple[float, float, float]) -> KinematicModel:
+    """The small planar arm with three links of :data:`LINK` cm, neutral (-20, 30, 10) deg, the given weights."""
+    arm = small_model(seed=None)
+    arm.weights = np.asarray(weights, dtype=float)
+    arm.neutral = np.radians([-20.0, 30.0, 10.0])  # bent: the straight arm is singular for targets along it
+    arm.table = DHTable(
+        theta=np.zeros(3),
+        d=np.zeros(3),
+        a=np.full(3, LINK),
+        alpha=np.zeros(3),
+        prismatic=np.zeros(3, dtype=bool),
+        tool=np.zeros(3),
+        base=np.eye(4),
+    )
+    arm.kinematics = NumpyKinematics(arm.table)
+    return arm
+
+
+@pytest.fixture(scope="module")
+def santos21() -> KinematicModel:
+    return load_model("santos21")
+
+
+def random_terms(model: KinematicModel, seed: int) -> list[tuple[LineStraightness, np.ndarray]]:
+    """Three (term, end posture) pairs: random initial and end postures inside the limits, a target 40 cm off."""
+    rng = np.random.default_rng(seed)
+    span = model.upper - model.lower
+    pairs = []
+    for _ in range(3):
+        q_init, q_end = (model.lower + rng.uniform(0.2, 0.8, (2, model.dof)) * span)[[0, 1]]
+        target = model.fk(q_init) + rng.normal(0.0, 1.0, 3) * 40.0 / np.sqrt(3.0)
+        pairs.append((LineStraightness(model, q_init, target, 7.0), q_end))
+    return pairs
+
+
+def test_the_value_is_the_sagitta_of_an_arc_over_its_chord():
+    """Turning only the last link by phi moves the hand on a circle of radius LINK about the second joint: the
+    perpendicular distance of the point at s phi from the chord is LINK (cos(s phi - phi/2) - cos(phi/2))."""
+    arm, phi, weight = equal_link_arm((1.0, 1.0, 1.0)), np.radians(80.0), 3.0
+    q_end = np.array([0.0, 0.0, phi])
+    term = LineStraightness(arm, np.zeros(3), arm.fk(q_end), weight)
+    sagitta = LINK * (np.cos(LINE_FRACTIONS * phi - phi / 2) - np.cos(phi / 2))
+    chord = 2.0 * LINK * np.sin(phi / 2)
+    expected = weight * np.sum(sagitta**2) / (LINE_FRACTIONS.size * chord**2)
+    assert term.value(q_end) == pytest.approx(expected, rel=1e-12)
+    assert term.value_gradient(q_end)[0] == pytest.approx(expected, rel=1e-12)
+    assert term.newton_terms(q_end, True)[0] == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("name", ["santos21", "small"])
+def test_the_gradient_equals_central_differences(name: str, santos21: KinematicModel):
+    model, step = (santos21 if name == "santos21" else small_model(seed=1)), 1e-6
+    for term, q in random_terms(model, 0):
+        value, gradient = term.value_gradient(q)
+        assert value == pytest.approx(term.value(q), rel=1e-13)
+        differences = np.array(
+            [(term.value(q + step * e) - term.value(q - step * e)) / (2 * step) for e in np.eye(q.size)]
+        )
+        np.testing.assert_allclose(gradient, differences, rtol=1e-6, atol=1e-8 * np.abs(differences).max())
+        assert np.allclose(term.newton_terms(q, False)[1], gradient, rtol=1e-13, atol=0.0)
+
+
+@pytest.mark.parametrize("name", ["santos21", "small"])
+def test_the_newton_hessian_equals_differences_of_the_gradient(name: str, santos21: KinematicModel):
+    model, step = (santos21 if name == "santos21" else small_model(seed=2)), 1e-5
+    for term, q in random_terms(model, 1):
+        value, gradient, hessian = term.newton_terms(q, True)
+        assert value == pytest.approx(term.value(q), rel=1e-13)
+        np.testing.assert_allclose(gradient, term.value_gradient(q)[1], rtol=1e-13, atol=1e-15)
+        differences = np.array(
+            [
+                (term.value_gradient(q + step * e)[1] - term.value_gradient(q - step * e)[1]) / (2 * step)
+                for e in np.eye(q.size)
+            ]
+        )
+        scale = np.abs(differences).max()
+        np.testing.assert_allclose(hessian, differences, rtol=1e-5, atol=1e-6 * scale)
+        convex = term.newton_terms(q, False)[2]
+        assert np.linalg.eigvalsh(convex).min() >= -1e-10 * scale
+        assert not np.allclose(convex, hessian, atol=1e-3 * scale)
+
+
+def test_a_strong_line_weight_finds_the_posture_whose_joint_line_is_straight():
+    """From the arm straight along x to (LINK (1 + 2 cos a), 0, 0): at q = (-a, a, a) the links' absolute angles
+    are s (-a, 0, a) along the joint line, so the hand stays on the x axis (no bow); the least weighted
+    displacement (weights 1, 3, 1) bends the arm otherwise and bows the hand's line."""
+    arm, a = equal_link_arm((1.0, 3.0, 1.0)), np.radians(50.0)
+    target = np.array([LINK * (1 + 2 * np.cos(a)), 0.0, 0.0])
+    straight = np.array([-a, a, a])
+    assert np.allclose(arm.fk(straight), target, atol=1e-12)
+    start, points = np.zeros(3), np.linspace(0.0, 1.0, 101)[:, None]
+    line = LineStraightness(arm, start, target, 1e6)
+    assert line.value(straight) == pytest.approx(0.0, abs=1e-20)
+    plain = predict_posture(arm, target, 1e-8, weights=arm.weights).q
+    bowed = path_straightness(arm.fk(start + points * (plain - start)), arm.fk(start), target)
+    assert bowed > 0.02
+    found = predict_posture(arm, target, 1e-8, weights=arm.weights, line=line).q
+    mirrored = -straight  # the same shape folded the other way
+    assert min(np.abs(found - straight).max(), np.abs(found - mirrored).max()) < 1e-3
+    assert path_straightness(arm.fk(start + points * (found - start)), arm.fk(start), target) < 1e-4
+    assert np.linalg.norm(arm.fk(found) - target) <= 1e-4
+
+
+def test_the_predictive_end_posture_bows_the_hand_less_with_the_trunk_held():
+    """santos21 from rest to the seed target: the straight-line option bows the joint-space line's hand path less
+    than the least-displacement posture (0.14), keeps the trunk where that posture has it and the forearm's rotation
+    within its freedom."""
+    postures = {}
+    for weight in (0, 10000):
+        config = composed_config(["+experiment=predictive", f"posture_straightness={weight}", "plots=false"])
+        problem, target, _ = build_problem(config, build_plugins(config))
+        postures[weight] = problem.context.q_final
+    model, q_init = problem.model, problem.context.q_init
+    start, points = model.fk(q_init), np.linspace(0.0, 1.0, 201)[:, None]
+
+    def bow(q_end: np.ndarray) -> float:
+        return path_straightness(model.fk(q_init + points * (q_end - q_init)), start, target)
+
+    assert bow(postures[0]) > 0.13
+    assert bow(postures[10000]) < 0.10
+    assert np.linalg.norm(model.fk(postures[10000]) - target) ** 2 <= 1e-4
+    parts = np.array(model.parts)
+    moved = postures[10000] - postures[0]
+    assert np.abs(moved[parts == "torso"]).max() < 1e-12
+    assert np.abs(moved[parts == "forearm"]).max() <= LINE_HELD_PARTS["forearm"] + 1e-12
+
+
+@pytest.mark.parametrize("value", [-1.0, "high", True, float("nan")])
+def test_a_bad_weight_is_one_line_naming_the_field(value):
+    with pytest.raises(UserError) as raised:
+        Settings.parse({"posture_straightness": value})
+    assert str(raised.value) == (
+        "posture_straightness must be a number >= 0 (the weight of the hand line's bow in the end posture; "
+        f"0: none); got {value!r}"
+    )
+
+
+def test_the_default_weight_is_zero_and_accepts_integers():
+    assert Settings.parse({}).posture_straightness == 0.0
+    assert Settings.parse({"posture_straightness": 10000}).posture_straightness == 10000.0
