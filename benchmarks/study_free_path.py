@@ -23,6 +23,7 @@ by it) and prints the criteria that motion meets.
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py            # every model, every target
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --quick    # joint jerk on poly6 only
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --models "jerk poly6" "jerk+hand_jerk 1e-1 bspline10a"
+    OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --models "predictive line 0" "predictive"
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --targets new
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --line-bound
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --start hanging
@@ -84,11 +85,21 @@ def composite(hand_weight: float) -> tuple[str, ...]:
     )
 
 
+#: Weights of the end posture's line straightness (``posture_straightness``) the study scores with joint jerk on
+#: poly6 (1e4: the predictive experiment's).
+STRAIGHTNESS_WEIGHTS = (1e3, 1e4, 3e4)
+#: The predictive experiment as it is (joint jerk and clearance on poly6, its end posture for a straight line).
+PREDICTIVE = ("+experiment=predictive",)
 #: The models: B-splines end at rest in velocity only (free end accelerations) or, ``bspline10a``, in
-#: acceleration too, as the sixth-order polynomial and a minimum-jerk movement do.
+#: acceleration too, as the sixth-order polynomial and a minimum-jerk movement do; ``line`` WEIGHT: the end
+#: posture predicted for a straight joint-space line (``posture_straightness``); ``predictive``: the experiment
+#: (with the clearance term), ``predictive line 0`` without the straight-line end posture.
 MODELS = {
     "jerk bspline12": (*BSPLINE, *JOINT_JERK),
     "jerk poly6": (*POLY6, *JOINT_JERK),
+    **{f"jerk poly6 line {w:g}": (*POLY6, *JOINT_JERK, f"posture_straightness={w:g}") for w in STRAIGHTNESS_WEIGHTS},
+    "predictive": PREDICTIVE,
+    "predictive line 0": (*PREDICTIVE, "posture_straightness=0"),
     "jerk+hand_jerk 3e-3 poly6": (*POLY6, *composite(3e-3)),
     "jerk+hand_jerk 1e-2 poly6": (*POLY6, *composite(1e-2)),
     "jerk bspline10a": (*BSPLINE_AT_REST, *JOINT_JERK),
@@ -137,26 +148,33 @@ def study(models: dict[str, tuple[str, ...]], targets: tuple[tuple[int, int, int
     seed = seed_solve_seconds()
     print(f"seed 21-DOF example solve: {1000 * seed:.1f} ms")
     header = f"{'model':30s} {'target':16s} {'ok':3s} {'met':5s} " + " ".join(f"{h:>9s}" for _, h, _ in COLUMNS)
-    print(header + "   solve s")
+    print(header + "   solve s  posture s")
     for name, overrides in models.items():
         totals = {"study": [0, 0], "new": [0, 0]}
-        solves = []
+        solves, postures, everything = [], [], 0
         for target in targets:
             solved = run(config_of(overrides, target, start))
             seconds = solved.result.solve_seconds
             solves.append(seconds)
+            postures.append(solved.result.posture_seconds)
             metrics = compute_metrics(solved, dense_trajectory(solved))
             total = totals["study" if target in STUDY_TARGETS else "new"]
             total[0] += metrics["criteria_met"]
             total[1] += metrics["criteria_checked"]
+            everything += metrics["criteria_met"] == metrics["criteria_checked"]
             figures = " ".join(f"{fmt.format(metrics[key]):>9s}" for key, _, fmt in COLUMNS)
             print(
                 f"{name:30s} {str(target):16s} {'y' if solved.result.success else 'n':3s} "
                 f"{metrics['criteria_met']}/{metrics['criteria_checked']:<3d} {figures}   {seconds:.3f}"
+                f"    {solved.result.posture_seconds:.3f}"
             )
         summary = ", ".join(f"{key} targets {met} of {checked}" for key, (met, checked) in totals.items() if checked)
         steady = max(solves[1:], default=solves[0])
-        print(f"{name:30s} criteria met: {summary}; slowest solve after the first {steady / seed:.1f}x the seed's")
+        print(
+            f"{name:30s} criteria met: {summary}; every criterion at {everything} of {len(targets)} targets; slowest "
+            f"solve after the first {steady / seed:.1f}x the seed's, slowest posture prediction "
+            f"{1000 * max(postures[1:], default=postures[0]):.0f} ms"
+        )
 
 
 def hand_on_line(model, q_init: np.ndarray, q_end: np.ndarray) -> np.ndarray:

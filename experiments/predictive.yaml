@@ -40,4 +40,5 @@ objective:
     weight: 1.0
     part_weights: {torso: 200, clavicle: 5}
 posture_weights: {torso: 200, clavicle: 5}
+posture_straightness: 10000
 final_posture_reference: neutral

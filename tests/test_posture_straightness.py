@@ -12,7 +12,7 @@ from motionpred.framework.model import KinematicModel
 from motionpred.framework.results.realism import path_straightness
 from motionpred.framework.run.line_straightness import LINE_FRACTIONS, LineStraightness
 from motionpred.framework.run.pipeline import build_plugins, build_problem
-from motionpred.framework.run.posture import LINE_HELD_PARTS, predict_posture
+from motionpred.framework.run.posture import LINE_HELD_PARTS, predict_posture, straightened_posture
 from motionpred.framework.testing import composed_config, small_model
 
 #: Link length of the equal-link planar arm, cm.
@@ -115,7 +115,9 @@ def test_a_strong_line_weight_finds_the_posture_whose_joint_line_is_straight():
     plain = predict_posture(arm, target, 1e-8, weights=arm.weights).q
     bowed = path_straightness(arm.fk(start + points * (plain - start)), arm.fk(start), target)
     assert bowed > 0.02
-    found = predict_posture(arm, target, 1e-8, weights=arm.weights, line=line).q
+    result = straightened_posture(arm, target, 1e-8, plain, arm.weights, line)
+    found = result.q
+    assert result.objective == pytest.approx(np.sum(arm.weights * (found - arm.neutral) ** 2) + line.value(found))
     mirrored = -straight  # the same shape folded the other way
     assert min(np.abs(found - straight).max(), np.abs(found - mirrored).max()) < 1e-3
     assert path_straightness(arm.fk(start + points * (found - start)), arm.fk(start), target) < 1e-4

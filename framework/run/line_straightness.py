@@ -21,7 +21,7 @@ import numpy as np
 from motionpred.framework.model import KinematicModel
 
 #: Fractions s of the joint-space line from the initial to the end posture where the hand is measured.
-LINE_FRACTIONS = np.linspace(0.0, 1.0, 9)[1:-1]
+LINE_FRACTIONS = np.linspace(0.0, 1.0, 7)[1:-1]
 
 
 @dataclass(frozen=True)

@@ -24,7 +24,7 @@ from motionpred.framework.registry import REGISTRY
 from motionpred.framework.run.clear_posture import cleared_posture
 from motionpred.framework.run.end_velocity import check_end_velocities
 from motionpred.framework.run.line_straightness import LineStraightness
-from motionpred.framework.run.posture import predict_posture
+from motionpred.framework.run.posture import predict_posture, straightened_posture
 from motionpred.framework.run.static_effort import StaticEffort
 from motionpred.framework.run.threads import limited_threads
 from motionpred.framework.run_record import Plugins, Run
@@ -169,17 +169,26 @@ def build_problem(
         reference=q_init if settings.final_posture_reference == "initial" else None,
         orientation=plugins.path.orientation,
         effort=effort,
-        line=straight_line(model, q_init, points[-1], settings.posture_straightness),
     ).q
+    reference = q_init if settings.final_posture_reference == "initial" else model.neutral
+    straight = None
+    if settings.posture_straightness > 0:
+        line = LineStraightness(model, q_init, points[-1], settings.posture_straightness)
+        tight = END_POSTURE_TIGHTENING * eps
+        straight = straightened_posture(
+            model, points[-1], tight, q_final, weights, line, reference, effort, plugins.path.orientation
+        ).q
     needs_scene = any(term.needs_scene for term in plugins.objectives)
     geometry = ClearanceGeometry.of_model(model, config.get("obstacles")) if needs_scene else None
     # weight 0: the scene is measured and drawn, not avoided (unless imposed as constraints, whatever the weight)
     avoided = [term for term in plugins.objectives if term.needs_scene and (term.weight > 0 or term.as_constraint)]
-    if geometry is not None and avoided:
-        reference = q_init if settings.final_posture_reference == "initial" else model.neutral
+    if geometry is not None and avoided and (straight is None or geometry.contacts(straight[None]).distance.min() < 0):
+        # a straight-line posture that overlaps is not taken: the least-displacement one is moved clear
         q_final = cleared_posture(
             model, geometry, q_final, points[-1], END_POSTURE_TIGHTENING * eps, weights, reference, effort=effort
         )
+    elif straight is not None:
+        q_final = straight
     posture_seconds = time.perf_counter() - began - (kernel_seconds() - loaded)
     maps = plugins.trajectory.maps(q_init, q_final, times, model.lower, model.upper)
     if maps.n_design > MAX_DESIGN_VARIABLES:
@@ -206,14 +215,6 @@ def build_problem(
     )
     problem = MotionProblem(model=model, maps=maps, context=context, objectives=plugins.objectives, eps=eps)
     return problem, points[-1], posture_seconds
-
-
-def straight_line(
-    model: KinematicModel, q_init: np.ndarray, target: np.ndarray, weight: float
-) -> LineStraightness | None:
-    """The final posture's line-straightness term (``posture_straightness``) toward ``target`` (3,) cm from
-    ``q_init`` (n,); None at weight 0."""
-    return LineStraightness(model, q_init, target, weight) if weight > 0 else None
 
 
 def problem_dynamics(config: Mapping[str, Any], plugins: Plugins, settings: Settings) -> InverseDynamics | None:

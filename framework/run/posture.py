@@ -1,11 +1,12 @@
-"""Posture prediction: the least-discomfort posture that puts the hand on a target."""
+"""Posture prediction: the least-discomfort posture that puts the hand on a target, and the end posture that
+trades it against a straight hand path of a synchronous reach (:func:`straightened_posture`)."""
 
 from __future__ import annotations
 
 import copy
 import time
 from dataclasses import dataclass
-from typing import Protocol, Sequence
+from typing import Sequence
 
 import numpy as np
 from motionpred.framework.errors import UserError
@@ -28,28 +29,17 @@ SCREEN_EVALUATIONS = 300
 #: The straight-line end posture's continuation: Newton's method with the line term at these fractions of its
 #: weight in turn, each from the last posture found (a posture bowing the hand's line less at each, instead of
 #: the nearest local optimum of the full weight).
-LINE_CONTINUATION = (0.01, 0.1, 1.0)
+LINE_CONTINUATION = (0.1, 1.0)
 #: The straight-line end posture keeps every joint this share of its range from its limits (beyond the realism
 #: criterion's 5 %), unless the least-displacement posture lies nearer already (it then moves no nearer).
 LINE_LIMIT_MARGIN = 0.06
+#: How near (cm) the continuation's stages before the last put the hand to the target (the last: within eps).
+LINE_STAGE_TOLERANCE = 1e-3
 #: The straight-line end posture keeps the joints of these body parts within this much (rad) of the posture of
 #: least displacement: the trunk where the displacement leans it (the line reshapes the arm) and the forearm's
 #: rotation within 30 deg, so that the hand keeps its orientation near the predicted one (free, the forearm
 #: turns the palm up, by 53-85 deg on santos21's reaches from rest; docs/predictive.md).
 LINE_HELD_PARTS = {"torso": 0.0, "forearm": float(np.radians(30.0))}
-
-
-class PostureCost(Protocol):
-    """A smooth term of the posture prediction's objective beside the displacement (the static effort, the line
-    straightness), for SLSQP."""
-
-    def value(self, q: np.ndarray) -> float:
-        """The term at posture ``q`` (n,)."""
-        ...
-
-    def value_gradient(self, q: np.ndarray) -> tuple[float, np.ndarray]:
-        """The term and its gradient (n,) at ``q`` (n,)."""
-        ...
 
 
 class OutOfReach(UserError):
@@ -98,7 +88,6 @@ def predict_posture(
     orientation: HandOrientation | None = None,
     screen_cm: float | None = None,
     effort: StaticEffort | None = None,
-    line: LineStraightness | None = None,
 ) -> PostureResult:
     """The posture of least weighted displacement from ``reference`` with the hand within ``eps`` of ``target``.
 
@@ -149,13 +138,6 @@ def predict_posture(
         ``min sum_i w_i (q_i - qR_i)^2 + effort(q)`` with the hand within eps of the target by nlopt's
         from the posture of least displacement: by Newton's method with the effort's exact gradient and
         Hessian, else by nlopt's LD_SLSQP; keeping that posture where the solve ends outside eps or higher. Default None: displacement alone (the seed's).
-    line : LineStraightness, optional
-        Also weigh how far the hand bows from the start-target line along the joint-space line from the initial
-        posture (:mod:`motionpred.framework.run.line_straightness`): from the posture of least displacement (plus
-        effort), Newton's method with the term at the weights of :data:`LINE_CONTINUATION` in turn, the trunk
-        held where that posture has it, the forearm's rotation within 30 deg of it (:data:`LINE_HELD_PARTS`) and
-        every joint :data:`LINE_LIMIT_MARGIN` of its range from its limits (:func:`_straightened`). Default None:
-        no such term.
 
     Returns
     -------
@@ -220,20 +202,15 @@ def predict_posture(
     if effort is not None:
         best, used = _with_effort(model, target, eps, tight, best, w, max_evaluations, origin, effort)
         evaluations += used
-    terms = [term for term in (effort, line) if term is not None]
-    cost = None if not terms else terms[0] if len(terms) == 1 else _Summed(tuple(terms))
-    if line is not None:
-        best, used = _straightened(model, target, tight, best, w, origin, line, effort)
-        evaluations += used
     if orientation is not None and not _oriented(model, best, orientation):
         best, used = _oriented_posture(
-            model, target, tight, [best, *starts], w, max_evaluations, origin, orientation, cost
+            model, target, tight, [best, *starts], w, max_evaluations, origin, orientation, effort
         )
         evaluations += used
     return PostureResult(
         q=best,
         distance=float(np.sqrt(_squared_distance(model, best, target))),
-        objective=_weighted(best, origin, w) + (0.0 if cost is None else cost.value(best)),
+        objective=_weighted(best, origin, w) + (0.0 if effort is None else effort.value(best)),
         evaluations=evaluations,
         seconds=time.perf_counter() - began,
     )
@@ -332,55 +309,102 @@ def _with_effort(
     return start, evaluations
 
 
-def _straightened(
+def straightened_posture(
     model: KinematicModel,
     target: np.ndarray,
     eps: float,
     start: np.ndarray,
-    w: np.ndarray,
-    reference: np.ndarray,
+    weights: np.ndarray,
     line: LineStraightness,
-    effort: StaticEffort | None,
-) -> tuple[np.ndarray, int]:
-    """The end posture that trades displacement (plus ``effort``) against the bow of the hand's line, from
-    ``start`` (the posture of least displacement), and the evaluations used.
+    reference: np.ndarray | None = None,
+    effort: StaticEffort | None = None,
+    orientation: HandOrientation | None = None,
+) -> PostureResult:
+    """The end posture that trades the weighted displacement (plus ``effort``) against the bow of the hand's line
+    (:mod:`motionpred.framework.run.line_straightness`), from ``start``, the predicted posture
+    (:func:`predict_posture`).
 
-    Newton's method (:func:`_newton`, within ``eps``) with ``line`` at each weight of :data:`LINE_CONTINUATION` in
-    turn, from the last posture found; every joint :data:`LINE_LIMIT_MARGIN` of its range from the limits, or no
-    nearer than ``start`` where it lies nearer, and those of :data:`LINE_HELD_PARTS` within their freedom of
-    ``start``. Where a stage does not converge, the last posture found.
+    Newton's method with ``line`` at each weight of :data:`LINE_CONTINUATION` in turn, from the last posture found
+    (the last stage within ``eps`` of ``target``, :func:`_newton`; the stages before on the target to
+    :data:`LINE_STAGE_TOLERANCE`), within the limits of :func:`_line_bounded` about ``start``: the trunk held,
+    the forearm's rotation within 30 deg, every joint 6 % of its range from its limits.
+
+    Parameters
+    ----------
+    model : KinematicModel
+    target : ndarray, shape (3,)
+        cm.
+    eps : float
+        cm^2: the hand's squared distance to the target allowed.
+    start : ndarray, shape (n,)
+        The posture of least displacement (plus effort), rad (cm for prismatic joints).
+    weights : ndarray, shape (n,)
+        The displacement's weights.
+    line : LineStraightness
+        The term, with its weight and the initial posture.
+    reference : ndarray, shape (n,), optional
+        The posture displacement counts from; the model's neutral posture by default.
+    effort : StaticEffort, optional
+        The static effort the prediction weighs, weighed here the same.
+    orientation : HandOrientation, optional
+        The hand axis's requirement: a posture that misses it is not taken.
+
+    Returns
+    -------
+    PostureResult
+        ``start`` itself where the first stage does not converge (or the result misses ``orientation``); else the
+        last stage's posture; ``objective`` the displacement plus effort plus line term there.
     """
-    span = model.upper - model.lower
-    lower = np.minimum(model.lower + LINE_LIMIT_MARGIN * span, start)
-    upper = np.maximum(model.upper - LINE_LIMIT_MARGIN * span, start)
-    freedom = np.array([LINE_HELD_PARTS.get(part, np.inf) for part in model.parts])
-    bounded = copy.copy(model)
-    bounded.lower = np.maximum(lower, start - freedom)
-    bounded.upper = np.minimum(upper, start + freedom)
+    began = time.perf_counter()
+    origin = model.neutral if reference is None else np.asarray(reference, dtype=float)
+    bounded = _line_bounded(model, start)
     best, evaluations = start, 0
-    for fraction in LINE_CONTINUATION:
-        stage = LineStraightness(line.model, line.q_init, line.target, fraction * line.weight)
-        term: PostureTerm = stage if effort is None else _Summed((stage, effort))
-        q, used = _newton(bounded, target, eps, best, w, reference, term)
+    for stage, fraction in enumerate(LINE_CONTINUATION, 1):
+        weighed = LineStraightness(line.model, line.q_init, line.target, fraction * line.weight)
+        term: PostureTerm = weighed if effort is None else _Summed((weighed, effort))
+        if stage < len(LINE_CONTINUATION):  # on the way: the hand on the target, no ball refinement
+            point = newton_posture(bounded, target, best, weights, LINE_STAGE_TOLERANCE, reference=origin, term=term)
+            q, used = (point.q if point.converged else None), point.evaluations
+        else:
+            q, used = _newton(bounded, target, eps, best, weights, origin, term)
         evaluations += used
         if q is None:
             break
         best = q
-    return best, evaluations
+    if orientation is not None and not _oriented(model, best, orientation):
+        best = start
+    held = line.value(best) + (0.0 if effort is None else effort.value(best))
+    return PostureResult(
+        q=best,
+        distance=float(np.sqrt(_squared_distance(model, best, target))),
+        objective=_weighted(best, origin, weights) + held,
+        evaluations=evaluations,
+        seconds=time.perf_counter() - began,
+    )
+
+
+def _line_bounded(model: KinematicModel, q: np.ndarray) -> KinematicModel:
+    """A copy of ``model`` whose limits keep a straight-line end posture human about posture ``q`` (n,): every
+    joint :data:`LINE_LIMIT_MARGIN` of its range from the limits, or no nearer than ``q`` where it lies nearer,
+    and those of :data:`LINE_HELD_PARTS` within their freedom of ``q``."""
+    span = model.upper - model.lower
+    lower = np.minimum(model.lower + LINE_LIMIT_MARGIN * span, q)
+    upper = np.maximum(model.upper - LINE_LIMIT_MARGIN * span, q)
+    freedom = np.array([LINE_HELD_PARTS.get(part, np.inf) for part in model.parts])
+    bounded = copy.copy(model)
+    bounded.lower = np.maximum(lower, q - freedom)
+    bounded.upper = np.minimum(upper, q + freedom)
+    return bounded
 
 
 @dataclass(frozen=True)
 class _Summed:
-    """The sum of posture terms (each with ``value``, ``value_gradient`` and ``newton_terms``)."""
+    """The sum of posture terms (:class:`motionpred.framework.numerics.posture_newton.PostureTerm`)."""
 
     terms: tuple[StaticEffort | LineStraightness, ...]
 
     def value(self, q: np.ndarray) -> float:
         return sum(term.value(q) for term in self.terms)
-
-    def value_gradient(self, q: np.ndarray) -> tuple[float, np.ndarray]:
-        parts = [term.value_gradient(q) for term in self.terms]
-        return sum(value for value, _ in parts), sum(gradient for _, gradient in parts)
 
     def newton_terms(self, q: np.ndarray, exact: bool) -> tuple[float, np.ndarray, np.ndarray]:
         parts = [term.newton_terms(q, exact) for term in self.terms]
@@ -405,10 +429,10 @@ def _oriented_posture(
     limit: int,
     reference: np.ndarray,
     orientation: HandOrientation,
-    effort: PostureCost | None = None,
+    effort: StaticEffort | None = None,
 ) -> tuple[np.ndarray, int]:
     """SLSQP with the hand within ``eps`` of ``target`` and the hand axis within the tolerance, from each start
-    in turn: the first posture that meets both (least displacement, plus ``effort``, the further terms, where given).
+    in turn: the first posture that meets both (least displacement, plus ``effort`` where given).
 
     Raises
     ------
@@ -463,10 +487,9 @@ def least_displacement(
     limit: int,
     reference: np.ndarray,
     inequalities: Sequence[tuple[Inequality, float]] = (),
-    effort: PostureCost | None = None,
+    effort: StaticEffort | None = None,
 ) -> tuple[np.ndarray, int]:
-    """nlopt's LD_SLSQP on ``min sum_i w_i (q_i - reference_i)^2`` (plus ``effort(q)``, the static effort or any
-    further term, where given) with the
+    """nlopt's LD_SLSQP on ``min sum_i w_i (q_i - reference_i)^2`` (plus ``effort(q)`` where given) with the
     hand within ``eps`` of ``target`` (and any further ``inequalities``, each ``c(q) -> (values, jacobian)``
     with its tolerance: ``c <= tolerance``)."""
 
