@@ -203,10 +203,12 @@ def test_a_collided_end_posture_is_moved_clear(santos21) -> None:
 
 
 def test_predictive_reach_over_the_table() -> None:
-    """From rest to (60, -40, 0) on the table: without the table the hand dips 1.47 cm into it, with it none."""
+    """From rest to (60, -40, 0) on the table, the end posture of least displacement (``posture_straightness=0``):
+    without the table the hand dips 1.47 cm into it, with it none."""
     results = {}
     for overrides in ([], ["scene=table"]):
-        config = composed_config(["+experiment=predictive", "target=[60,-40,0]", "plots=false", *overrides])
+        base = ["+experiment=predictive", "posture_straightness=0", "target=[60,-40,0]", "plots=false"]
+        config = composed_config([*base, *overrides])
         solved = run(config)
         dense = dense_trajectory(solved)
         results[bool(overrides)] = (solved, dense, compute_metrics(solved, dense))
@@ -295,8 +297,9 @@ def test_a_bad_scene_on_the_command_line_is_one_line(override: str, line: str, t
 
 
 def test_a_weight_of_zero_draws_the_table_without_avoiding_it() -> None:
-    """The same reach as without the table, its clearance to the table measured: -1.47 cm, a collision."""
-    overrides = ["+experiment=predictive", "target=[60,-40,0]", "plots=false", "scene=table"]
+    """The same reach as without the table (the end posture of least displacement), its clearance to the table
+    measured: -1.47 cm, a collision."""
+    overrides = ["+experiment=predictive", "posture_straightness=0", "target=[60,-40,0]", "plots=false", "scene=table"]
     solved = run(composed_config([*overrides, "objective.clearance.weight=0"]))
     metrics = compute_metrics(solved, dense_trajectory(solved))
     assert metrics["clearance_scene_cm"] == pytest.approx(-1.467, abs=0.01)

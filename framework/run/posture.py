@@ -324,10 +324,11 @@ def straightened_posture(
     (:mod:`motionpred.framework.run.line_straightness`), from ``start``, the predicted posture
     (:func:`predict_posture`).
 
-    Newton's method with ``line`` at each weight of :data:`LINE_CONTINUATION` in turn, from the last posture found
-    (the last stage within ``eps`` of ``target``, :func:`_newton`; the stages before on the target to
-    :data:`LINE_STAGE_TOLERANCE`), within the limits of :func:`_line_bounded` about ``start``: the trunk held,
-    the forearm's rotation within 30 deg, every joint 6 % of its range from its limits.
+    Newton's method with the hand on the target (:func:`~motionpred.framework.numerics.posture_newton.newton_posture`)
+    and ``line`` at each weight of :data:`LINE_CONTINUATION` in turn, from the last posture found (the last stage
+    to ``1e-6 sqrt(eps)`` cm, those before to :data:`LINE_STAGE_TOLERANCE`), within the limits of
+    :func:`_line_bounded` about ``start``: the trunk held, the forearm's rotation within 30 deg, every joint 6 % of
+    its range from its limits.
 
     Parameters
     ----------
@@ -362,15 +363,12 @@ def straightened_posture(
     for stage, fraction in enumerate(LINE_CONTINUATION, 1):
         weighed = LineStraightness(line.model, line.q_init, line.target, fraction * line.weight)
         term: PostureTerm = weighed if effort is None else _Summed((weighed, effort))
-        if stage < len(LINE_CONTINUATION):  # on the way: the hand on the target, no ball refinement
-            point = newton_posture(bounded, target, best, weights, LINE_STAGE_TOLERANCE, reference=origin, term=term)
-            q, used = (point.q if point.converged else None), point.evaluations
-        else:
-            q, used = _newton(bounded, target, eps, best, weights, origin, term)
-        evaluations += used
-        if q is None:
+        tolerance = 1e-6 * np.sqrt(eps) if stage == len(LINE_CONTINUATION) else LINE_STAGE_TOLERANCE
+        point = newton_posture(bounded, target, best, weights, tolerance, reference=origin, term=term)
+        evaluations += point.evaluations
+        if not point.converged:
             break
-        best = q
+        best = point.q
     if orientation is not None and not _oriented(model, best, orientation):
         best = start
     held = line.value(best) + (0.0 if effort is None else effort.value(best))
