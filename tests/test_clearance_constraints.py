@@ -167,8 +167,8 @@ def test_a_bad_constraint_setting_is_one_line(field: str, value, message: str) -
 def test_over_the_table_the_constraints_keep_clear_what_a_light_penalty_lets_in() -> None:
     """From rest to (60, -40, 0) over scene=table: the penalty at weight 0.3 takes the hand 1.08 cm into the table;
     scipy_slsqp with the clearances as constraints stays clear on the 10x grid (its nearest, 0.001 cm, the forearm
-    lying on the table at the start) and reaches the target within eps."""
-    base = ["+experiment=predictive", "scene=table", "target=[60,-40,0]", "plots=false"]
+    lying on the table at the start) and reaches the target within eps (the end posture of least displacement)."""
+    base = ["+experiment=predictive", "posture_straightness=0", "scene=table", "target=[60,-40,0]", "plots=false"]
     light = run(composed_config([*base, "objective.clearance.weight=0.3"]))
     light_metrics = compute_metrics(light, dense_trajectory(light))
     assert light_metrics["clearance_scene_cm"] == pytest.approx(-1.084, abs=0.01)
