@@ -353,8 +353,9 @@ def straightened_posture(
     Returns
     -------
     PostureResult
-        ``start`` itself where the first stage does not converge (or the result misses ``orientation``); else the
-        last stage's posture; ``objective`` the displacement plus effort plus line term there.
+        The last converged stage's posture (a stage that does not converge is skipped), ``start`` itself where
+        none converges or the result misses ``orientation``; ``objective`` the displacement plus effort plus line
+        term there.
     """
     began = time.perf_counter()
     origin = model.neutral if reference is None else np.asarray(reference, dtype=float)
@@ -366,9 +367,8 @@ def straightened_posture(
         tolerance = 1e-6 * np.sqrt(eps) if stage == len(LINE_CONTINUATION) else LINE_STAGE_TOLERANCE
         point = newton_posture(bounded, target, best, weights, tolerance, reference=origin, term=term)
         evaluations += point.evaluations
-        if not point.converged:
-            break
-        best = point.q
+        if point.converged:
+            best = point.q
     if orientation is not None and not _oriented(model, best, orientation):
         best = start
     held = line.value(best) + (0.0 if effort is None else effort.value(best))
