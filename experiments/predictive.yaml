@@ -27,6 +27,12 @@
 # * the arm keeps clear of the trunk and thighs (the clearance term, docs/scene.md; zero where the arm
 #   stays 1 cm away, so the motion is unchanged there) and of a scene's obstacles (scene=table);
 #   a predicted end posture that overlaps them is moved clear.
+# * the end posture favours a straight hand (posture_straightness, docs/predictive.md): joint jerk moves
+#   every joint on one time profile, along the straight joint-space line from rest to the end posture, so
+#   the end posture decides how the hand bows. Weighing that bow (1e4 against the posture's weighted
+#   displacement, the trunk held, the forearm's rotation within 30 deg, every joint 6 % from its limits)
+#   brings straightness within 0.10 at 6 of 11 targets (4 without) and every literature criterion at 6
+#   (4 without); posture_straightness=0 gives the end posture of least displacement.
 #   motionpred +experiment=predictive
 defaults:
   - override /path: free
