@@ -8,11 +8,12 @@ from motionpred.framework.config.loading import load_model
 from motionpred.framework.config.settings import Settings
 from motionpred.framework.errors import UserError
 from motionpred.framework.kinematics.dh import DHTable, NumpyKinematics
+from motionpred.framework.kinematics.hand_orientation import HandOrientation, hand_axis
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.results.realism import path_straightness
 from motionpred.framework.run.line_straightness import LINE_FRACTIONS, LineStraightness
 from motionpred.framework.run.pipeline import build_plugins, build_problem
-from motionpred.framework.run.posture import LINE_HELD_PARTS, predict_posture, straightened_posture
+from motionpred.framework.run.posture import LINE_HELD_PARTS, _Summed, predict_posture, straightened_posture
 from motionpred.framework.testing import composed_config, small_model
 
 #: Link length of the equal-link planar arm, cm.
@@ -99,6 +100,30 @@ def test_the_newton_hessian_equals_differences_of_the_gradient(name: str, santos
         convex = term.newton_terms(q, False)[2]
         assert np.linalg.eigvalsh(convex).min() >= -1e-10 * scale
         assert not np.allclose(convex, hessian, atol=1e-3 * scale)
+
+
+def test_summed_terms_equal_one_term_of_the_summed_weight(santos21: KinematicModel):
+    (term, q), *_ = random_terms(santos21, 3)
+    parts = [LineStraightness(santos21, term.q_init, term.target, weight) for weight in (2.0, 5.0)]
+    together = LineStraightness(santos21, term.q_init, term.target, 7.0)
+    summed = _Summed(tuple(parts))
+    assert summed.value(q) == pytest.approx(together.value(q), rel=1e-13)
+    for exact in (True, False):
+        for got, expected in zip(summed.newton_terms(q, exact), together.newton_terms(q, exact)):
+            np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-14)
+
+
+def test_a_straight_line_posture_that_misses_the_orientation_is_not_taken():
+    """With the palm held within 1 deg of where the least-displacement posture has it, the straight-line posture
+    (which turns the hand) is refused and the least-displacement posture kept."""
+    arm, a = equal_link_arm((1.0, 3.0, 1.0)), np.radians(50.0)
+    target = np.array([LINK * (1 + 2 * np.cos(a)), 0.0, 0.0])
+    plain = predict_posture(arm, target, 1e-8, weights=arm.weights).q
+    line = LineStraightness(arm, np.zeros(3), target, 1e6)
+    kept = HandOrientation(axis="fingers", direction=hand_axis(arm, plain, "fingers"), tolerance_deg=1.0)
+    assert np.array_equal(straightened_posture(arm, target, 1e-8, plain, arm.weights, line, orientation=kept).q, plain)
+    free = straightened_posture(arm, target, 1e-8, plain, arm.weights, line).q
+    assert np.abs(free - plain).max() > np.radians(2.0)
 
 
 def test_a_strong_line_weight_finds_the_posture_whose_joint_line_is_straight():

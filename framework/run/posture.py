@@ -33,7 +33,7 @@ LINE_CONTINUATION = (0.1, 1.0)
 #: The straight-line end posture keeps every joint this share of its range from its limits (beyond the realism
 #: criterion's 5 %), unless the least-displacement posture lies nearer already (it then moves no nearer).
 LINE_LIMIT_MARGIN = 0.06
-#: How near (cm) the continuation's stages before the last put the hand to the target (the last: within eps).
+#: How near (cm) the continuation's stages before the last put the hand to the target (the last: 1e-6 sqrt(eps)).
 LINE_STAGE_TOLERANCE = 1e-3
 #: The straight-line end posture keeps the joints of these body parts within this much (rad) of the posture of
 #: least displacement: the trunk where the displacement leans it (the line reshapes the arm) and the forearm's
@@ -231,10 +231,10 @@ def _newton(
     start: np.ndarray,
     w: np.ndarray,
     reference: np.ndarray,
-    effort: PostureTerm | None = None,
+    effort: StaticEffort | None = None,
 ) -> tuple[np.ndarray | None, int]:
     """Newton's posture within ``eps`` of ``target`` (None where it does not converge) and the evaluations used;
-    with ``effort``, of least displacement plus that term (the static effort, the line straightness).
+    with ``effort``, of least displacement plus static effort.
 
     The optimum of the ball constraint puts the hand on the ball's surface where
     the target's multipliers point (moving the target by ``delta`` changes the
