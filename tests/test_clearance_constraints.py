@@ -13,6 +13,7 @@ from motionpred.framework.errors import UserError
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import REGISTRY
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory
+from motionpred.framework.run.clear_posture import CLEARANCE_AIM, CLEARANCE_SHARPNESS
 from motionpred.framework.run.pipeline import build_plugins, build_problem, run
 from motionpred.framework.scene.clearance import ClearanceGeometry
 from motionpred.framework.scene.clearance_constraints import REACH, clearance_rows
@@ -182,10 +183,14 @@ def test_over_the_table_the_constraints_keep_clear_what_a_light_penalty_lets_in(
 
 def test_as_constraints_the_end_posture_is_moved_clear_whatever_the_weight() -> None:
     """Above scene=shelf at (45, -30, 40) the predicted end posture takes the hand 3.7 cm through the board; imposed as
-    constraints with weight 0 (a weight that plays no part then), the end posture is still moved clear (0.10 cm)."""
+    constraints with weight 0 (a weight that plays no part then), the end posture is still moved clear: 0.103 cm, at
+    least the aim (0.1 cm) and above it by less than the aggregate's bound log(1 + A) / rho for the A spheres of the
+    arm (rho = 50 / cm)."""
     overrides = ["+experiment=predictive", "scene=shelf", "target=[45,-30,40]", "solver=scipy_slsqp"]
     config = composed_config([*overrides, "objective.clearance.as_constraint=true", "objective.clearance.weight=0"])
     plugins = build_plugins(config)
     problem, _, _ = build_problem(config, plugins)
     geometry = problem.context.clearance
-    assert geometry.smallest(problem.context.q_final[None])["clearance_scene_cm"] == pytest.approx(0.1, abs=1e-4)
+    clearance = geometry.smallest(problem.context.q_final[None])["clearance_scene_cm"]
+    assert CLEARANCE_AIM - 1e-6 <= clearance <= CLEARANCE_AIM + np.log(1 + len(geometry.segment)) / CLEARANCE_SHARPNESS
+    assert clearance == pytest.approx(0.1026, abs=1e-3)
