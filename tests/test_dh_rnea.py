@@ -67,3 +67,22 @@ def test_urdf_model_gradient_by_finite_differences() -> None:
             shifted[order][:, joint] -= 2 * step
             down = np.sum(weights * dynamics.torques(*shifted), axis=1)
             np.testing.assert_allclose(gradient[:, order, joint], (up - down) / (2 * step), rtol=1e-5, atol=1e-6)
+
+
+@pytest.mark.parametrize("name", ["santos15", "santos21", "urdf_example"])
+def test_shifted_gradients_equal_the_gradients_at_the_moved_positions(name: str) -> None:
+    """The n + 1 gradients an instant of one call (the compiled kernel keeps the frames before each moved joint
+    from the variant before it) equal, bit for bit, the gradients computed afresh with each joint moved."""
+    model = load_model(name)
+    dynamics = body_dynamics(model, DEFAULT_SUBJECT, LOADS["5 kg and a push"], 1.3)
+    q, velocity, acceleration, weights = _random_samples(model, 5, seed=8)
+    step = 1e-3
+    shifted = dynamics.shifted_gradients(q, velocity, acceleration, weights, step)
+    assert shifted.shape == (5, model.dof + 1, 3, model.dof)
+    np.testing.assert_array_equal(shifted[:, 0], dynamics.weighted_gradient(q, velocity, acceleration, weights)[1])
+    for joint in range(model.dof):
+        moved = q.copy()
+        moved[:, joint] += step
+        _, expected = dynamics.weighted_gradient(moved, velocity, acceleration, weights)
+        np.testing.assert_array_equal(shifted[:, joint + 1], expected)
+        assert not np.allclose(shifted[:, joint + 1, 0], shifted[:, 0, 0], rtol=1e-9, atol=0)

@@ -152,6 +152,29 @@ class InverseDynamics:
             q.shape[0], 3, q.shape[1]
         )
 
+    def shifted_gradients(
+        self, q: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray, weights: np.ndarray, step: float
+    ) -> np.ndarray:
+        """The gradient of ``sum_i w_i tau_i`` in each instant's samples (q, q', q'') at the samples and with each
+        joint's position moved by ``step`` in turn, shape (T, n + 1, 3, n): ``[:, 0]`` as
+        :meth:`weighted_gradient`'s, ``[:, j + 1]`` with q_j + step (rad, or cm), weights (T, n) fixed.
+
+        A DH chain's n + 1 gradients an instant come from one call of the compiled kernel; a URDF model's from
+        Pinocchio's derivatives at the n + 1 shifted copies of the samples.
+        """
+        count, n = q.shape
+        if self.compiled is not None:
+            units = self._si * np.array([1.0, 1.0 / self.duration, 1.0 / self.duration**2])[:, None]  # (3, n)
+            position, speed, accel = self.physical(q, velocity, acceleration)
+            return self.compiled.shifted_gradients(position, speed, accel, weights, (q + step) * self._si) * units
+        _, gradient = self.weighted_gradient(q, velocity, acceleration, weights)
+        shifted = np.broadcast_to(q, (n, count, n)).copy()
+        shifted[np.arange(n), :, np.arange(n)] += step  # batch j: joint j moved at every instant
+        _, moved = self.weighted_gradient(
+            shifted.reshape(n * count, n), *(np.tile(x, (n, 1)) for x in (velocity, acceleration, weights))
+        )
+        return np.concatenate([gradient[:, None], moved.reshape(n, count, 3, n).transpose(1, 0, 2, 3)], axis=1)
+
     def derivatives(self, q: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray) -> TorqueDerivatives:
         """Torques (T, n) and their derivatives (T, n, 3, n) with respect to the normalized-time samples."""
         import pinocchio as pin

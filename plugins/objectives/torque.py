@@ -102,20 +102,16 @@ def _second_order_blocks(dynamics: InverseDynamics, q: np.ndarray, weights: np.n
         d^2 (w.tau) / dq'_j dq'_k = A_jk + A_kj - D_j (d M_jk / d q along w / D),
 
     ``A_jk = d (M^T w)_j / d q_k`` (the q''-q block) and D the model-to-SI unit of each joint.
-    So forward differences of the gradient of w.tau (:meth:`InverseDynamics.weighted_gradient`, one
-    reverse sweep) in each joint's position (step ``step``) give the q columns (the q-q, q'-q and
-    q''-q blocks), a central difference of M along w / D the rest: n + 1 gradients and two mass
-    matrices, where differences of the full first derivatives in q and q' would take 2 n Jacobians.
+    So forward differences of the gradient of w.tau in each joint's position (step ``step``) give the
+    q columns (the q-q, q'-q and q''-q blocks), a central difference of M along w / D the rest: n + 1
+    gradients (one reverse sweep each, all of an instant in one compiled call,
+    :meth:`InverseDynamics.shifted_gradients`) and two mass matrices, where differences of the full
+    first derivatives in q and q' would take 2 n Jacobians.
     """
     count, n = weights.shape
-    _, gradient = dynamics.weighted_gradient(q[0], q[1], q[2], weights)  # (T, 3, n)
-    shifted = np.broadcast_to(q[0], (n, count, n)).copy()
-    shifted[np.arange(n), :, np.arange(n)] += step  # batch j: joint j moved at every instant
-    _, moved = dynamics.weighted_gradient(
-        shifted.reshape(n * count, n), *(np.tile(x, (n, 1)) for x in (q[1], q[2], weights))
-    )
+    gradients = dynamics.shifted_gradients(q[0], q[1], q[2], weights, step)  # (T, n + 1, 3, n)
     blocks = np.zeros((count, 3, n, 3, n))
-    blocks[:, :, :, 0, :] = ((moved.reshape(n, count, 3, n) - gradient) / step).transpose(1, 2, 3, 0)
+    blocks[:, :, :, 0, :] = ((gradients[:, 1:] - gradients[:, :1]) / step).transpose(0, 2, 3, 1)
     position = blocks[:, 0, :, 0, :]
     position[...] = 0.5 * (position + position.transpose(0, 2, 1))
     blocks[:, 0, :, 1:, :] = blocks[:, 1:, :, 0, :].transpose(0, 3, 1, 2)  # the q'-q and q''-q blocks mirrored
