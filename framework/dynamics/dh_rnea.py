@@ -164,7 +164,7 @@ def rnea_gradients(
         for variant in range(variants):
             q_row[:] = q[t]
             start = 0
-            if variant > 0:  # joint j's position shifted: frames 0..j as in the previous variant (j - 1 shifted)
+            if variant > 0:  # joint j's position shifted: frames 0..j and bodies 0..j-2 as in the previous variant
                 q_row[variant - 1] = shifted_q[t, variant - 1]
                 start = max(variant - 2, 0)
             _frames(theta, d, a, cos_alpha, sin_alpha, prismatic, base, q_row, rotations, origins, start)
@@ -194,9 +194,9 @@ def rnea_gradients(
                 hand[i] = origins[n, i]
                 for j in range(3):
                     hand[i] += rotations[n, i, j] * tool[j]
-            # forward sweep
+            # forward sweep (bodies before ``start`` as in the previous variant)
             accel_o[0, 0], accel_o[0, 1], accel_o[0, 2] = 0.0, 0.0, gravity
-            for k in range(n):
+            for k in range(start, n):
                 v, acc = qd[t, k], qdd[t, k]
                 for i in range(3):
                     omega[k + 1, i] = omega[k, i]

@@ -108,13 +108,10 @@ def _second_order_blocks(dynamics: InverseDynamics, q: np.ndarray, weights: np.n
     :meth:`InverseDynamics.shifted_gradients`) and two mass matrices, where differences of the full
     first derivatives in q and q' would take 2 n Jacobians.
     """
-    count, n = weights.shape
+    from motionpred.framework.dynamics.second_order import second_order_blocks  # numba: runs with dynamics only
+
+    count = weights.shape[0]
     gradients = dynamics.shifted_gradients(q[0], q[1], q[2], weights, step)  # (T, n + 1, 3, n)
-    blocks = np.zeros((count, 3, n, 3, n))
-    blocks[:, :, :, 0, :] = ((gradients[:, 1:] - gradients[:, :1]) / step).transpose(0, 2, 3, 1)
-    position = blocks[:, 0, :, 0, :]
-    position[...] = 0.5 * (position + position.transpose(0, 2, 1))
-    blocks[:, 0, :, 1:, :] = blocks[:, 1:, :, 0, :].transpose(0, 3, 1, 2)  # the q'-q and q''-q blocks mirrored
     unit = np.where(dynamics.model.revolute, 1.0, CM)
     direction = weights / unit  # (T, n): w / D, per unit of the samples
     largest = np.abs(direction).max(axis=1, keepdims=True)
@@ -122,10 +119,7 @@ def _second_order_blocks(dynamics: InverseDynamics, q: np.ndarray, weights: np.n
     moved_mass = dynamics.mass_matrices(np.concatenate([q[0] + spacing * direction, q[0] - spacing * direction]))
     spacing = np.where(spacing > 0.0, spacing, 1.0)[:, :, None]
     along = (moved_mass[:count] - moved_mass[count:]) / (2.0 * spacing)  # d M / d q along w / D, (T, n, n)
-    mixed = blocks[:, 2, :, 0, :]  # A
-    velocity = mixed + mixed.transpose(0, 2, 1) - unit[None, :, None] * along
-    blocks[:, 1, :, 1, :] = 0.5 * (velocity + velocity.transpose(0, 2, 1))
-    return blocks
+    return second_order_blocks(gradients, float(step), unit, along)
 
 
 @register("objective", "torque_change")
