@@ -44,8 +44,8 @@ class Torque(Objective):
     its q-q block, converged worse than Gauss-Newton (459, 1549 iterations).
     ``exact_hessian: false`` keeps Gauss-Newton only.
 
-    That Hessian takes about 40 times the gradient's time (n + 1 adjoint sweeps an
-    instant); the problem computes it at every ``hessian_every``-th request of a solve
+    That Hessian takes about 35 times the gradient's time (n + 1 adjoint sweeps an
+    instant, in one compiled call); the problem computes it at every ``hessian_every``-th request of a solve
     only and reuses the last one in between (:attr:`Objective.hessian_every`: Shamanskii's
     lagged Newton method). On the seed's example every 8th iteration took 87 iterations
     against 67 with a fresh Hessian at each, 11 Hessians instead of 67.
