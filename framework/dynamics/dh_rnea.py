@@ -5,7 +5,10 @@ of ``phi = sum_i w_i tau_i`` with respect to each instant's joint positions,
 velocities and accelerations (T, 3, n): one forward and one backward sweep of
 Newton-Euler and their adjoint, O(n) per instant, where the full Jacobian
 takes n such sweeps. The torque objective's value and gradient, and the
-differences of that gradient its Hessian takes, need no more.
+differences of that gradient its Hessian takes, need no more: the n + 1
+gradients an instant of those differences (at the instant's positions and with
+each joint moved in turn) come from one call, each keeping the frames and the
+forward sweep of the bodies before its joint from the one before it.
 
 Newton-Euler in the base frame (SI units: m, rad, kg; gravity 9.81 m/s^2 along
 -z as the base's upward acceleration). Joint k turns about (slides along) the z
