@@ -44,8 +44,8 @@ class Torque(Objective):
     its q-q block, converged worse than Gauss-Newton (459, 1549 iterations).
     ``exact_hessian: false`` keeps Gauss-Newton only.
 
-    That Hessian takes about 40 times the gradient's time (n + 1 adjoint sweeps an
-    instant); the problem computes it at every ``hessian_every``-th request of a solve
+    That Hessian takes about 35 times the gradient's time (n + 1 adjoint sweeps an
+    instant, in one compiled call); the problem computes it at every ``hessian_every``-th request of a solve
     only and reuses the last one in between (:attr:`Objective.hessian_every`: Shamanskii's
     lagged Newton method). On the seed's example every 8th iteration took 87 iterations
     against 67 with a fresh Hessian at each, 11 Hessians instead of 67.
@@ -102,23 +102,16 @@ def _second_order_blocks(dynamics: InverseDynamics, q: np.ndarray, weights: np.n
         d^2 (w.tau) / dq'_j dq'_k = A_jk + A_kj - D_j (d M_jk / d q along w / D),
 
     ``A_jk = d (M^T w)_j / d q_k`` (the q''-q block) and D the model-to-SI unit of each joint.
-    So forward differences of the gradient of w.tau (:meth:`InverseDynamics.weighted_gradient`, one
-    reverse sweep) in each joint's position (step ``step``) give the q columns (the q-q, q'-q and
-    q''-q blocks), a central difference of M along w / D the rest: n + 1 gradients and two mass
-    matrices, where differences of the full first derivatives in q and q' would take 2 n Jacobians.
+    So forward differences of the gradient of w.tau in each joint's position (step ``step``) give the
+    q columns (the q-q, q'-q and q''-q blocks), a central difference of M along w / D the rest: n + 1
+    gradients (one reverse sweep each, all of an instant in one compiled call,
+    :meth:`InverseDynamics.shifted_gradients`) and two mass matrices, where differences of the full
+    first derivatives in q and q' would take 2 n Jacobians.
     """
-    count, n = weights.shape
-    _, gradient = dynamics.weighted_gradient(q[0], q[1], q[2], weights)  # (T, 3, n)
-    shifted = np.broadcast_to(q[0], (n, count, n)).copy()
-    shifted[np.arange(n), :, np.arange(n)] += step  # batch j: joint j moved at every instant
-    _, moved = dynamics.weighted_gradient(
-        shifted.reshape(n * count, n), *(np.tile(x, (n, 1)) for x in (q[1], q[2], weights))
-    )
-    blocks = np.zeros((count, 3, n, 3, n))
-    blocks[:, :, :, 0, :] = ((moved.reshape(n, count, 3, n) - gradient) / step).transpose(1, 2, 3, 0)
-    position = blocks[:, 0, :, 0, :]
-    position[...] = 0.5 * (position + position.transpose(0, 2, 1))
-    blocks[:, 0, :, 1:, :] = blocks[:, 1:, :, 0, :].transpose(0, 3, 1, 2)  # the q'-q and q''-q blocks mirrored
+    from motionpred.framework.dynamics.second_order import second_order_blocks  # numba: runs with dynamics only
+
+    count = weights.shape[0]
+    gradients = dynamics.shifted_gradients(q[0], q[1], q[2], weights, step)  # (T, n + 1, 3, n)
     unit = np.where(dynamics.model.revolute, 1.0, CM)
     direction = weights / unit  # (T, n): w / D, per unit of the samples
     largest = np.abs(direction).max(axis=1, keepdims=True)
@@ -126,10 +119,7 @@ def _second_order_blocks(dynamics: InverseDynamics, q: np.ndarray, weights: np.n
     moved_mass = dynamics.mass_matrices(np.concatenate([q[0] + spacing * direction, q[0] - spacing * direction]))
     spacing = np.where(spacing > 0.0, spacing, 1.0)[:, :, None]
     along = (moved_mass[:count] - moved_mass[count:]) / (2.0 * spacing)  # d M / d q along w / D, (T, n, n)
-    mixed = blocks[:, 2, :, 0, :]  # A
-    velocity = mixed + mixed.transpose(0, 2, 1) - unit[None, :, None] * along
-    blocks[:, 1, :, 1, :] = 0.5 * (velocity + velocity.transpose(0, 2, 1))
-    return blocks
+    return second_order_blocks(gradients, float(step), unit, along)
 
 
 @register("objective", "torque_change")
