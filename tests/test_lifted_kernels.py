@@ -112,3 +112,29 @@ def test_the_python_callable_cholesky_solve_solves() -> None:
     factor = np.asfortranarray(np.linalg.cholesky(matrix))
     rhs = rng.normal(size=9)
     np.testing.assert_allclose(lifted_kernels.cholesky_solve(factor, rhs), np.linalg.solve(matrix, rhs), rtol=1e-12)
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_joint_matrices_add_the_contracted_hand_hessian_to_the_gauss_newton_terms(compiled: bool) -> None:
+    """``C_j + s_j J^T J + o_j u u^T`` with u = J^T sigma and C_j the numpy model's hand Hessian (``fk_hessian``)
+    contracted with the weights: in one pass from the DH chain's joint axes (compiled) or from the numpy model's
+    Hessian; zero curvature where no weights are given."""
+    problem = small_problem(n_time=7, eps=1e-2, seed=None)
+    lifted = LiftedProblem(problem, compiled=compiled)
+    rng = np.random.default_rng(11)
+    z = problem.maps.z0 + 0.05 * rng.standard_normal(problem.n_design)
+    _, jacobian, chain = lifted.hand_jacobians(z)
+    count = problem.n_time
+    weights, sigma = rng.normal(size=(count, 3)), rng.normal(size=(count, 3))
+    scalar, outer = rng.random(count), rng.random(count)
+    u = np.einsum("tai,ta->ti", jacobian, sigma)
+    gauss_newton = scalar[:, None, None] * np.einsum("tai,taj->tij", jacobian, jacobian) + outer[:, None, None] * (
+        u[:, :, None] * u[:, None, :]
+    )
+    hessian = problem.model.fk_hessian(lifted.postures(z), weights)
+    np.testing.assert_allclose(
+        lifted.joint_matrices(chain, jacobian, weights, sigma, scalar, outer), hessian + gauss_newton, atol=1e-6
+    )
+    np.testing.assert_allclose(
+        lifted.joint_matrices(chain, jacobian, None, sigma, scalar, outer), gauss_newton, rtol=1e-13, atol=1e-12
+    )

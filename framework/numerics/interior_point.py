@@ -31,7 +31,7 @@ parameter follows IPOPT's monotone rule.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
@@ -210,6 +210,7 @@ class _Solver:
         self.upper = lifted.upper + relax * np.maximum(1.0, np.abs(lifted.upper))
         self.rows = lifted.limit_rows
         self.limits = lifted.limit_bound + relax * np.maximum(1.0, np.abs(lifted.limit_bound))
+        self.no_limits = np.zeros(lifted.n_design)  # the sampled limits' terms in z where there are none (read only)
         self.evaluations = 0
         self.delta_last = 0.0
         self.acceptable: tuple[_Iterate, int] | None = None  # the last acceptable iterate and its iteration
@@ -288,7 +289,7 @@ class _Solver:
         Returns the dual and primal part, the complementarity products and their scale s_c;
         :func:`_barrier_error` gives the error of the barrier problem for a mu.
         """
-        extra = self.rows.T @ it.nu if self.rows.shape[0] else np.zeros(it.z.shape[0])
+        extra = self.rows.T @ it.nu if self.rows.shape[0] else self.no_limits
         dual, primal, multipliers, count, bound_sum, bound_count, products = lifted_kernels.optimality_parts(
             point.linearization, extra, point.hand, self.lifted.path, it.state, it.gaps
         )
@@ -337,12 +338,14 @@ class _Solver:
             _add_to_diagonal(base, diagonal)
             if limits is not None:
                 base += limits
-        curvature = lifted.contracted_hessians(point.chain, point.jacobian, it.state.y)
         sigma_w = it.state.v / (self.bound - it.state.w)
         count = it.state.w.shape[0]
-        matrix0 = base + pull_back(
-            lifted.joint_matrices(curvature, point.jacobian, it.state.sigma, 2.0 * it.state.eta, 4.0 * sigma_w)
+        matrix0 = pull_back(
+            lifted.joint_matrices(
+                point.chain, point.jacobian, it.state.y, it.state.sigma, 2.0 * it.state.eta, 4.0 * sigma_w
+            )
         )
+        matrix0 += base
         regularization = None
         delta = 0.0
         while True:
@@ -350,11 +353,7 @@ class _Solver:
                 if regularization is None:
                     regularization = pull_back(
                         lifted.joint_matrices(
-                            np.zeros(curvature.shape),
-                            point.jacobian,
-                            it.state.sigma,
-                            np.ones(count),
-                            np.full(count, 4.0),
+                            point.chain, point.jacobian, None, it.state.sigma, np.ones(count), np.full(count, 4.0)
                         )
                     )
                     if order is not None:
@@ -391,7 +390,7 @@ class _Solver:
         """The Newton direction for the given constraint residuals (the current ones, or a second-order
         correction's)."""
         slack = it.slack
-        extra = -(self.rows.T @ (mu / slack)) if self.rows.shape[0] else np.zeros(it.z.shape[0])
+        extra = -(self.rows.T @ (mu / slack)) if self.rows.shape[0] else self.no_limits
         dz, d_sigma, dw, dy, d_eta, dv, dz_lower, dz_upper = lifted_kernels.newton_direction(
             system,
             it.state,
@@ -692,7 +691,9 @@ class _Solver:
             k,
         )
         nu = np.clip(it.nu, mu / (k * slack), k * mu / slack) if slack.size else it.nu
-        return replace(it, state=it.state._replace(v=v, z_lower=z_lower, z_upper=z_upper), nu=nu)
+        state = it.state
+        state = LiftedState(state.sigma, state.w, state.y, state.eta, v, z_lower, z_upper)
+        return _Iterate(it.z, state, nu, gaps, slack)
 
     # ---------------------------------------------------------------- restoration
 
@@ -813,9 +814,9 @@ def _band_cholesky(band: np.ndarray) -> np.ndarray | None:
 
 
 def _add_to_diagonal(matrix: np.ndarray, values: np.ndarray | float) -> None:
-    """``matrix[i, i] += values[i]`` in place, for a square matrix."""
-    diagonal = np.arange(matrix.shape[0])
-    matrix[diagonal, diagonal] += values
+    """``matrix[i, i] += values[i]`` in place, for a square matrix (through a strided view of its diagonal)."""
+    diagonal = np.einsum("ii->i", matrix)
+    diagonal += values
 
 
 def _barrier_error(error: tuple[float, np.ndarray, float], mu: float) -> float:

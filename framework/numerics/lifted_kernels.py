@@ -105,34 +105,59 @@ class OptimalityParts(NamedTuple):
 
 
 @kernel
-def joint_matrices(curvature, jacobian, sigma, scalar, outer):  # pragma: no cover - compiled
+def joint_matrices(curvature, prismatic, axes, weights, jacobian, sigma, scalar, outer):  # pragma: no cover - compiled
     """Per instant ``C_j + scalar_j J_j^T J_j + outer_j u_j u_j^T`` with ``u_j = J_j^T sigma_j``, shape (T, n, n),
-    written over ``curvature`` (C), which is returned.
+    in one pass.
+
+    ``C_j`` is ``curvature`` where given (then overwritten and returned), else the DH chain's hand Hessian
+    contracted with ``weights`` from its joint axes, as
+    :func:`motionpred.framework.numerics.dh_numba.contracted_hessians` computes it: ``(w_j x z_i) . J_j[:, k]``
+    for i <= k, zero for a prismatic joint i. numba compiles a kernel for each type of ``curvature`` and prunes
+    the other branch.
 
     Parameters
     ----------
-    curvature : ndarray, shape (T, n, n)
+    curvature : ndarray, shape (T, n, n), or None
         Symmetric; overwritten.
+    prismatic : ndarray, shape (n,), bool
+    axes : ndarray, shape (T, n, 3)
+        The joint axes of :func:`motionpred.framework.numerics.dh_numba.hand_jacobians` (unread where
+        ``curvature`` is given).
+    weights : ndarray, shape (T, 3)
+        The multipliers the hand Hessian is contracted with (unread where ``curvature`` is given).
     jacobian : ndarray, shape (T, 3, n)
     sigma : ndarray, shape (T, 3)
     scalar, outer : ndarray, shape (T,)
     """
     count, _, n = jacobian.shape
+    if curvature is None:
+        out = np.empty((count, n, n))
+    else:
+        out = curvature
     u = np.zeros(n)
     for t in range(count):
         for i in range(n):
             u[i] = jacobian[t, 0, i] * sigma[t, 0] + jacobian[t, 1, i] * sigma[t, 1] + jacobian[t, 2, i] * sigma[t, 2]
         for i in range(n):
+            c0 = c1 = c2 = 0.0  # w_j x z_i
+            if curvature is None and not prismatic[i]:
+                c0 = weights[t, 1] * axes[t, i, 2] - weights[t, 2] * axes[t, i, 1]
+                c1 = weights[t, 2] * axes[t, i, 0] - weights[t, 0] * axes[t, i, 2]
+                c2 = weights[t, 0] * axes[t, i, 1] - weights[t, 1] * axes[t, i, 0]
             for j in range(i, n):
                 product = (
                     jacobian[t, 0, i] * jacobian[t, 0, j]
                     + jacobian[t, 1, i] * jacobian[t, 1, j]
                     + jacobian[t, 2, i] * jacobian[t, 2, j]
                 )
-                value = curvature[t, i, j] + scalar[t] * product + outer[t] * u[i] * u[j]
-                curvature[t, i, j] = value
-                curvature[t, j, i] = value
-    return curvature
+                if curvature is None:
+                    base = c0 * jacobian[t, 0, j] + c1 * jacobian[t, 1, j] + c2 * jacobian[t, 2, j]
+                else:
+                    base = curvature[t, i, j]
+                value = base + scalar[t] * product + outer[t] * u[i] * u[j]
+                out[t, i, j] = value
+                out[t, j, i] = value
+    return out
 
 
 @inner_kernel

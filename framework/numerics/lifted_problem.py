@@ -99,6 +99,7 @@ class LiftedProblem:
         self.kinematics = (
             CompiledDHKinematics(table) if isinstance(table, DHTable) and compiled else _ModelKinematics(problem.model)
         )
+        self._prismatic = np.ascontiguousarray(table.prismatic if self.compiled else [], dtype=np.bool_)
         # products of basis entries per instant, (T, m * m), for pulling joint-space matrices back to z
         self._basis_pairs = np.einsum("tk,th->tkh", self.basis, self.basis).reshape(self.n_time, -1)
         active = [term for term in problem.objectives if term.minimized]
@@ -152,11 +153,31 @@ class LiftedProblem:
         return lifted_kernels.jacobian_times(jacobian, np.ascontiguousarray(step), self.basis)
 
     def joint_matrices(
-        self, curvature: np.ndarray, jacobian: np.ndarray, sigma: np.ndarray, scalar: np.ndarray, outer: np.ndarray
+        self,
+        chain: np.ndarray,
+        jacobian: np.ndarray,
+        weights: np.ndarray | None,
+        sigma: np.ndarray,
+        scalar: np.ndarray,
+        outer: np.ndarray,
     ) -> np.ndarray:
-        """``C_j + scalar_j J_j^T J_j + outer_j (J_j^T sigma_j)(J_j^T sigma_j)^T``, shape (T, n, n), written over
-        ``curvature`` (C, symmetric), which is returned."""
-        return lifted_kernels.joint_matrices(curvature, jacobian, np.ascontiguousarray(sigma), scalar, outer)
+        """``C_j + scalar_j J_j^T J_j + outer_j (J_j^T sigma_j)(J_j^T sigma_j)^T``, shape (T, n, n), with C_j the
+        hand Hessian contracted with ``weights`` (T, 3) (:meth:`contracted_hessians`), or zero where ``weights`` is
+        None, from the chain and Jacobians (T, 3, n) that :meth:`hand_jacobians` gave at the point. The compiled
+        DH kernels contract the Hessian in the same pass."""
+        sigma = np.ascontiguousarray(sigma)
+        if self.compiled:
+            weights = np.zeros((self.n_time, 3)) if weights is None else np.ascontiguousarray(weights)
+            return lifted_kernels.joint_matrices(None, self._prismatic, chain, weights, jacobian, sigma, scalar, outer)
+        curvature = (
+            np.zeros((self.n_time, self.n_joints, self.n_joints))
+            if weights is None
+            else self.contracted_hessians(chain, jacobian, weights)
+        )
+        unread = np.zeros((0, 0, 3))
+        return lifted_kernels.joint_matrices(
+            curvature, self._prismatic, unread, np.zeros((0, 3)), jacobian, sigma, scalar, outer
+        )
 
     def pull_back(self, matrices: np.ndarray) -> np.ndarray:
         """``sum_j Phi_j^T M_j Phi_j``, shape (N, N), for joint-space matrices M (T, n, n).
