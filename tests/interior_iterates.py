@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 from motionpred.framework.numerics.interior_point import _Iterate, _Solver
 
@@ -19,4 +17,4 @@ def random_interior_iterate(solver: _Solver, z0: np.ndarray, seed: int = 11) -> 
     eta = 1.0 + rng.random(state.eta.shape)
     sigma = rng.normal(scale=0.002, size=state.sigma.shape)
     w = np.full(state.w.shape, 0.5 * solver.lifted.eps)
-    return replace(it, state=state._replace(y=y, eta=eta, sigma=sigma, w=w))
+    return it._replace(state=state._replace(y=y, eta=eta, sigma=sigma, w=w))

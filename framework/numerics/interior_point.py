@@ -32,7 +32,7 @@ parameter follows IPOPT's monotone rule.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, NamedTuple
 
 import numpy as np
 from motionpred.framework.numerics import lifted_kernels
@@ -115,11 +115,11 @@ class InteriorPointOptions:
     restoration_shrink: float = 0.9
 
 
-@dataclass(frozen=True)
-class _Iterate:
+class _Iterate(NamedTuple):
     """Primal and dual variables: z (N,), the offsets, slacks and their multipliers with the bound duals
     (``state``, as the kernels take them) and the sampled limits' duals nu (L,); ``gaps`` and ``slack`` (L,) are
-    z's distances to its bounds and the limits' slacks (:meth:`_Solver._gaps`)."""
+    z's distances to its bounds and the limits' slacks (:meth:`_Solver._gaps`). This and the other records of a
+    run are named tuples: a few hundred are built per solve, at a third of a frozen dataclass's cost."""
 
     z: np.ndarray
     state: LiftedState
@@ -128,8 +128,7 @@ class _Iterate:
     slack: np.ndarray
 
 
-@dataclass(frozen=True)
-class _Point:
+class _Point(NamedTuple):
     """What is evaluated at a primal point: hand (T, 3) cm, Jacobian (T, 3, n), the chain the hand Hessian needs,
     objective and gradient (N,) with the basis (T, m), as the kernels take them (``linearization``)."""
 
@@ -145,8 +144,7 @@ class _Point:
         return self.linearization.gradient
 
 
-@dataclass(frozen=True)
-class _Step:
+class _Step(NamedTuple):
     """A Newton direction of every variable."""
 
     z: np.ndarray
@@ -211,6 +209,7 @@ class _Solver:
         self.rows = lifted.limit_rows
         self.limits = lifted.limit_bound + relax * np.maximum(1.0, np.abs(lifted.limit_bound))
         self.no_limits = np.zeros(lifted.n_design)  # the sampled limits' terms in z where there are none (read only)
+        self.no_slack = np.zeros(0)  # the slacks and duals of no sampled limits (read only)
         self.evaluations = 0
         self.delta_last = 0.0
         self.acceptable: tuple[_Iterate, int] | None = None  # the last acceptable iterate and its iteration
@@ -262,7 +261,7 @@ class _Solver:
     def _gaps(self, z: np.ndarray) -> tuple[BoundGaps, np.ndarray]:
         """Distances to the bounds (1 where none) and slacks of the sampled limits (L,)."""
         lower_gap, upper_gap = lifted_kernels.bound_gaps(z, self.lower, self.upper, self.has_lower, self.has_upper)
-        slack = self.limits - self.rows @ z if self.rows.shape[0] else np.zeros(0)
+        slack = self.limits - self.rows @ z if self.rows.shape[0] else self.no_slack
         return BoundGaps(lower_gap, upper_gap, self.has_lower, self.has_upper, self.bound), slack
 
     def _residuals(self, it: _Iterate, point: _Point) -> tuple[np.ndarray, np.ndarray]:
@@ -401,7 +400,7 @@ class _Solver:
             np.ascontiguousarray(hand_residual),
             np.ascontiguousarray(ball_residual),
         )
-        d_nu = mu / slack - it.nu + it.nu / slack * (self.rows @ dz) if self.rows.shape[0] else np.zeros(0)
+        d_nu = mu / slack - it.nu + it.nu / slack * (self.rows @ dz) if self.rows.shape[0] else self.no_slack
         return _Step(dz, d_sigma, dw, dy, d_eta, dv, dz_lower, dz_upper, d_nu)
 
     def _max_primal(self, it: _Iterate, step: _Step, tau: float) -> float:
