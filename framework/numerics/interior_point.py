@@ -582,10 +582,12 @@ class _Solver:
         alpha = alpha_max
         first = True
         while alpha >= alpha_min:
-            trial = self._moved(it, step, alpha, alpha_dual)
+            trial = self._moved(it, step, alpha)
             trial_point = self._evaluate(trial.z)
             kind = self._acceptable(trial, trial_point, mu, theta, phi, slope, alpha, filter_, theta_min)
-            if kind is None and first and self._theta(trial, trial_point) >= theta:
+            if kind is not None:
+                trial = self._with_duals(trial, it, step, alpha, alpha_dual)
+            elif first and self._theta(trial, trial_point) >= theta:
                 corrected = self._second_order(
                     it, point, mu, tau, system, step, alpha, trial, trial_point, theta, phi, slope, filter_, theta_min
                 )
@@ -649,29 +651,43 @@ class _Solver:
             hand_soc, ball_soc = alpha * hand_soc + trial_hand, alpha * ball_soc + trial_ball
             corrected = self._direction(it, point, mu, system, hand_soc, ball_soc)
             alpha_soc = self._max_primal(it, corrected, tau)
-            trial = self._moved(it, corrected, alpha_soc, self._max_dual(it, corrected, tau))
+            trial = self._moved(it, corrected, alpha_soc)
             trial_point = self._evaluate(trial.z)
             kind = self._acceptable(trial, trial_point, mu, theta, phi, slope, alpha, filter_, theta_min)
             if kind is not None:
-                return trial, trial_point, kind
+                return (
+                    self._with_duals(trial, it, corrected, alpha_soc, self._max_dual(it, corrected, tau)),
+                    trial_point,
+                    kind,
+                )
             trial_theta = self._theta(trial, trial_point)
             if trial_theta > o.kappa_soc * previous:
                 return None
             previous, alpha = trial_theta, alpha_soc
         return None
 
-    def _moved(self, it: _Iterate, step: _Step, alpha: float, alpha_dual: float) -> _Iterate:
+    def _moved(self, it: _Iterate, step: _Step, alpha: float) -> _Iterate:
+        """A trial point: z, the offsets and the slacks moved by ``alpha`` along the step, the multipliers still
+        those of ``it`` (what the acceptance test reads is primal); :meth:`_with_duals` moves them where the
+        trial is accepted."""
         z, state = it.z + alpha * step.z, it.state
+        moved = state._replace(sigma=state.sigma + alpha * step.sigma, w=state.w + alpha * step.w)
+        return _Iterate(z, moved, it.nu, *self._gaps(z))
+
+    def _with_duals(self, trial: _Iterate, it: _Iterate, step: _Step, alpha: float, alpha_dual: float) -> _Iterate:
+        """The accepted trial of :meth:`_moved` with the multipliers moved too: y and eta by ``alpha``, the bound
+        multipliers by ``alpha_dual``."""
+        state, moved = it.state, trial.state
         moved = LiftedState(
-            state.sigma + alpha * step.sigma,
-            state.w + alpha * step.w,
+            moved.sigma,
+            moved.w,
             state.y + alpha * step.y,
             state.eta + alpha * step.eta,
             state.v + alpha_dual * step.v,
             state.z_lower + alpha_dual * step.z_lower,
             state.z_upper + alpha_dual * step.z_upper,
         )
-        return _Iterate(z, moved, it.nu + alpha_dual * step.nu, *self._gaps(z))
+        return trial._replace(state=moved, nu=it.nu + alpha_dual * step.nu)
 
     def _safeguard(self, it: _Iterate, mu: float) -> _Iterate:
         """The iterate with each bound multiplier within a factor kappa_sigma of its primal-dual value mu / gap."""
