@@ -27,6 +27,10 @@ from motionpred.framework.problem import MotionProblem
 
 #: The accepted values of :class:`LiftedProblem`'s ``factorization``.
 FACTORIZATIONS = ("auto", "dense", "banded")
+#: From this many design variables a Hessian that couples no joints is applied by its m x m blocks; below it one
+#: BLAS matrix-vector product is the faster (84 variables: 1.9 against 2.6 us, 168: 4.4 against 2.9 us; timeit,
+#: one BLAS thread).
+BLOCKS_FROM = 128
 
 
 class _ModelKinematics:
@@ -216,12 +220,15 @@ class LiftedProblem:
 
     def _quadratic_part(self, z: np.ndarray) -> tuple[float, np.ndarray]:
         """The constant-Hessian terms' value and gradient (N,) at z, unscaled: exact from the anchor's (the
-        Hessian times the step by joint where it couples no joints, as joint displacement and jerk: n products
-        of m x m blocks instead of one of N x N)."""
+        Hessian times the step by joint where it couples no joints, as joint displacement and jerk, and z has
+        :data:`BLOCKS_FROM` entries or more: n products of m x m blocks instead of one of N x N)."""
         anchor, value, gradient, hessian = self._anchored(z)
         step = z - anchor
         blocks = self._anchor_blocks
-        curvature = hessian @ step if blocks is None else (blocks @ step.reshape(blocks.shape[0], -1, 1)).ravel()
+        if blocks is None or step.shape[0] < BLOCKS_FROM:
+            curvature = hessian @ step
+        else:
+            curvature = (blocks @ step.reshape(blocks.shape[0], -1, 1)).ravel()
         return value + gradient @ step + 0.5 * step @ curvature, gradient + curvature
 
     def objective(self, z: np.ndarray) -> tuple[float, np.ndarray]:
@@ -233,6 +240,8 @@ class LiftedProblem:
             if self._constant:
                 fixed_value, fixed_gradient = self._quadratic_part(z)
                 value, gradient = value + fixed_value, gradient + fixed_gradient
+        if self.scale == 1.0:
+            return value, gradient
         return self.scale * value, self.scale * gradient
 
     def objective_hessian(self, z: np.ndarray) -> np.ndarray:
