@@ -31,6 +31,7 @@ parameter follows IPOPT's monotone rule.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Callable, NamedTuple
 
@@ -282,10 +283,11 @@ class _Solver:
             logs += float(np.sum(np.log(slack))) if np.all(slack > 0.0) else -np.inf
         return float(point.value - mu * logs)
 
-    def _error(self, it: _Iterate, point: _Point) -> tuple[float, np.ndarray, float]:
+    def _error(self, it: _Iterate, point: _Point) -> tuple[float, float, float, float]:
         """IPOPT's scaled optimality error, in parts: ``max(dual and primal part, |products - mu| / s_c)``.
 
-        Returns the dual and primal part, the complementarity products and their scale s_c;
+        Returns the dual and primal part, the smallest and the largest complementarity product (``max |p - mu|``
+        is the larger of ``largest - mu`` and ``mu - smallest``, for any mu) and their scale s_c;
         :func:`_barrier_error` gives the error of the barrier problem for a mu.
         """
         extra = self.rows.T @ it.nu if self.rows.shape[0] else self.no_limits
@@ -299,7 +301,12 @@ class _Solver:
         s_max = 100.0
         s_dual = max(s_max, multipliers / max(count, 1)) / s_max
         s_comp = max(s_max, bound_sum / max(bound_count, 1)) / s_max
-        return max(dual / s_dual, primal), products, s_comp
+        return (
+            max(dual / s_dual, primal),
+            float(products.min(initial=np.inf)),
+            float(products.max(initial=-np.inf)),
+            s_comp,
+        )
 
     # ---------------------------------------------------------------- the Newton step
 
@@ -616,7 +623,7 @@ class _Solver:
         """ "f" (an Armijo step on the barrier function), "h" (a step that reduces either measure) or None."""
         o = self.options
         trial_theta, trial_phi = self._theta(trial, trial_point), self._phi(trial, trial_point, mu)
-        if not np.isfinite(trial_phi) or filter_.blocks(trial_theta, trial_phi):
+        if not math.isfinite(trial_phi) or filter_.blocks(trial_theta, trial_phi):
             return None
         switching = slope < 0.0 and alpha * (-slope) ** o.s_phi > o.delta_switch * theta**o.s_theta
         if theta <= theta_min and switching:
@@ -671,7 +678,15 @@ class _Solver:
         those of ``it`` (what the acceptance test reads is primal); :meth:`_with_duals` moves them where the
         trial is accepted."""
         z, state = it.z + alpha * step.z, it.state
-        moved = state._replace(sigma=state.sigma + alpha * step.sigma, w=state.w + alpha * step.w)
+        moved = LiftedState(
+            state.sigma + alpha * step.sigma,
+            state.w + alpha * step.w,
+            state.y,
+            state.eta,
+            state.v,
+            state.z_lower,
+            state.z_upper,
+        )
         return _Iterate(z, moved, it.nu, *self._gaps(z))
 
     def _with_duals(self, trial: _Iterate, it: _Iterate, step: _Step, alpha: float, alpha_dual: float) -> _Iterate:
@@ -834,10 +849,10 @@ def _add_to_diagonal(matrix: np.ndarray, values: np.ndarray | float) -> None:
     diagonal += values
 
 
-def _barrier_error(error: tuple[float, np.ndarray, float], mu: float) -> float:
+def _barrier_error(error: tuple[float, float, float, float], mu: float) -> float:
     """The optimality error of the barrier problem for ``mu``, from :meth:`_Solver._error`'s parts."""
-    others, products, s_comp = error
-    return max(others, float(np.abs(products - mu).max(initial=0.0)) / s_comp)
+    others, smallest, largest, s_comp = error
+    return max(others, max(0.0, largest - mu, mu - smallest) / s_comp)
 
 
 def _fraction_to_boundary(values: np.ndarray, steps: np.ndarray, tau: float) -> float:
