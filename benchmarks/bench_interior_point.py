@@ -26,9 +26,19 @@ scale 1 alone does not converge, once each by IPOPT and by the interior point
 (alone) at objective scales 1 and 0.1: is the failure the problem's or the
 solver's? (needs cyipopt)
 
+``--base FOLDER`` instead times the seed solve (:func:`interior_point` alone, from
+the initial guess) of this tree against the tree in ``FOLDER/motionpred``
+(``git archive REV | tar -x -C FOLDER/motionpred``) in paired turns: two worker
+processes, one per tree, take turns at ``--turns`` turns of ``--repeats`` solves
+each, so that both meet the same load; printed are each tree's iterations,
+evaluations and displacement, the medians of the turns' fastest CPU times and the
+median (and quartiles) of the per-turn ratios, which on a shared machine move far
+less than the times themselves.
+
 Run (one BLAS thread)::
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bench_interior_point.py [--repeats 7] [--no-compile] [--grid | --hard]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_interior_point.py --base FOLDER [--turns 24] [--repeats 3]
 """
 
 from __future__ import annotations
@@ -70,6 +80,26 @@ IPOPT_METHODS: dict[str, Method] = {
     "ipopt scale 0.1": ({"name": "ipopt"}, {"objective_scales": [0.1], **ALONE}),
 }
 TARGETS = [(20, -65, 0), (20, -65, 25), (35, -65, 25), (50, -40, 25), (35, -15, 0)]
+#: What a worker process of ``--base`` runs: it builds the seed problem, answers "ready" with its result, then for
+#: each number k it reads, solves k times and answers the fastest CPU time (s).
+PAIRED_WORKER = """
+import sys, time
+from motionpred.framework.numerics.interior_point import interior_point
+from motionpred.framework.numerics.lifted_problem import LiftedProblem
+from motionpred.framework.run.pipeline import build_plugins, build_problem
+from motionpred.framework.testing import composed_config
+config = composed_config([])
+problem, _, _ = build_problem(config, build_plugins(config))
+def solve():
+    began = time.process_time()
+    outcome = interior_point(LiftedProblem(problem), problem.maps.z0)
+    return time.process_time() - began, outcome
+for _ in range(2):
+    _, outcome = solve()
+print(outcome.iterations, outcome.evaluations, repr(problem.objective(outcome.z)[0]), flush=True)
+for line in sys.stdin:
+    print(min(solve()[0] for _ in range(int(line))), flush=True)
+"""
 #: What a fresh process runs to time the first solve (compilation or cache loading included).
 FIRST_SOLVE = """
 import time
@@ -197,12 +227,57 @@ def hard_targets() -> None:
                 )
 
 
+def paired_turns(base: Path, turns: int, repeats: int) -> None:
+    """The seed solve of this tree against the tree in ``base/motionpred``, in paired turns (see the module
+    docstring)."""
+    here = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+    trees = {"base": {**here, "PYTHONPATH": str(base)}, "this tree": here}
+    workers = {
+        name: subprocess.Popen(
+            [sys.executable, "-c", PAIRED_WORKER], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env
+        )
+        for name, env in trees.items()
+    }
+    times: dict[str, list[float]] = {name: [] for name in workers}
+    try:
+        for name, worker in workers.items():
+            assert worker.stdout is not None
+            iterations, evaluations, displacement = worker.stdout.readline().split()
+            print(f"{name:<10} {iterations} iterations, {evaluations} evaluations, displacement {displacement}")
+        for turn in range(turns):
+            order = list(workers.items()) if turn % 2 == 0 else list(reversed(workers.items()))
+            for name, worker in order:
+                assert worker.stdin is not None and worker.stdout is not None
+                worker.stdin.write(f"{repeats}\n")
+                worker.stdin.flush()
+                times[name].append(float(worker.stdout.readline()))
+    finally:
+        for worker in workers.values():
+            if worker.stdin is not None:
+                worker.stdin.close()
+            worker.wait()
+    ratios = [old / new for old, new in zip(times["base"], times["this tree"])]
+    quartiles = statistics.quantiles(ratios, n=4)
+    for name, values in times.items():
+        print(
+            f"{name:<10} fastest of {repeats} per turn, median over {turns} turns: {1e3 * statistics.median(values):.2f} ms CPU"
+        )
+    print(
+        f"base / this tree per turn: median {statistics.median(ratios):.3f} (quartiles {quartiles[0]:.3f}-"
+        f"{quartiles[2]:.3f})"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=7, help="timed solves per start (default 7)")
+    parser.add_argument(
+        "--repeats", type=int, help="timed solves per start (default 7); with --base, per turn (default 3)"
+    )
     parser.add_argument("--no-compile", action="store_true", help="skip the compile-time measurement")
     parser.add_argument("--grid", action="store_true", help="the 27-target objective-scale study instead")
     parser.add_argument("--hard", action="store_true", help="IPOPT on the targets where the interior point fails")
+    parser.add_argument("--base", type=Path, help="the seed solve against the tree in FOLDER/motionpred, in turns")
+    parser.add_argument("--turns", type=int, default=24, help="with --base: paired turns (default 24)")
     args = parser.parse_args()
     print(
         f"load average {', '.join(f'{v:.2f}' for v in os.getloadavg())}; "
@@ -214,6 +289,11 @@ def main() -> None:
     if args.hard:
         hard_targets()
         return
+    if args.base is not None:
+        paired_turns(args.base, args.turns, args.repeats or 3)
+        print(f"load average at the end {', '.join(f'{v:.2f}' for v in os.getloadavg())}")
+        return
+    args.repeats = args.repeats or 7
     if not args.no_compile:
         print("numba compile time (a fresh process, the small test problem):")
         compile_times()
