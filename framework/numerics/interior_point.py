@@ -721,9 +721,8 @@ class _Solver:
             k,
         )
         nu = np.clip(it.nu, mu / (k * slack), k * mu / slack) if slack.size else it.nu
-        state = it.state
-        state = LiftedState(state.sigma, state.w, state.y, state.eta, v, z_lower, z_upper)
-        return _Iterate(it.z, state, nu, gaps, slack)
+        kept = it.state
+        return _Iterate(it.z, LiftedState(kept.sigma, kept.w, kept.y, kept.eta, v, z_lower, z_upper), nu, gaps, slack)
 
     # ---------------------------------------------------------------- restoration
 
