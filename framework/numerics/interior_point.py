@@ -31,8 +31,9 @@ parameter follows IPOPT's monotone rule.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
-from typing import Callable
+import math
+from dataclasses import dataclass
+from typing import Callable, NamedTuple
 
 import numpy as np
 from motionpred.framework.numerics import lifted_kernels
@@ -115,11 +116,11 @@ class InteriorPointOptions:
     restoration_shrink: float = 0.9
 
 
-@dataclass(frozen=True)
-class _Iterate:
+class _Iterate(NamedTuple):
     """Primal and dual variables: z (N,), the offsets, slacks and their multipliers with the bound duals
     (``state``, as the kernels take them) and the sampled limits' duals nu (L,); ``gaps`` and ``slack`` (L,) are
-    z's distances to its bounds and the limits' slacks (:meth:`_Solver._gaps`)."""
+    z's distances to its bounds and the limits' slacks (:meth:`_Solver._gaps`). This and the other records of a
+    run are named tuples: a few hundred are built per solve, at a third of a frozen dataclass's cost."""
 
     z: np.ndarray
     state: LiftedState
@@ -128,8 +129,7 @@ class _Iterate:
     slack: np.ndarray
 
 
-@dataclass(frozen=True)
-class _Point:
+class _Point(NamedTuple):
     """What is evaluated at a primal point: hand (T, 3) cm, Jacobian (T, 3, n), the chain the hand Hessian needs,
     objective and gradient (N,) with the basis (T, m), as the kernels take them (``linearization``)."""
 
@@ -145,8 +145,7 @@ class _Point:
         return self.linearization.gradient
 
 
-@dataclass(frozen=True)
-class _Step:
+class _Step(NamedTuple):
     """A Newton direction of every variable."""
 
     z: np.ndarray
@@ -210,6 +209,8 @@ class _Solver:
         self.upper = lifted.upper + relax * np.maximum(1.0, np.abs(lifted.upper))
         self.rows = lifted.limit_rows
         self.limits = lifted.limit_bound + relax * np.maximum(1.0, np.abs(lifted.limit_bound))
+        self.no_limits = np.zeros(lifted.n_design)  # the sampled limits' terms in z where there are none (read only)
+        self.no_slack = np.zeros(0)  # the slacks and duals of no sampled limits (read only)
         self.evaluations = 0
         self.delta_last = 0.0
         self.acceptable: tuple[_Iterate, int] | None = None  # the last acceptable iterate and its iteration
@@ -261,7 +262,7 @@ class _Solver:
     def _gaps(self, z: np.ndarray) -> tuple[BoundGaps, np.ndarray]:
         """Distances to the bounds (1 where none) and slacks of the sampled limits (L,)."""
         lower_gap, upper_gap = lifted_kernels.bound_gaps(z, self.lower, self.upper, self.has_lower, self.has_upper)
-        slack = self.limits - self.rows @ z if self.rows.shape[0] else np.zeros(0)
+        slack = self.limits - self.rows @ z if self.rows.shape[0] else self.no_slack
         return BoundGaps(lower_gap, upper_gap, self.has_lower, self.has_upper, self.bound), slack
 
     def _residuals(self, it: _Iterate, point: _Point) -> tuple[np.ndarray, np.ndarray]:
@@ -282,13 +283,14 @@ class _Solver:
             logs += float(np.sum(np.log(slack))) if np.all(slack > 0.0) else -np.inf
         return float(point.value - mu * logs)
 
-    def _error(self, it: _Iterate, point: _Point) -> tuple[float, np.ndarray, float]:
+    def _error(self, it: _Iterate, point: _Point) -> tuple[float, float, float, float]:
         """IPOPT's scaled optimality error, in parts: ``max(dual and primal part, |products - mu| / s_c)``.
 
-        Returns the dual and primal part, the complementarity products and their scale s_c;
+        Returns the dual and primal part, the smallest and the largest complementarity product (``max |p - mu|``
+        is the larger of ``largest - mu`` and ``mu - smallest``, for any mu) and their scale s_c;
         :func:`_barrier_error` gives the error of the barrier problem for a mu.
         """
-        extra = self.rows.T @ it.nu if self.rows.shape[0] else np.zeros(it.z.shape[0])
+        extra = self.rows.T @ it.nu if self.rows.shape[0] else self.no_limits
         dual, primal, multipliers, count, bound_sum, bound_count, products = lifted_kernels.optimality_parts(
             point.linearization, extra, point.hand, self.lifted.path, it.state, it.gaps
         )
@@ -299,7 +301,12 @@ class _Solver:
         s_max = 100.0
         s_dual = max(s_max, multipliers / max(count, 1)) / s_max
         s_comp = max(s_max, bound_sum / max(bound_count, 1)) / s_max
-        return max(dual / s_dual, primal), products, s_comp
+        return (
+            max(dual / s_dual, primal),
+            float(products.min(initial=np.inf)),
+            float(products.max(initial=-np.inf)),
+            s_comp,
+        )
 
     # ---------------------------------------------------------------- the Newton step
 
@@ -337,12 +344,14 @@ class _Solver:
             _add_to_diagonal(base, diagonal)
             if limits is not None:
                 base += limits
-        curvature = lifted.contracted_hessians(point.chain, point.jacobian, it.state.y)
         sigma_w = it.state.v / (self.bound - it.state.w)
         count = it.state.w.shape[0]
-        matrix0 = base + pull_back(
-            lifted.joint_matrices(curvature, point.jacobian, it.state.sigma, 2.0 * it.state.eta, 4.0 * sigma_w)
+        matrix0 = pull_back(
+            lifted.joint_matrices(
+                point.chain, point.jacobian, it.state.y, it.state.sigma, 2.0 * it.state.eta, 4.0 * sigma_w
+            )
         )
+        matrix0 += base
         regularization = None
         delta = 0.0
         while True:
@@ -350,11 +359,7 @@ class _Solver:
                 if regularization is None:
                     regularization = pull_back(
                         lifted.joint_matrices(
-                            np.zeros(curvature.shape),
-                            point.jacobian,
-                            it.state.sigma,
-                            np.ones(count),
-                            np.full(count, 4.0),
+                            point.chain, point.jacobian, None, it.state.sigma, np.ones(count), np.full(count, 4.0)
                         )
                     )
                     if order is not None:
@@ -391,7 +396,7 @@ class _Solver:
         """The Newton direction for the given constraint residuals (the current ones, or a second-order
         correction's)."""
         slack = it.slack
-        extra = -(self.rows.T @ (mu / slack)) if self.rows.shape[0] else np.zeros(it.z.shape[0])
+        extra = -(self.rows.T @ (mu / slack)) if self.rows.shape[0] else self.no_limits
         dz, d_sigma, dw, dy, d_eta, dv, dz_lower, dz_upper = lifted_kernels.newton_direction(
             system,
             it.state,
@@ -402,7 +407,7 @@ class _Solver:
             np.ascontiguousarray(hand_residual),
             np.ascontiguousarray(ball_residual),
         )
-        d_nu = mu / slack - it.nu + it.nu / slack * (self.rows @ dz) if self.rows.shape[0] else np.zeros(0)
+        d_nu = mu / slack - it.nu + it.nu / slack * (self.rows @ dz) if self.rows.shape[0] else self.no_slack
         return _Step(dz, d_sigma, dw, dy, d_eta, dv, dz_lower, dz_upper, d_nu)
 
     def _max_primal(self, it: _Iterate, step: _Step, tau: float) -> float:
@@ -584,10 +589,12 @@ class _Solver:
         alpha = alpha_max
         first = True
         while alpha >= alpha_min:
-            trial = self._moved(it, step, alpha, alpha_dual)
+            trial = self._moved(it, step, alpha)
             trial_point = self._evaluate(trial.z)
             kind = self._acceptable(trial, trial_point, mu, theta, phi, slope, alpha, filter_, theta_min)
-            if kind is None and first and self._theta(trial, trial_point) >= theta:
+            if kind is not None:
+                trial = self._with_duals(trial, it, step, alpha, alpha_dual)
+            elif first and self._theta(trial, trial_point) >= theta:
                 corrected = self._second_order(
                     it, point, mu, tau, system, step, alpha, trial, trial_point, theta, phi, slope, filter_, theta_min
                 )
@@ -616,7 +623,7 @@ class _Solver:
         """ "f" (an Armijo step on the barrier function), "h" (a step that reduces either measure) or None."""
         o = self.options
         trial_theta, trial_phi = self._theta(trial, trial_point), self._phi(trial, trial_point, mu)
-        if not np.isfinite(trial_phi) or filter_.blocks(trial_theta, trial_phi):
+        if not math.isfinite(trial_phi) or filter_.blocks(trial_theta, trial_phi):
             return None
         switching = slope < 0.0 and alpha * (-slope) ** o.s_phi > o.delta_switch * theta**o.s_theta
         if theta <= theta_min and switching:
@@ -651,29 +658,51 @@ class _Solver:
             hand_soc, ball_soc = alpha * hand_soc + trial_hand, alpha * ball_soc + trial_ball
             corrected = self._direction(it, point, mu, system, hand_soc, ball_soc)
             alpha_soc = self._max_primal(it, corrected, tau)
-            trial = self._moved(it, corrected, alpha_soc, self._max_dual(it, corrected, tau))
+            trial = self._moved(it, corrected, alpha_soc)
             trial_point = self._evaluate(trial.z)
             kind = self._acceptable(trial, trial_point, mu, theta, phi, slope, alpha, filter_, theta_min)
             if kind is not None:
-                return trial, trial_point, kind
+                return (
+                    self._with_duals(trial, it, corrected, alpha_soc, self._max_dual(it, corrected, tau)),
+                    trial_point,
+                    kind,
+                )
             trial_theta = self._theta(trial, trial_point)
             if trial_theta > o.kappa_soc * previous:
                 return None
             previous, alpha = trial_theta, alpha_soc
         return None
 
-    def _moved(self, it: _Iterate, step: _Step, alpha: float, alpha_dual: float) -> _Iterate:
+    def _moved(self, it: _Iterate, step: _Step, alpha: float) -> _Iterate:
+        """A trial point: z, the offsets and the slacks moved by ``alpha`` along the step, the multipliers still
+        those of ``it`` (what the acceptance test reads is primal); :meth:`_with_duals` moves them where the
+        trial is accepted."""
         z, state = it.z + alpha * step.z, it.state
         moved = LiftedState(
             state.sigma + alpha * step.sigma,
             state.w + alpha * step.w,
+            state.y,
+            state.eta,
+            state.v,
+            state.z_lower,
+            state.z_upper,
+        )
+        return _Iterate(z, moved, it.nu, *self._gaps(z))
+
+    def _with_duals(self, trial: _Iterate, it: _Iterate, step: _Step, alpha: float, alpha_dual: float) -> _Iterate:
+        """The accepted trial of :meth:`_moved` with the multipliers moved too: y and eta by ``alpha``, the bound
+        multipliers by ``alpha_dual``."""
+        state, moved = it.state, trial.state
+        moved = LiftedState(
+            moved.sigma,
+            moved.w,
             state.y + alpha * step.y,
             state.eta + alpha * step.eta,
             state.v + alpha_dual * step.v,
             state.z_lower + alpha_dual * step.z_lower,
             state.z_upper + alpha_dual * step.z_upper,
         )
-        return _Iterate(z, moved, it.nu + alpha_dual * step.nu, *self._gaps(z))
+        return trial._replace(state=moved, nu=it.nu + alpha_dual * step.nu)
 
     def _safeguard(self, it: _Iterate, mu: float) -> _Iterate:
         """The iterate with each bound multiplier within a factor kappa_sigma of its primal-dual value mu / gap."""
@@ -692,7 +721,8 @@ class _Solver:
             k,
         )
         nu = np.clip(it.nu, mu / (k * slack), k * mu / slack) if slack.size else it.nu
-        return replace(it, state=it.state._replace(v=v, z_lower=z_lower, z_upper=z_upper), nu=nu)
+        kept = it.state
+        return _Iterate(it.z, LiftedState(kept.sigma, kept.w, kept.y, kept.eta, v, z_lower, z_upper), nu, gaps, slack)
 
     # ---------------------------------------------------------------- restoration
 
@@ -813,15 +843,15 @@ def _band_cholesky(band: np.ndarray) -> np.ndarray | None:
 
 
 def _add_to_diagonal(matrix: np.ndarray, values: np.ndarray | float) -> None:
-    """``matrix[i, i] += values[i]`` in place, for a square matrix."""
-    diagonal = np.arange(matrix.shape[0])
-    matrix[diagonal, diagonal] += values
+    """``matrix[i, i] += values[i]`` in place, for a square matrix (through a strided view of its diagonal)."""
+    diagonal = np.einsum("ii->i", matrix)
+    diagonal += values
 
 
-def _barrier_error(error: tuple[float, np.ndarray, float], mu: float) -> float:
+def _barrier_error(error: tuple[float, float, float, float], mu: float) -> float:
     """The optimality error of the barrier problem for ``mu``, from :meth:`_Solver._error`'s parts."""
-    others, products, s_comp = error
-    return max(others, float(np.abs(products - mu).max(initial=0.0)) / s_comp)
+    others, smallest, largest, s_comp = error
+    return max(others, max(0.0, largest - mu, mu - smallest) / s_comp)
 
 
 def _fraction_to_boundary(values: np.ndarray, steps: np.ndarray, tau: float) -> float:

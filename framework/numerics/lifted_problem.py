@@ -27,6 +27,10 @@ from motionpred.framework.problem import MotionProblem
 
 #: The accepted values of :class:`LiftedProblem`'s ``factorization``.
 FACTORIZATIONS = ("auto", "dense", "banded")
+#: From this many design variables a Hessian that couples no joints is applied by its m x m blocks; below it one
+#: BLAS matrix-vector product is the faster (84 variables: 1.9 against 2.6 us, 168: 4.4 against 2.9 us; timeit,
+#: one BLAS thread).
+BLOCKS_FROM = 128
 
 
 class _ModelKinematics:
@@ -99,6 +103,7 @@ class LiftedProblem:
         self.kinematics = (
             CompiledDHKinematics(table) if isinstance(table, DHTable) and compiled else _ModelKinematics(problem.model)
         )
+        self._prismatic = np.ascontiguousarray(table.prismatic if self.compiled else [], dtype=np.bool_)
         # products of basis entries per instant, (T, m * m), for pulling joint-space matrices back to z
         self._basis_pairs = np.einsum("tk,th->tkh", self.basis, self.basis).reshape(self.n_time, -1)
         active = [term for term in problem.objectives if term.minimized]
@@ -152,11 +157,31 @@ class LiftedProblem:
         return lifted_kernels.jacobian_times(jacobian, np.ascontiguousarray(step), self.basis)
 
     def joint_matrices(
-        self, curvature: np.ndarray, jacobian: np.ndarray, sigma: np.ndarray, scalar: np.ndarray, outer: np.ndarray
+        self,
+        chain: np.ndarray,
+        jacobian: np.ndarray,
+        weights: np.ndarray | None,
+        sigma: np.ndarray,
+        scalar: np.ndarray,
+        outer: np.ndarray,
     ) -> np.ndarray:
-        """``C_j + scalar_j J_j^T J_j + outer_j (J_j^T sigma_j)(J_j^T sigma_j)^T``, shape (T, n, n), written over
-        ``curvature`` (C, symmetric), which is returned."""
-        return lifted_kernels.joint_matrices(curvature, jacobian, np.ascontiguousarray(sigma), scalar, outer)
+        """``C_j + scalar_j J_j^T J_j + outer_j (J_j^T sigma_j)(J_j^T sigma_j)^T``, shape (T, n, n), with C_j the
+        hand Hessian contracted with ``weights`` (T, 3) (:meth:`contracted_hessians`), or zero where ``weights`` is
+        None, from the chain and Jacobians (T, 3, n) that :meth:`hand_jacobians` gave at the point. The compiled
+        DH kernels contract the Hessian in the same pass."""
+        sigma = np.ascontiguousarray(sigma)
+        if self.compiled:
+            weights = np.zeros((self.n_time, 3)) if weights is None else np.ascontiguousarray(weights)
+            return lifted_kernels.joint_matrices(None, self._prismatic, chain, weights, jacobian, sigma, scalar, outer)
+        curvature = (
+            np.zeros((self.n_time, self.n_joints, self.n_joints))
+            if weights is None
+            else self.contracted_hessians(chain, jacobian, weights)
+        )
+        unread = np.zeros((0, 0, 3))
+        return lifted_kernels.joint_matrices(
+            curvature, self._prismatic, unread, np.zeros((0, 3)), jacobian, sigma, scalar, outer
+        )
 
     def pull_back(self, matrices: np.ndarray) -> np.ndarray:
         """``sum_j Phi_j^T M_j Phi_j``, shape (N, N), for joint-space matrices M (T, n, n).
@@ -195,12 +220,15 @@ class LiftedProblem:
 
     def _quadratic_part(self, z: np.ndarray) -> tuple[float, np.ndarray]:
         """The constant-Hessian terms' value and gradient (N,) at z, unscaled: exact from the anchor's (the
-        Hessian times the step by joint where it couples no joints, as joint displacement and jerk: n products
-        of m x m blocks instead of one of N x N)."""
+        Hessian times the step by joint where it couples no joints, as joint displacement and jerk, and z has
+        :data:`BLOCKS_FROM` entries or more: n products of m x m blocks instead of one of N x N)."""
         anchor, value, gradient, hessian = self._anchored(z)
         step = z - anchor
         blocks = self._anchor_blocks
-        curvature = hessian @ step if blocks is None else (blocks @ step.reshape(blocks.shape[0], -1, 1)).ravel()
+        if blocks is None or step.shape[0] < BLOCKS_FROM:
+            curvature = hessian @ step
+        else:
+            curvature = (blocks @ step.reshape(blocks.shape[0], -1, 1)).ravel()
         return value + gradient @ step + 0.5 * step @ curvature, gradient + curvature
 
     def objective(self, z: np.ndarray) -> tuple[float, np.ndarray]:
@@ -212,6 +240,8 @@ class LiftedProblem:
             if self._constant:
                 fixed_value, fixed_gradient = self._quadratic_part(z)
                 value, gradient = value + fixed_value, gradient + fixed_gradient
+        if self.scale == 1.0:
+            return value, gradient
         return self.scale * value, self.scale * gradient
 
     def objective_hessian(self, z: np.ndarray) -> np.ndarray:
