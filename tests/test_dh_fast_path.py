@@ -134,3 +134,24 @@ def test_frame_pose_of_other_alphas_is_the_plain_chains_frame():
     rotation, origin = dh.frame_pose(table, q, 3)
     np.testing.assert_array_equal(rotation, dh.frame_poses(table, q)[:, 3, :3, :3])
     np.testing.assert_array_equal(origin, dh.frame_poses(table, q)[:, 3, :3, 3])
+
+
+@pytest.mark.parametrize("seed, n", [(48, 7), (49, 21)])
+def test_frame_points_are_the_plain_chains_points(seed, n):
+    table = random_table(seed, n)
+    rng = np.random.default_rng(seed)
+    q = np.where(table.prismatic, rng.uniform(-15.0, 15.0, (9, n)), rng.uniform(-7.0, 7.0, (9, n)))
+    frames = np.array([0, n, 2, 2, n // 2])
+    local = rng.uniform(-20.0, 20.0, (frames.size, 3))
+    poses = dh.frame_poses(table, q)[:, frames]  # (T, P, 4, 4)
+    expected = np.einsum("tpij,pj->tpi", poses[..., :3, :3], local) + poses[..., :3, 3]
+    np.testing.assert_allclose(dh.frame_points(table, q, frames, local), expected, rtol=0, atol=TOL)
+
+
+def test_frame_points_of_other_alphas_are_the_plain_chains_points():
+    table = replace(random_table(50, 5), alpha=np.array([0.3, math.pi / 2, 0.0, -1.2, math.pi]))
+    q = np.random.default_rng(6).uniform(-1.0, 1.0, (4, 5))
+    local = np.array([[1.0, -2.0, 3.0], [0.0, 0.0, 5.0]])
+    pose = dh.frame_poses(table, q)[:, 3]
+    expected = np.einsum("tij,pj->tpi", pose[:, :3, :3], local) + pose[:, None, :3, 3]
+    np.testing.assert_allclose(dh.frame_points(table, q, np.array([3, 3]), local), expected, rtol=0, atol=1e-12)

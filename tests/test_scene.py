@@ -104,8 +104,9 @@ def test_the_smallest_clearances_are_those_of_every_pair(label: str) -> None:
         every = geometry.contacts(q).distance  # (T, S, K), every pair
         found = geometry.smallest(q)
         obstacles = geometry.n_obstacles
-        assert found["clearance_scene_cm"] == every[:, :, :obstacles].min()
-        assert found["clearance_body_cm"] == every[:, :, obstacles:].min()
+        # the capsules' ends from one pass of the chain (frame_points) against its 4x4 poses: equal to rounding
+        assert found["clearance_scene_cm"] == pytest.approx(every[:, :, :obstacles].min(), rel=0, abs=1e-12)
+        assert found["clearance_body_cm"] == pytest.approx(every[:, :, obstacles:].min(), rel=0, abs=1e-12)
         _, sphere, solid = np.unravel_index(np.argmin(every[:, :, obstacles:]), every[:, :, obstacles:].shape)
         arm = geometry.body.arm[geometry.segment[sphere]].name
         assert found["clearance_body_at"] == f"{arm} - {geometry.body.body[solid].name}"

@@ -17,7 +17,8 @@ the parallelism:
 ``batch.workers``
     Workers (default: the CPUs this process may use); with ``local``, 1 solves in this process.
 ``batch.chunk``
-    Targets per task sent to a worker (default: about N / (8 workers), at most 64).
+    Targets per task sent to a worker (default: the targets left / (8 workers), at most 64,
+    down to 1 for the last tasks, so that the workers finish together).
 ``batch.executor``
     ``local`` (default: worker processes on this machine) or ``ray`` (Ray tasks; needs
     ``pip install 'motionpred[ray]'``).

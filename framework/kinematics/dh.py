@@ -565,6 +565,41 @@ def frame_pose(table: DHTable, q: np.ndarray, frame: int) -> tuple[np.ndarray, n
     return rotation.transpose(1, 0, 2), origin.T
 
 
+def frame_points(table: DHTable, q: np.ndarray, frames: np.ndarray, local: np.ndarray) -> np.ndarray:
+    """World positions of points fixed in frames of the chain, for a batch of postures.
+
+    Parameters
+    ----------
+    q : ndarray, shape (T, n)
+    frames : ndarray of int, shape (P,)
+        The frame of each point, 0 (the base) to n.
+    local : ndarray, shape (P, 3)
+        Each point in its frame, cm.
+
+    Returns
+    -------
+    ndarray, shape (T, P, 3)
+        cm; ``R_f local + o_f`` of each point's frame f, from one pass of the chain (the plain 4x4 chain,
+        :func:`frame_poses`, for a table without a plan).
+    """
+    q = np.asarray(q, dtype=float)
+    frames = np.asarray(frames, dtype=np.intp)
+    local = np.asarray(local, dtype=float)
+    plan = _plan(table)
+    if not plan.fast:
+        carried = frame_poses(table, q)[:, frames, :3]  # (T, P, 3, 4)
+        return (carried[..., :3] @ local[:, :, None])[..., 0] + carried[..., 3]
+    space = _chain(plan, q)
+    count, points = q.shape[0], frames.shape[0]
+    turned = np.zeros((space.slots.shape[1], points))  # the axes' share: slot s times turned[s, p]
+    for point, (frame, offset) in enumerate(zip(frames, local)):
+        for (slot, sign), length in zip(plan.frames[frame], offset):
+            turned[slot, point] += sign * length
+    used = np.flatnonzero(np.any(turned, axis=1))
+    position = space.gathered_head @ plan.origin_sums_t[:, frames] + space.slots[:, used] @ turned[used]  # (3 T, P)
+    return position.reshape(3, count, points).transpose(1, 2, 0)
+
+
 class NumpyKinematics:
     """The default backend: the vectorized numpy functions of this module bound to one table."""
 

@@ -285,18 +285,26 @@ class ClearanceGeometry:
         smallest is at one of the two spheres around the segment's closest point to the axis. The chain lies at
         most its spheres' excess radius over the segment's (0.8 % of it) closer than its capsule, so only the
         pairs of segment and capsule whose capsule distance is within that excess of the smallest are computed.
+        Those distances are computed only for the pairs that a lower bound (the distance of the segments'
+        midpoints less their half lengths) does not put beyond that excess of the pair with the smallest bound.
         """
         count, arm = position.shape[0], 2 * len(self.body.arm)
         arm_ends = position[:, :arm].reshape(count, -1, 2, 3)  # (T, A, 2, 3)
         body_ends = position[:, arm:].reshape(count, -1, 2, 3)  # (T, B, 2, 3)
+        radii = self._body_radius + self._arm_radius[:, None]  # (A, B)
+        excess = self._segment_radius - self._arm_radius  # (A,)
+        bound = _midpoint_bound(arm_ends, body_ends) - radii  # (T, A, B), at most each pair's capsule distance
+        first = np.unravel_index(int(np.argmin(bound)), bound.shape)
+        upper = segment_segment_closest(*arm_ends[first[:2]], *body_ends[first[0], first[2]])[0] - radii[first[1:]]
+        at, segment, capsule = np.nonzero(bound - excess[:, None] <= upper + BOUND_SLACK)
         axis, place = segment_segment_closest(
-            arm_ends[:, :, None, 0], arm_ends[:, :, None, 1], body_ends[:, None, :, 0], body_ends[:, None, :, 1]
-        )  # (T, A, B)
-        gap = axis - self._body_radius - self._arm_radius[:, None]
-        excess = (self._segment_radius - self._arm_radius)[:, None]
-        at, segment, capsule = np.nonzero(gap - excess <= gap.min() + BOUND_SLACK)
+            arm_ends[at, segment, 0], arm_ends[at, segment, 1], body_ends[at, capsule, 0], body_ends[at, capsule, 1]
+        )  # (E,): the pairs the bound keeps
+        gap = axis - radii[segment, capsule]
+        near = np.flatnonzero(gap - excess[segment] <= gap.min() + BOUND_SLACK)
+        at, segment, capsule = at[near], segment[near], capsule[near]
         steps = self._count[segment] - 1
-        low = np.minimum(np.floor(place[at, segment, capsule] * steps).astype(int), steps - 1)
+        low = np.minimum(np.floor(place[near] * steps).astype(int), steps - 1)
         sphere = (self._first[segment] + low)[:, None] + np.arange(2)  # (E, 2): the spheres around the place
         instant, sphere, solid = np.repeat(at, 2), sphere.ravel(), np.repeat(capsule, 2) + self.n_obstacles
         s = self.fraction[sphere][:, None]
@@ -305,6 +313,16 @@ class ClearanceGeometry:
         found = self._distances(centre, body_ends, instant, solid)[0] - self.radius[sphere]
         best = int(np.argmin(found))
         return float(found[best]), int(sphere[best]), int(solid[best])
+
+
+def _midpoint_bound(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """Lower bounds (T, A, B) of the distances between segments ``first`` (T, A, 2, 3) and ``second`` (T, B, 2, 3),
+    cm: the distance of their midpoints less both half lengths (every point lies that near its midpoint)."""
+    middle_first, middle_second = first.mean(axis=2), second.mean(axis=2)
+    half_first = 0.5 * np.linalg.norm(first[:, :, 1] - first[:, :, 0], axis=-1)
+    half_second = 0.5 * np.linalg.norm(second[:, :, 1] - second[:, :, 0], axis=-1)
+    apart = np.linalg.norm(middle_first[:, :, None] - middle_second[:, None], axis=-1)
+    return apart - half_first[:, :, None] - half_second[:, None]
 
 
 def collision_metrics(geometry: ClearanceGeometry | None, q: np.ndarray) -> dict[str, float | str | bool]:

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from motionpred.framework.errors import UserError
 from motionpred.framework.kinematics.body_frames import arm_length, first_of_part, last_of_part, shoulder_frame
-from motionpred.framework.kinematics.dh import DHTable, frame_poses
+from motionpred.framework.kinematics.dh import DHTable, frame_points, frame_poses
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.scene.body_dimensions import (
     CHEST_DROP,
@@ -89,7 +89,11 @@ class CollisionBody:
         self, q: np.ndarray, points: list[FramePoint], jacobian: bool = True
     ) -> tuple[np.ndarray, np.ndarray | None]:
         """Positions (T, P, 3) cm and Jacobians (T, P, 3, n) of ``points`` at postures ``q`` (T, n); the Jacobians
-        None where ``jacobian`` is False."""
+        None where ``jacobian`` is False (then from one pass of the chain, :func:`frame_points`)."""
+        if not jacobian:
+            frames = np.array([point.frame for point in points])
+            local = np.array([point.local for point in points])
+            return frame_points(self.table, np.asarray(q, dtype=float), frames, local), None
         poses = frame_poses(self.table, np.asarray(q, dtype=float))
         position = self.positions(poses, points)
         return position, (self.jacobians(poses, position, points) if jacobian else None)

@@ -57,7 +57,7 @@ from motionpred.framework.run.batch.solve import Item, target_row
 from motionpred.framework.run.pipeline import build_plugins
 
 BATCH_INFO_FILE = "batch_info.json"
-#: Chunks per worker when ``chunk`` is left to the batch (small enough to balance the load).
+#: A default chunk holds the targets left divided by this times the workers (:func:`task_chunks`).
 CHUNKS_PER_WORKER = 8
 MAX_CHUNK = 64
 AXES = ("x", "y", "z")
@@ -212,7 +212,7 @@ def run_batch(
     workers : int
         Workers (1 with ``local``: solve in this process). Each builds the plugins once.
     chunk : int, optional
-        Targets per task sent to a worker (default: about N / (8 workers), at most 64).
+        Targets per task sent to a worker (default: decreasing, :func:`task_chunks`).
     directory : Path, optional
         The batch folder: each row is appended to ``batch_rows.jsonl`` there as it arrives,
         and the first ``files`` targets' run files go to ``targets/<index>/``.
@@ -254,8 +254,7 @@ def run_batch(
     rows: dict[int, dict[str, Any]] = dict(finished or {})
     items = [(index, targets[index].tolist(), index < files) for index in range(count) if index not in rows]
     workers = min(workers, max(len(items), 1))
-    size = chunk or max(1, min(MAX_CHUNK, math.ceil(len(items) / (CHUNKS_PER_WORKER * workers))))
-    chunks = [items[start : start + size] for start in range(0, len(items), size)]
+    chunks = task_chunks(items, workers, chunk)
     where = str(directory) if directory is not None else None
     journal = RowJournal(directory) if directory is not None else None
     counts = Counter(str(row.get("status")) for row in rows.values())
@@ -310,6 +309,25 @@ def run_batch(
                 },
             )
     return summary_table([rows[index] for index in range(count)])
+
+
+def task_chunks(items: list[Item], workers: int, chunk: int | None = None) -> list[list[Item]]:
+    """The batch's tasks: ``items`` in their order, cut into chunks of ``chunk`` targets, or by default of
+    decreasing size (guided scheduling).
+
+    A default chunk holds the targets left divided by :data:`CHUNKS_PER_WORKER` times ``workers`` (at most
+    :data:`MAX_CHUNK`, at least one): the first chunks are large (few messages, long runs of neighbours for
+    warm starts), the last ones single targets, so that no worker is left solving a long chunk while the
+    others have nothing to do.
+    """
+    if chunk is not None:
+        return [items[start : start + chunk] for start in range(0, len(items), chunk)]
+    chunks, start = [], 0
+    while start < len(items):
+        size = max(1, min(MAX_CHUNK, math.ceil((len(items) - start) / (CHUNKS_PER_WORKER * workers))))
+        chunks.append(items[start : start + size])
+        start += size
+    return chunks
 
 
 def summary_table(rows: list[dict[str, Any]]) -> pd.DataFrame:
