@@ -80,12 +80,15 @@ class DenseTrajectory:
         Position and derivatives.
     hand, path : ndarray, shape (D, 3)
         Hand positions and path points, cm.
+    jacobian : ndarray, shape (D, 3, n)
+        The hand's Jacobians, cm/rad (per cm for prismatic joints), from the same pass of the chain as ``hand``.
     """
 
     times: np.ndarray
     q: np.ndarray
     hand: np.ndarray
     path: np.ndarray
+    jacobian: np.ndarray
 
 
 def dense_trajectory(run: Run) -> DenseTrajectory:
@@ -97,7 +100,8 @@ def dense_trajectory(run: Run) -> DenseTrajectory:
     q = maps.sample_all(run.result.z)
     start = problem.model.fk(ctx.q_init) if run.plugins.path.uses_endpoints else ctx.path[0]
     path = run.plugins.path.points(start, run.target, times)
-    return DenseTrajectory(times=times, q=q, hand=problem.model.fk(q[0]), path=path)
+    hand, jacobian = problem.model.fk_jacobian(q[0])
+    return DenseTrajectory(times=times, q=q, hand=hand, path=path, jacobian=jacobian)
 
 
 def compute_metrics(
@@ -220,8 +224,7 @@ def realism_metrics(run: Run, dense: DenseTrajectory, settings: RealismSettings)
     azimuth, elevation = realism.direction_from(shoulder, run.target)
     revolute_names = [name for name, kind in zip(model.joint_names, revolute) if kind]
     worst = int(np.argmax(deviation[revolute])) if revolute.any() else 0
-    _, jacobians = model.fk_jacobian(q)
-    hand_speed = np.linalg.norm(np.einsum("tan,tn->ta", jacobians, dense.q[1]), axis=1)
+    hand_speed = np.linalg.norm(np.einsum("tan,tn->ta", dense.jacobian, dense.q[1]), axis=1)
     speed_ratio, speed_peak_fraction = realism.speed_profile_shape(hand_speed, times)
     checked = revolute & in_arm & (realism.travel(q) >= np.radians(PEAK_CHECK_DEG))
     peaks = realism.speed_peaks(np.abs(dense.q[1][:, checked]), PEAK_DIP_SHARE)
