@@ -10,7 +10,7 @@ five parts, timed here one by one on the targets of a small grid, with the plugi
 * solve: the solver with its strategy (:class:`motionpred.framework.solve_strategy.SolveStrategy`);
 * metrics: :func:`motionpred.framework.results.metrics.dense_trajectory` and
   :func:`~motionpred.framework.results.metrics.compute_metrics` (distances, measures, realism);
-* row: :func:`motionpred.framework.results.files.result_record` and
+* row: :func:`motionpred.framework.results.files.summary_record` (a target without run files) and
   :func:`motionpred.framework.run.batch.solve.target_row`.
 
 Every part but the solve runs ``--inner`` times per target (the median kept); the figures are
@@ -40,7 +40,7 @@ from typing import Any, Callable  # noqa: E402
 
 from motionpred.framework.config.settings import Settings  # noqa: E402
 from motionpred.framework.errors import UserError  # noqa: E402
-from motionpred.framework.results.files import result_record  # noqa: E402
+from motionpred.framework.results.files import summary_record  # noqa: E402
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings  # noqa: E402
 from motionpred.framework.run.batch.driver import grid_targets, run_batch  # noqa: E402
 from motionpred.framework.run.batch.solve import target_row  # noqa: E402
@@ -85,7 +85,7 @@ def target_parts(config: dict[str, Any], plugins: Plugins, target: list[float], 
     metrics["total_seconds"] = solve
 
     def row() -> dict[str, Any]:
-        record = result_record(solved, metrics, job)
+        record = summary_record(solved, metrics, job)
         record["target"] = job["target"]
         return target_row(index, record)
 

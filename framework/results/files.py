@@ -152,6 +152,26 @@ def result_record(run: Run, metrics: dict[str, Any], config: dict[str, Any]) -> 
     ``iteration``: :class:`motionpred.framework.solver.Iteration`; empty where the solver reports no iterations)
     and the config digest."""
     result = run.result
+    summary = summary_record(run, metrics, config)
+    target = summary.pop("target")
+    return {
+        **summary,
+        "q_init_deg": _degrees(run, run.problem.context.q_init),
+        "q_final_deg": _degrees(run, run.problem.context.q_final),
+        "design": result.z,
+        "starts": result.starts,
+        "convergence": [asdict(iteration) for iteration in result.trace],
+        "target": target,
+        "config_digest": config_digest(config),
+        **_dynamics_record(run),
+    }
+
+
+def summary_record(run: Run, metrics: dict[str, Any], config: dict[str, Any]) -> dict[str, Any]:
+    """What a summary row takes from :func:`result_record` (``status``, ``success``, ``solver_status``,
+    ``message``, ``plugins``, ``metrics``, ``target``), without the postures, the design vector, the trace and
+    the digest: a batch target's record where it writes no run files."""
+    result = run.result
     return {
         "status": "success" if result.success else "not_converged",
         "success": result.success,
@@ -159,14 +179,7 @@ def result_record(run: Run, metrics: dict[str, Any], config: dict[str, Any]) -> 
         "message": result.message,
         "plugins": plugin_choices(config),
         "metrics": metrics,
-        "q_init_deg": _degrees(run, run.problem.context.q_init),
-        "q_final_deg": _degrees(run, run.problem.context.q_final),
-        "design": result.z,
-        "starts": result.starts,
-        "convergence": [asdict(iteration) for iteration in result.trace],
         "target": run.target,
-        "config_digest": config_digest(config),
-        **_dynamics_record(run),
     }
 
 

@@ -20,7 +20,7 @@ from motionpred.framework.numerics.kernel_timing import kernel_seconds
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.results.aggregate import flatten_result
 from motionpred.framework.results.atomic import write_atomic
-from motionpred.framework.results.files import error_record, result_record, write_run
+from motionpred.framework.results.files import error_record, result_record, summary_record, write_run
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory, realism_settings
 from motionpred.framework.run.batch.envelope import EnvelopeSettings, posture_rows
 from motionpred.framework.run.batch.warm_start import COLD, COLD_AFTER_WARM, WARM, WarmStarts, with_start
@@ -43,10 +43,11 @@ def solve_target(
     folder: Path | None = None,
     warm: WarmStarts | None = None,
 ) -> dict[str, Any]:
-    """Solve ``config`` for one target with already built plugins; returns its result.json record.
+    """Solve ``config`` for one target with already built plugins; returns its record.
 
-    The record is what ``motionpred`` writes (:func:`motionpred.framework.results.files.result_record`),
-    plus ``target``; a :class:`UserError` (e.g. an unreachable target) gives an ``error`` record with
+    The record is what ``motionpred`` writes to result.json (:func:`motionpred.framework.results.files.result_record`)
+    where the target gets run files (``folder``), else the part of it a summary row reads
+    (:func:`~motionpred.framework.results.files.summary_record`); plus ``target``; a :class:`UserError` (e.g. an unreachable target) gives an ``error`` record with
     its message, and so does any other exception (``internal error: ...``), so that no target
     is lost. The problem is built, solved and timed by
     :func:`~motionpred.framework.run.pipeline.solve_config`, as a run's; ``total_seconds`` counts this
@@ -71,7 +72,7 @@ def solve_target(
         metrics = compute_metrics(solved, dense_trajectory(solved), realism_settings(settings))
         if start is not None:
             metrics["discarded_iterations"] = discarded
-        record = result_record(solved, metrics, job)
+        record = summary_record(solved, metrics, job) if folder is None else result_record(solved, metrics, job)
         if start is not None:
             record["start"] = start
         if folder is not None:
