@@ -287,7 +287,7 @@ def run_batch(
         elif workers == 1:
             solve_in_process(schedule, config, plugins, where, warm_start)
         else:
-            solve_in_processes(schedule, config, where, warm_start, workers)
+            solve_in_processes(schedule, config, where, warm_start, workers, plugins)
     except KeyboardInterrupt:
         print(
             "motionpred-batch: interrupted; the workers are stopped and the targets not solved are listed as missing",

@@ -62,15 +62,23 @@ class _Worker:
 
 
 def solve_in_processes(
-    schedule: Schedule, config: Mapping[str, Any], directory: str | None, warm: bool, workers: int
+    schedule: Schedule,
+    config: Mapping[str, Any],
+    directory: str | None,
+    warm: bool,
+    workers: int,
+    plugins: Plugins | None = None,
 ) -> None:
     """Run the tasks of ``schedule`` in ``workers`` local worker processes until none is left.
 
     A worker that dies is reported to the schedule and replaced by a fresh process, which
     takes the returned retry task first. Every worker is stopped (SIGTERM, then SIGKILL after
     :data:`STOP_GRACE_SECONDS`) when this returns or raises (an interrupt included).
+    ``plugins``, built from ``config`` in this process, are the workers' own where they start by fork
+    (a copy of this process: nothing to build again); else each worker builds them.
     """
     context = _context()
+    inherited = plugins if context.get_start_method() == "fork" else None
     live: list[_Worker] = []
     stopping: list[_Worker] = []
 
@@ -78,7 +86,7 @@ def solve_in_processes(
         ours, theirs = context.Pipe()
         process = context.Process(
             target=_worker_main,
-            args=(theirs, config, directory, warm, os.getpid()),
+            args=(theirs, config, directory, warm, os.getpid(), inherited),
             daemon=True,
             name="motionpred-batch-worker",
         )
@@ -143,12 +151,17 @@ def _receive(worker: _Worker, schedule: Schedule) -> bool:
 
 
 def _worker_main(
-    connection: Connection, config: Mapping[str, Any], directory: str | None, warm: bool, parent: int
+    connection: Connection,
+    config: Mapping[str, Any],
+    directory: str | None,
+    warm: bool,
+    parent: int,
+    plugins: Plugins | None,
 ) -> None:
-    """A worker process: build the plugins, then solve each task sent until told to stop (None)."""
+    """A worker process: build the plugins (unless given), then solve each task sent until told to stop (None)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    plugins = build_plugins(config)
+    plugins = build_plugins(config) if plugins is None else plugins
     try:
         while os.getppid() == parent:
             if not connection.poll(PARENT_CHECK_SECONDS):
