@@ -243,3 +243,24 @@ def test_speed_peaks_one_for_a_bell_two_for_a_reversal_and_dips_below_the_share_
     assert realism.speed_peaks(speeds, dip_share=0.1).tolist() == [1, 2, 2, 1, 0]
     # with 25 % required, the rise of 0.2 after the dip does not make a second peak
     assert realism.speed_peaks(double[:, None], dip_share=0.25).tolist() == [1]
+
+
+def test_speed_peaks_are_the_zigzag_pivots_higher_than_their_neighbours() -> None:
+    """speed_peaks (every joint's samples at once) against its definition joint by joint: the pivots of
+    turning_points with the threshold dip_share * peak, counted where higher than the pivots beside them
+    (none for a joint at rest)."""
+    rng = np.random.default_rng(7)
+    for count in (1, 2, 5, 40):
+        speed = np.abs(np.sin(np.linspace(0.0, 9.0, count))[:, None] * rng.uniform(0.0, 2.0, 4))
+        speed[:, 3] = 1.0 + 0.01 * rng.random(count)  # nearly constant: no pivot, one peak
+        expected = []
+        for joint in range(4):
+            x = speed[:, joint]
+            if x.max() <= 0.0:  # a joint at rest has no peak
+                expected.append(0)
+                continue
+            values = x[realism.turning_points(x, 0.1 * x.max())]
+            before = np.concatenate([[True], values[1:] > values[:-1]])
+            after = np.concatenate([values[:-1] > values[1:], [True]])
+            expected.append(int(np.count_nonzero(before & after)))
+        assert realism.speed_peaks(speed, 0.1).tolist() == expected

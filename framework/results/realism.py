@@ -357,12 +357,19 @@ def speed_peaks(speed: np.ndarray, dip_share: float = 0.1) -> np.ndarray:
     """
     speed = np.asarray(speed, dtype=float)
     counts = np.zeros(speed.shape[1], dtype=int)
+    if speed.shape[0] == 0:
+        return counts
+    kept = turn_samples(speed) if speed.shape[0] >= 2 else None  # turning_points's samples, every joint at once
+    peak, low = np.max(speed, axis=0), np.min(speed, axis=0)
     for joint in range(speed.shape[1]):
-        x = speed[:, joint]
-        threshold = dip_share * float(np.max(x))
+        threshold = dip_share * float(peak[joint])
         if threshold <= 0.0:
             continue
-        values = x[turning_points(x, threshold)]
+        if kept is None or float(peak[joint] - low[joint]) < threshold:  # as turning_points: no pivots
+            values = np.zeros(0)
+        else:
+            samples = np.flatnonzero(kept[:, joint])
+            values = speed[samples[_zigzag(speed[samples, joint].tolist(), threshold)], joint]
         higher_than_before = np.concatenate([[True], values[1:] > values[:-1]])
         higher_than_after = np.concatenate([values[:-1] > values[1:], [True]])
         counts[joint] = int(np.count_nonzero(higher_than_before & higher_than_after))
