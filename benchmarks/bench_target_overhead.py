@@ -14,13 +14,14 @@ five parts, timed here one by one on the targets of a small grid, with the plugi
   :func:`motionpred.framework.run.batch.solve.target_row`.
 
 Every part but the solve runs ``--inner`` times per target (the median kept); the figures are
-the medians and means over the grid's targets, in ms per target. ``--summary FILE`` also runs
+the medians and means over the grid's targets, in ms per target, with the solver's iterations. Config
+overrides after the options (e.g. ``solver.tol=1e-6``) change the study's config. ``--summary FILE`` also runs
 the grid through :func:`motionpred.framework.run.batch.driver.run_batch` (one process) and writes its
 summary table, for comparing two versions' numbers with ``compare_summaries.py``.
 
 Run (one BLAS thread, as a batch worker)::
 
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_target_overhead.py [--grid X Y Z] [--inner 3]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_target_overhead.py [--grid X Y Z] [--inner 3] [OVERRIDES]
 """
 
 from __future__ import annotations
@@ -65,7 +66,8 @@ def timed(call: Callable[[], Any], inner: int) -> tuple[float, Any]:
 
 
 def target_parts(config: dict[str, Any], plugins: Plugins, target: list[float], index: int, inner: int) -> dict:
-    """The seconds of each of :data:`PARTS` for one target, following ``solve_target``'s steps (cold start)."""
+    """The seconds of each of :data:`PARTS` for one target, following ``solve_target``'s steps (cold start), and
+    the solver's ``iterations``."""
     job = {**config, "target": [float(value) for value in target]}
     settings = Settings.parse(job)
     assemblies, postures = [], []
@@ -91,6 +93,7 @@ def target_parts(config: dict[str, Any], plugins: Plugins, target: list[float], 
 
     row_seconds, _ = timed(row, inner)
     return {
+        "iterations": result.iterations,
         "assembly": statistics.median(assemblies),
         "posture": statistics.median(postures),
         "solve": solve,
@@ -105,12 +108,14 @@ def main() -> None:
     parser.add_argument("--inner", type=int, default=3, help="calls per target of each part but the solve")
     parser.add_argument("--json", help="write the per-part figures (ms) to this file")
     parser.add_argument("--summary", help="also run the grid through run_batch and write its summary (CSV)")
+    parser.add_argument("overrides", nargs="*", help="config overrides after +experiment=sweep_targets")
     args = parser.parse_args()
-    config = composed_config(["+experiment=sweep_targets"])
+    config = composed_config(["+experiment=sweep_targets", *args.overrides])
     targets = grid_targets(*args.grid)
     plugins = build_plugins(config)
     target_parts(config, plugins, targets[0].tolist(), 0, 1)  # warm-up: the compiled kernels load on first use
     parts: dict[str, list[float]] = {part: [] for part in PARTS}
+    iterations: list[int] = []
     failed = 0
     for index, target in enumerate(targets.tolist()):
         try:
@@ -120,6 +125,7 @@ def main() -> None:
             continue
         for part in PARTS:
             parts[part].append(seconds[part])
+        iterations.append(seconds["iterations"])
     totals = [sum(values) for values in zip(*parts.values())]
     outside = [total - solve for total, solve in zip(totals, parts["solve"])]
     figures = {
@@ -129,6 +135,7 @@ def main() -> None:
     }
     load = ", ".join(f"{value:.2f}" for value in os.getloadavg())
     print(f"{len(totals)} targets of the grid {' '.join(args.grid)} ({failed} failed), load average {load}")
+    print(f"solver iterations: median {statistics.median(iterations):g}, mean {statistics.mean(iterations):.1f}")
     print(f"{'part':>14}  {'median ms':>10}  {'mean ms':>10}")
     for part, values in parts.items():
         print(f"{part:>14}  {1e3 * statistics.median(values):10.3f}  {1e3 * statistics.mean(values):10.3f}")
