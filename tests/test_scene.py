@@ -16,8 +16,9 @@ from motionpred.framework.run.clear_posture import CLEARANCE_AIM, cleared_postur
 from motionpred.framework.run.pipeline import build_plugins, run
 from motionpred.framework.run.posture import predict_posture
 from motionpred.framework.scene import obstacles as scene
-from motionpred.framework.scene.clearance import ClearanceGeometry
+from motionpred.framework.scene.clearance import ClearanceGeometry, _midpoint_bound
 from motionpred.framework.scene.collision_body import collision_body
+from motionpred.framework.scene.segment_bounds import segment_segment_distance
 from motionpred.framework.testing import composed_config, random_design, small_model, small_problem
 
 TABLE = yaml.safe_load((CONF_DIR / "scene" / "table.yaml").read_text())
@@ -110,6 +111,18 @@ def test_the_smallest_clearances_are_those_of_every_pair(label: str) -> None:
         _, sphere, solid = np.unravel_index(np.argmin(every[:, :, obstacles:]), every[:, :, obstacles:].shape)
         arm = geometry.body.arm[geometry.segment[sphere]].name
         assert found["clearance_body_at"] == f"{arm} - {geometry.body.body[solid].name}"
+
+
+def test_the_midpoint_bound_is_below_the_segments_distance_and_exact_for_points() -> None:
+    rng = np.random.default_rng(11)
+    first, second = rng.uniform(-30.0, 30.0, (50, 3, 2, 3)), rng.uniform(-30.0, 30.0, (50, 4, 2, 3))
+    exact = segment_segment_distance(
+        first[:, :, None, 0], first[:, :, None, 1], second[:, None, :, 0], second[:, None, :, 1]
+    )
+    assert np.all(_midpoint_bound(first, second) <= exact + 1e-12)
+    points = np.repeat(first[:, :, :1], 2, axis=2), np.repeat(second[:, :, :1], 2, axis=2)  # segments of length 0
+    distance = np.linalg.norm(points[0][:, :, None, 0] - points[1][:, None, :, 0], axis=-1)
+    np.testing.assert_allclose(_midpoint_bound(*points), distance, rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("label", ["santos15", "santos21"])
