@@ -1,13 +1,17 @@
 """How the kernels compile: numba's level set on its config (not inherited by child processes), a dense run
-compiling no banded kernel, with the seed's optimum, and the compile helper's kernels loaded by a run."""
+compiling no banded kernel, with the seed's optimum, the compile helper's kernels loaded by a run, and each kernel
+claimed and compiled by one process, the run or its helper, with the same solution to the bit."""
 
 from __future__ import annotations
 
 import os
 import subprocess
 import sys
+import threading
+import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from motionpred.framework.numerics import compile_helper
 from motionpred.framework.numerics.interior_point import interior_point
@@ -124,3 +128,135 @@ def test_the_helper_starts_once_where_a_core_is_spare_or_as_asked(
         command, environment = _Popen.started[0]
         assert command[1:] == ["-m", "motionpred.framework.numerics.compile_helper"]
         assert environment[compile_helper.HELPER_VARIABLE] == "0"  # the helper starts no helper of its own
+
+
+class _Helper:
+    """Stands in for the helper's Popen: running until ``ended`` is set."""
+
+    def __init__(self) -> None:
+        self.ended = False
+
+    def poll(self) -> int | None:
+        return 0 if self.ended else None
+
+
+def test_a_kernel_is_claimed_once_by_the_process_that_claims_it_first(tmp_path: Path) -> None:
+    assert compile_helper.claim(tmp_path, "module.kernel")
+    assert not compile_helper.claim(tmp_path, "module.kernel")
+    assert (tmp_path / "module.kernel").read_text() == str(os.getpid())
+
+
+def test_without_a_helper_the_run_claims_nothing_and_compiles(monkeypatch, tmp_path: Path) -> None:
+    monkeypatch.setattr(compile_helper, "_STARTED", [])
+    assert not compile_helper.wait_for_helper("module.kernel")
+
+
+def test_a_kernel_nobody_claimed_is_claimed_by_the_run_and_compiled_there(monkeypatch, tmp_path: Path) -> None:
+    monkeypatch.setattr(compile_helper, "_STARTED", [(_Helper(), tmp_path)])
+    assert not compile_helper.wait_for_helper("module.kernel")
+    assert (tmp_path / "module.kernel").read_text() == str(os.getpid())
+    assert not compile_helper.claim(tmp_path, "module.kernel")  # the helper, claiming it next, passes it by
+
+
+def test_the_run_waits_for_a_kernel_the_helper_compiles_and_loads_it(monkeypatch, tmp_path: Path) -> None:
+    helper = _Helper()
+    monkeypatch.setattr(compile_helper, "_STARTED", [(helper, tmp_path)])
+    signature = ("float64",)  # the argument types (numba's)
+    key = compile_helper.claim_key("module.kernel", signature)
+    (tmp_path / key).write_text("1")  # claimed by the helper
+    cached: list[str] = []
+    looked_up: list[tuple[str, ...]] = []
+
+    class Cache:  # numba's cache of the kernel: empty until the helper has written it
+        def load_overload(self, signature, target_context):
+            looked_up.append(signature)
+            return cached[0] if cached else None
+
+        folder = "where numba keeps it"
+
+    def helper_finishes() -> None:
+        time.sleep(0.05)
+        cached.append("compiled kernel")
+        (tmp_path / f"{key}.done").touch()
+
+    finisher = threading.Thread(target=helper_finishes)
+    finisher.start()
+    shared = compile_helper.SharedCache(Cache(), "module.kernel")
+    assert shared.load_overload(signature, None) == "compiled kernel"
+    finisher.join()
+    assert looked_up == [signature, signature]  # once before waiting, once after
+    assert shared.folder == "where numba keeps it"  # everything else is numba's cache's
+
+
+def test_the_run_compiles_a_kernel_the_helper_claimed_but_ended_without(monkeypatch, tmp_path: Path) -> None:
+    helper = _Helper()
+    helper.ended = True
+    monkeypatch.setattr(compile_helper, "_STARTED", [(helper, tmp_path)])
+    (tmp_path / "module.kernel").write_text("1")
+    assert not compile_helper.wait_for_helper("module.kernel")
+    (tmp_path / "module.kernel.done").touch()  # it had cached it before it ended
+    assert compile_helper.wait_for_helper("module.kernel")
+
+
+#: The seed run with an empty cache, the helper on where the argument says: the displacement and the solution
+#: (hex), then, with the helper, for each kernel claimed, who claimed it (run/helper), whether it was marked done, and
+#: the run's cache misses (compilations) and hits (loads) of that kernel.
+SHARED_RUN = """
+import os, sys
+from motionpred.framework.numerics import compile_helper
+from motionpred.framework.run.pipeline import run
+from motionpred.framework.testing import composed_config
+result = run(composed_config(["plots=false"])).result
+print(repr(result.objective), result.iterations, result.z.tobytes().hex())
+from numba import typeof
+for helper, folder in compile_helper._STARTED:
+    helper.wait()
+    for dispatcher, arguments in compile_helper.late_kernels():
+        signature = tuple(typeof(argument) for argument in arguments)
+        key = compile_helper.claim_key(compile_helper.kernel_name(dispatcher), signature)
+        if (folder / key).exists():
+            owner = "run" if (folder / key).read_text() == str(os.getpid()) else "helper"
+            done = (folder / (key + ".done")).exists()
+            misses, hits = dispatcher.stats.cache_misses[signature], dispatcher.stats.cache_hits[signature]
+            print(compile_helper.kernel_name(dispatcher), owner, done, misses, hits)
+"""
+
+
+@pytest.mark.slow
+def test_with_the_helper_each_kernel_compiles_once_and_the_solution_is_the_same_to_the_bit(tmp_path: Path) -> None:
+    outputs = []
+    for helper in ("0", "1"):
+        environment = {
+            **os.environ,
+            "NUMBA_CACHE_DIR": str(tmp_path / f"cache-{helper}"),
+            compile_helper.HELPER_VARIABLE: helper,
+        }
+        completed = subprocess.run(
+            [sys.executable, "-c", SHARED_RUN], capture_output=True, text=True, env=environment, timeout=600
+        )
+        assert completed.returncode == 0, completed.stderr
+        outputs.append(completed.stdout.strip().split("\n"))
+    alone, shared = outputs
+    assert shared[0] == alone[0] and alone[0].split()[1] == "46"  # objective, iterations and z to the bit
+    rows = [line.split() for line in shared[1:]]
+    assert len(rows) == len(compile_helper.late_kernels())  # every kernel of the helper's list was claimed
+    owners = {owner for _, owner, _, _, _ in rows}
+    assert owners == {"run", "helper"}  # both compiled some of them (the Newton direction, the helper's first)
+    for name, owner, done, misses, hits in rows:
+        if owner == "helper":  # compiled there, marked done, loaded by the run, which compiled nothing of it
+            assert (done, misses, hits) == ("True", "0", "1"), name
+        else:  # compiled by the run only
+            assert (done, misses, hits) == ("False", "1", "0"), name
+    assert ("motionpred.framework.numerics.lifted_kernels.newton_direction", "helper") in {
+        (name, owner) for name, owner, *_ in rows
+    }
+
+
+def test_a_compilation_is_claimed_by_its_kernel_and_argument_types() -> None:
+    dense, banded = (np.zeros((2, 2), order="F"), None), (np.zeros((2, 2), order="F"), np.zeros(2, dtype=np.intp))
+    keys = {
+        compile_helper.claim_key("module.kernel", tuple(typeof(value) for value in case)) for case in (dense, banded)
+    }
+    assert len(keys) == 2 and all(key.startswith("module.kernel-") for key in keys)
+    again = compile_helper.claim_key("module.kernel", tuple(typeof(value) for value in dense))
+    assert again in keys  # the same types, in another process too (a digest of their names)

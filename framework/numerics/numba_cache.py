@@ -52,7 +52,7 @@ _numba_config.reload_config()
 if _CHOOSE_LEVEL:  # on numba's config, before a compilation builds its LLVM passes at this level
     _numba_config.OPT = type(_numba_config.OPT)(KERNEL_OPT_LEVEL)  # type: ignore[attr-defined]
 
-from motionpred.framework.numerics.compile_helper import listen  # noqa: E402
+from motionpred.framework.numerics.compile_helper import listen, share  # noqa: E402
 
 listen()  # a first compilation shares its work with a helper process
 
@@ -60,11 +60,13 @@ listen()  # a first compilation shares its work with a helper process
 def kernel(function: Function) -> Function:
     """Compile ``function`` as one of the project's kernels: with numba's ``njit``, cached on disk, without the
     C-callable wrapper (``no_cfunc_wrapper``) that numba otherwise compiles beside the Python one for
-    ``cfunc`` callers (there are none), which costs compile time and nothing else."""
+    ``cfunc`` callers (there are none), which costs compile time and nothing else; its cache looked up with the
+    compile helper (:func:`~motionpred.framework.numerics.compile_helper.share`), so that a kernel the helper
+    compiles is loaded, not compiled twice."""
     from numba import njit
 
     options: dict[str, Any] = {"cache": True, "no_cfunc_wrapper": True}  # options numba's stubs do not list
-    return njit(**options)(function)
+    return share(njit(**options)(function))
 
 
 def inner_kernel(function: Function) -> Function:
@@ -74,4 +76,4 @@ def inner_kernel(function: Function) -> Function:
     from numba import njit
 
     options: dict[str, Any] = {"cache": True, "no_cfunc_wrapper": True, "no_cpython_wrapper": True}
-    return njit(**options)(function)
+    return share(njit(**options)(function))
