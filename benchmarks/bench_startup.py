@@ -16,16 +16,19 @@ loading out) and of the later runs' solves, and their ratios. ``--compile`` adds
 compiles: ``--repeats`` whole runs (``python -m motionpred.framework plots=false``), each with an
 empty ``NUMBA_CACHE_DIR`` of its own, with their wall and CPU time (the compile helper's
 included), the run's ``kernel_seconds`` (numba holding its compiler lock: loading, here
-compiling) and whether the progress line was printed, with the compile helper and without
-(``MOTIONPRED_COMPILE_HELPER=1`` and ``0``); ``--base FOLDER`` runs the tree in ``FOLDER/motionpred``
-(``git archive REV | tar -x -C FOLDER/motionpred``, put first on ``PYTHONPATH``) in turns with
-this one. Then one more process with an empty cache, without the helper, lists every function
-numba compiled in the seed run, with its CPU seconds less those of the functions compiled inside
-it, and the total.
+compiling), the run's own CPU seconds while it holds the lock and, of its lock time, the wall
+seconds it waited for kernels the helper compiled (the two add up to about ``kernel_seconds`` on a
+quiet machine; under load the run's share of a core is smaller), and whether the progress line was
+printed, with the compile helper and without (``MOTIONPRED_COMPILE_HELPER=1`` and ``0``);
+``--base FOLDER`` runs the tree in ``FOLDER/motionpred`` (``git archive REV | tar -x -C
+FOLDER/motionpred``, put first on ``PYTHONPATH``) in turns with this one (its waits read 0 where
+its helper has none). Then one more process with an empty cache, without the helper, lists every
+function numba compiled in the seed run, with its CPU seconds less those of the functions
+compiled inside it, and the total. ``--only-compile`` skips everything before the compiles.
 
 Usage::
 
-    python benchmarks/bench_startup.py [--repeats 5] [--compile [--base FOLDER]]
+    python benchmarks/bench_startup.py [--repeats 5] [--compile [--base FOLDER] [--only-compile]]
 """
 
 from __future__ import annotations
@@ -162,9 +165,53 @@ for seconds, name, signature in sorted(rows, reverse=True):
 """
 
 
-def first_compile(folder: Path, base: Path | None, helper: bool, index: int) -> tuple[float, float, float, bool]:
+#: Runs ``python -m motionpred.framework`` with the arguments given, and at its exit writes to stderr the CPU seconds
+#: this process spent holding numba's compiler lock (outermost holds) and the wall seconds of that it waited for
+#: the compile helper (``wait_for_helper``, where the tree has it), as ``COMPILE-CPU seconds WAITED seconds``.
+RUN_WITH_COMPILE_CPU = """
+import atexit, runpy, sys, time
+from numba.core import event
+from motionpred.framework.numerics import compile_helper
+held = [0, 0.0, 0.0]  # depth, the CPU clock where the outermost hold began, CPU seconds held
+
+
+class Held(event.Listener):
+    def on_start(self, event_):
+        if held[0] == 0:
+            held[1] = time.process_time()
+        held[0] += 1
+
+    def on_end(self, event_):
+        held[0] -= 1
+        if held[0] == 0:
+            held[2] += time.process_time() - held[1]
+
+
+event.register("numba:compiler_lock", Held())
+waited = [0.0]
+if hasattr(compile_helper, "wait_for_helper"):
+    wait_for_helper = compile_helper.wait_for_helper
+
+    def timed_wait(key):
+        began = time.perf_counter()
+        try:
+            return wait_for_helper(key)
+        finally:
+            waited[0] += time.perf_counter() - began
+
+    compile_helper.wait_for_helper = timed_wait
+atexit.register(lambda: print(f"COMPILE-CPU {held[2]:.3f} WAITED {waited[0]:.3f}", file=sys.stderr, flush=True))
+sys.argv = ["motionpred", *sys.argv[1:]]
+runpy.run_module("motionpred.framework", run_name="__main__")
+"""
+
+
+def first_compile(
+    folder: Path, base: Path | None, helper: bool, index: int
+) -> tuple[float, float, float, float, float, bool]:
     """A whole run with an empty kernel cache (with the compile helper, or without): wall time, CPU time (the
-    helper's included), ``kernel_seconds``, the progress line."""
+    helper's included), ``kernel_seconds``, the run's own CPU while compiling, its waits for the helper (s), the
+    progress line."""
     cache = folder / f"empty-numba-cache-{index}"
     environment = {
         key: value
@@ -179,7 +226,7 @@ def first_compile(folder: Path, base: Path | None, helper: bool, index: int) -> 
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     began = time.perf_counter()
     completed = subprocess.run(
-        [sys.executable, "-m", "motionpred.framework", "plots=false", f"hydra.run.dir={output}"],
+        [sys.executable, "-c", RUN_WITH_COMPILE_CPU, "plots=false", f"hydra.run.dir={output}"],
         cwd=folder,
         capture_output=True,
         text=True,
@@ -191,7 +238,9 @@ def first_compile(folder: Path, base: Path | None, helper: bool, index: int) -> 
         raise SystemExit(f"the first compile's run failed: {completed.stderr.strip()[-300:]}")
     cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
     kernels = json.loads((output / "result.json").read_text())["metrics"]["kernel_seconds"]
-    return seconds, cpu, kernels, "compiling the numerical kernels" in completed.stderr
+    own = completed.stderr.rsplit("COMPILE-CPU", 1)[-1].split()
+    notice = "compiling the numerical kernels" in completed.stderr
+    return seconds, cpu, kernels, float(own[0]), float(own[2]), notice
 
 
 def first_compiles(folder: Path, base: Path | None, repeats: int) -> None:
@@ -199,12 +248,20 @@ def first_compiles(folder: Path, base: Path | None, repeats: int) -> None:
     turns, then the list of one without the helper."""
     trees = [("this tree, compile helper on", None, True), ("this tree, no compile helper", None, False)]
     trees += [(f"base {base}", base, True)] if base is not None else []
-    print("first-ever compile, whole run with an empty cache: wall s, CPU s, kernel_seconds, progress line")
+    print(
+        "first-ever compile, whole run with an empty cache: wall s, CPU s (helper included), kernel_seconds, "
+        "the run's own compile CPU s, its waits for the helper s, progress line"
+    )
     for repeat in range(repeats):
         for number, (label, tree, helper) in enumerate(trees):
-            seconds, cpu, kernels, notice = first_compile(folder, tree, helper, len(trees) * repeat + number)
+            seconds, cpu, kernels, own, waited, notice = first_compile(
+                folder, tree, helper, len(trees) * repeat + number
+            )
             load = os.getloadavg()[0]
-            print(f"  {label:30s} {seconds:6.2f} {cpu:6.2f} {kernels:6.2f}  {notice}  (load {load:.2f})")
+            print(
+                f"  {label:30s} {seconds:6.2f} {cpu:6.2f} {kernels:6.2f} {own:6.2f} {waited:6.2f}  {notice}"
+                f"  (load {load:.2f})"
+            )
     environment = {key: value for key, value in os.environ.items() if key not in ("PYTHONPATH", "NUMBA_OPT")}
     environment["NUMBA_CACHE_DIR"] = str(folder / "empty-numba-cache-list")
     environment[HELPER_VARIABLE] = "0"
@@ -217,33 +274,40 @@ def first_compiles(folder: Path, base: Path | None, repeats: int) -> None:
         print(f"  {line}")
 
 
+def startup(folder: Path, repeats: int) -> None:
+    """The commands' wall times, what a run imports, and the first solve in a fresh process against the steady one."""
+    cases = [
+        ("python -c pass", [sys.executable, "-c", "pass"], 0),
+        ("motionpred --help", [motionpred(), "--help"], 0),
+        ("motionpred n_time=abc (config error)", [motionpred(), "n_time=abc"], 2),
+        (
+            "motionpred plots=false (seed 21-DOF run)",
+            [motionpred(), "plots=false", f"hydra.run.dir={folder / 'run'}"],
+            0,
+        ),
+    ]
+    timed(cases[-1][1], folder, 1, 0)  # warm the caches (compiled kernels, byte code) once
+    print(f"{'command':45s} {'median s':>9s} {'fastest s':>10s}")
+    for label, command, expect in cases:
+        seconds = timed(command, folder, repeats, expect)
+        print(f"{label:45s} {statistics.median(seconds):9.2f} {min(seconds):10.2f}")
+    for module, present in imported(("torch", "pytorch_kinematics", "pandas"), folder).items():
+        print(f"the run imports {module}: {'yes' if present else 'no'}")
+    first_and_steady(repeats)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--compile", action="store_true", help="also time first-ever compiles (empty caches)")
     parser.add_argument("--base", type=Path, help="with --compile: a tree to compile in turns (FOLDER/motionpred)")
+    parser.add_argument("--only-compile", action="store_true", help="with --compile: time the compiles only")
     args = parser.parse_args()
     print(f"load average before: {os.getloadavg()[0]:.2f}")
     with tempfile.TemporaryDirectory() as name:
         folder = Path(name)
-        cases = [
-            ("python -c pass", [sys.executable, "-c", "pass"], 0),
-            ("motionpred --help", [motionpred(), "--help"], 0),
-            ("motionpred n_time=abc (config error)", [motionpred(), "n_time=abc"], 2),
-            (
-                "motionpred plots=false (seed 21-DOF run)",
-                [motionpred(), "plots=false", f"hydra.run.dir={folder / 'run'}"],
-                0,
-            ),
-        ]
-        timed(cases[-1][1], folder, 1, 0)  # warm the caches (compiled kernels, byte code) once
-        print(f"{'command':45s} {'median s':>9s} {'fastest s':>10s}")
-        for label, command, expect in cases:
-            seconds = timed(command, folder, args.repeats, expect)
-            print(f"{label:45s} {statistics.median(seconds):9.2f} {min(seconds):10.2f}")
-        for module, present in imported(("torch", "pytorch_kinematics", "pandas"), folder).items():
-            print(f"the run imports {module}: {'yes' if present else 'no'}")
-        first_and_steady(args.repeats)
+        if not (args.compile and args.only_compile):
+            startup(folder, args.repeats)
         if args.compile:
             first_compiles(folder, args.base, args.repeats)
     print(f"load average after: {os.getloadavg()[0]:.2f}")
