@@ -25,10 +25,13 @@ FOLDER/motionpred``, put first on ``PYTHONPATH``) in turns with this one (its wa
 its helper has none). Then one more process with an empty cache, without the helper, lists every
 function numba compiled in the seed run, with its CPU seconds less those of the functions
 compiled inside it, and the total. ``--only-compile`` skips everything before the compiles.
+``--trace-helper`` runs the seed example once more with an empty cache and the helper on, and prints
+when (s after the run's first compile) the run began each outermost compile of its own and for how
+long, and when each kernel was claimed, by the run or the helper, and marked cached by the helper.
 
 Usage::
 
-    python benchmarks/bench_startup.py [--repeats 5] [--compile [--base FOLDER] [--only-compile]]
+    python benchmarks/bench_startup.py [--repeats 5] [--compile [--base FOLDER] [--only-compile]] [--trace-helper]
 """
 
 from __future__ import annotations
@@ -274,6 +277,59 @@ def first_compiles(folder: Path, base: Path | None, repeats: int) -> None:
         print(f"  {line}")
 
 
+#: The seed run with the helper on: the run's outermost compiles (``compile START SECONDS NAME``) and the claims
+#: folder's files by time (``claim TIME OWNER KEY`` and ``cached TIME KEY``), seconds after the first compile.
+TRACE_HELPER = """
+import os, time
+from numba.core import event
+from motionpred.framework.numerics import compile_helper
+began, compiles = [], []
+
+
+class Compiles(event.Listener):
+    def on_start(self, event_):
+        began.append(time.time())
+
+    def on_end(self, event_):
+        start = began.pop()
+        if not began:
+            compiles.append((start, time.time() - start, event_.data["dispatcher"].py_func.__qualname__))
+
+
+event.register("numba:compile", Compiles())
+from motionpred.framework.run.pipeline import run
+from motionpred.framework.testing import composed_config
+result = run(composed_config(["plots=false"])).result
+first = compiles[0][0]
+for start, seconds, name in compiles:
+    print(f"compile {start - first:6.2f} {seconds:5.2f} {name}")
+helper, folder, _ = compile_helper._STARTED[0]
+helper.wait()
+for path in sorted(folder.iterdir(), key=lambda path: path.stat().st_mtime):
+    when, name = path.stat().st_mtime - first, path.name.split("-")[0].rsplit(".", 1)[-1]
+    if path.suffix == ".done":
+        print(f"cached  {when:6.2f}       {name}")
+    else:
+        owner = "run" if path.read_text() == str(os.getpid()) else "helper"
+        print(f"claim   {when:6.2f} {owner:6s} {name}")
+print(f"kernel_seconds {result.kernel_seconds:.2f}")
+"""
+
+
+def trace_helper(folder: Path) -> None:
+    """One seed run with an empty cache and the helper on: who compiled what, when (:data:`TRACE_HELPER`)."""
+    environment = {key: value for key, value in os.environ.items() if key not in ("PYTHONPATH", "NUMBA_OPT")}
+    environment["NUMBA_CACHE_DIR"] = str(folder / "empty-numba-cache-trace")
+    environment[HELPER_VARIABLE] = "1"
+    load = os.getloadavg()[0]
+    traced = subprocess.run(
+        [sys.executable, "-c", TRACE_HELPER], cwd=folder, capture_output=True, text=True, env=environment, check=True
+    )
+    print(f"the run and its helper, s after the run's first compile (load {load:.2f}):")
+    for line in traced.stdout.splitlines():
+        print(f"  {line}")
+
+
 def startup(folder: Path, repeats: int) -> None:
     """The commands' wall times, what a run imports, and the first solve in a fresh process against the steady one."""
     cases = [
@@ -301,15 +357,18 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--compile", action="store_true", help="also time first-ever compiles (empty caches)")
     parser.add_argument("--base", type=Path, help="with --compile: a tree to compile in turns (FOLDER/motionpred)")
-    parser.add_argument("--only-compile", action="store_true", help="with --compile: time the compiles only")
+    parser.add_argument("--only-compile", action="store_true", help="time the compiles (and the trace) only")
+    parser.add_argument("--trace-helper", action="store_true", help="who compiled what, when, in a run with the helper")
     args = parser.parse_args()
     print(f"load average before: {os.getloadavg()[0]:.2f}")
     with tempfile.TemporaryDirectory() as name:
         folder = Path(name)
-        if not (args.compile and args.only_compile):
+        if not args.only_compile:
             startup(folder, args.repeats)
         if args.compile:
             first_compiles(folder, args.base, args.repeats)
+        if args.trace_helper:
+            trace_helper(folder)
     print(f"load average after: {os.getloadavg()[0]:.2f}")
 
 

@@ -109,9 +109,11 @@ class _Popen:
     ],
 )
 def test_the_helper_starts_once_where_a_core_is_spare_or_as_asked(
-    monkeypatch, chosen, load, module, starts, cores
+    monkeypatch, tmp_path, chosen, load, module, starts, cores
 ) -> None:
+    claims = tmp_path / "claims"
     monkeypatch.setattr(compile_helper, "_STARTED", [])
+    monkeypatch.setattr(compile_helper.tempfile, "mkdtemp", lambda prefix: claims.mkdir() or str(claims))
     monkeypatch.setattr(compile_helper.subprocess, "Popen", _Popen)
     monkeypatch.setattr(compile_helper.atexit, "register", lambda *_: None)
     monkeypatch.setattr(compile_helper.os, "getloadavg", lambda: (load, load, load))
@@ -121,13 +123,17 @@ def test_the_helper_starts_once_where_a_core_is_spare_or_as_asked(
     else:
         monkeypatch.setenv(compile_helper.HELPER_VARIABLE, chosen)
     _Popen.started.clear()
-    compile_helper.start_helper(module)
+    compile_helper.start_helper(module, "module.first_kernel-0123")
     compile_helper.start_helper(module)  # once per process
     assert len(_Popen.started) == int(starts)
     if starts:
         command, environment = _Popen.started[0]
         assert command[1:] == ["-m", "motionpred.framework.numerics.compile_helper"]
         assert environment[compile_helper.HELPER_VARIABLE] == "0"  # the helper starts no helper of its own
+        assert environment[compile_helper.CLAIMS_VARIABLE] == str(claims)
+        assert (claims / "module.first_kernel-0123").read_text() == str(os.getpid())  # the run compiles that one
+    else:
+        assert not claims.exists()
 
 
 class _Helper:
@@ -151,8 +157,14 @@ def test_without_a_helper_the_run_claims_nothing_and_compiles(monkeypatch, tmp_p
     assert not compile_helper.wait_for_helper("module.kernel")
 
 
+def test_a_forked_process_neither_claims_nor_waits_where_its_parent_started_the_helper(monkeypatch, tmp_path) -> None:
+    monkeypatch.setattr(compile_helper, "_STARTED", [(_Helper(), tmp_path, os.getpid() + 1)])
+    assert not compile_helper.wait_for_helper("module.kernel")
+    assert list(tmp_path.iterdir()) == []  # the parent and its helper find the kernel unclaimed
+
+
 def test_a_kernel_nobody_claimed_is_claimed_by_the_run_and_compiled_there(monkeypatch, tmp_path: Path) -> None:
-    monkeypatch.setattr(compile_helper, "_STARTED", [(_Helper(), tmp_path)])
+    monkeypatch.setattr(compile_helper, "_STARTED", [(_Helper(), tmp_path, os.getpid())])
     assert not compile_helper.wait_for_helper("module.kernel")
     assert (tmp_path / "module.kernel").read_text() == str(os.getpid())
     assert not compile_helper.claim(tmp_path, "module.kernel")  # the helper, claiming it next, passes it by
@@ -160,7 +172,7 @@ def test_a_kernel_nobody_claimed_is_claimed_by_the_run_and_compiled_there(monkey
 
 def test_the_run_waits_for_a_kernel_the_helper_compiles_and_loads_it(monkeypatch, tmp_path: Path) -> None:
     helper = _Helper()
-    monkeypatch.setattr(compile_helper, "_STARTED", [(helper, tmp_path)])
+    monkeypatch.setattr(compile_helper, "_STARTED", [(helper, tmp_path, os.getpid())])
     signature = ("float64",)  # the argument types (numba's)
     key = compile_helper.claim_key("module.kernel", signature)
     (tmp_path / key).write_text("1")  # claimed by the helper
@@ -191,7 +203,7 @@ def test_the_run_waits_for_a_kernel_the_helper_compiles_and_loads_it(monkeypatch
 def test_the_run_compiles_a_kernel_the_helper_claimed_but_ended_without(monkeypatch, tmp_path: Path) -> None:
     helper = _Helper()
     helper.ended = True
-    monkeypatch.setattr(compile_helper, "_STARTED", [(helper, tmp_path)])
+    monkeypatch.setattr(compile_helper, "_STARTED", [(helper, tmp_path, os.getpid())])
     (tmp_path / "module.kernel").write_text("1")
     assert not compile_helper.wait_for_helper("module.kernel")
     (tmp_path / "module.kernel.done").touch()  # it had cached it before it ended
@@ -209,7 +221,7 @@ from motionpred.framework.testing import composed_config
 result = run(composed_config(["plots=false"])).result
 print(repr(result.objective), result.iterations, result.z.tobytes().hex())
 from numba import typeof
-for helper, folder in compile_helper._STARTED:
+for helper, folder, _ in compile_helper._STARTED:
     helper.wait()
     for dispatcher, arguments in compile_helper.late_kernels():
         signature = tuple(typeof(argument) for argument in arguments)

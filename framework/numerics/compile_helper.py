@@ -53,7 +53,9 @@ KERNEL_MODULES = ("motionpred.framework.numerics.lifted_kernels", "motionpred.fr
 #: Seconds between two looks for the helper's ``NAME.done`` while the run waits for a kernel.
 POLL_SECONDS = 0.002
 
-_STARTED: list[tuple[subprocess.Popen, Path]] = []  # the helper and the claims folder, once started
+#: The helper, the claims folder and the id of the process that started them, once started (a process forked from
+#: that one, a batch worker, finds them here but does not share its compilations: the helper is not its child).
+_STARTED: list[tuple[subprocess.Popen, Path, int]] = []
 
 
 def late_kernels() -> list[tuple[object, tuple]]:
@@ -130,9 +132,9 @@ def wait_for_helper(key: str) -> bool:
     """Where this process has started a helper that has claimed the compilation ``key`` (:func:`claim_key`): wait
     until the helper has cached it (True) or has ended (False). Where nobody has claimed it, claim it for this
     process (False)."""
-    if not _STARTED:
+    if not _STARTED or _STARTED[0][2] != os.getpid():
         return False
-    helper, folder = _STARTED[0]
+    helper, folder, _ = _STARTED[0]
     if claim(folder, key):
         return False
     done = folder / f"{key}.done"
@@ -198,7 +200,7 @@ def start_helper(module: str, key: str = "") -> None:
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    _STARTED.append((helper, folder))
+    _STARTED.append((helper, folder, os.getpid()))
     atexit.register(_end, helper, folder)
 
 
