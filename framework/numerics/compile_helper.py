@@ -16,7 +16,7 @@ Each kernel is compiled once, by one of the two: before compiling a kernel, a pr
 claims it, by name and argument types (:func:`claim`: a file created exclusively in a
 folder the two share, named in ``MOTIONPRED_COMPILE_CLAIMS``). The run's kernels look in numba's cache through
 :class:`SharedCache`: where a kernel is not there and the helper has claimed it, the
-run waits until the helper has cached it (a second file, ``NAME.done``) and loads it
+run waits until the helper has cached it (a second file, ``KEY.done``) and loads it
 (milliseconds); where nobody has, the run claims it and compiles it, and the helper
 passes it by. Where the helper ends before it has cached a kernel, the run compiles
 it. The helper is ended, and the folder removed, when the run's process exits. The
@@ -50,7 +50,7 @@ HELPER_VARIABLE = "MOTIONPRED_COMPILE_HELPER"
 CLAIMS_VARIABLE = "MOTIONPRED_COMPILE_CLAIMS"
 #: The kernel modules whose first compilation starts the helper.
 KERNEL_MODULES = ("motionpred.framework.numerics.lifted_kernels", "motionpred.framework.numerics.dh_numba")
-#: Seconds between two looks for the helper's ``NAME.done`` while the run waits for a kernel.
+#: Seconds between two looks for the helper's ``KEY.done`` while the run waits for a kernel.
 POLL_SECONDS = 0.002
 
 #: The helper, the claims folder and the id of the process that started them, once started (a process forked from
@@ -101,11 +101,11 @@ def claim_key(name: str, signature: Any) -> str:
     return f"{name}-{digest}"
 
 
-def claim(folder: Path, name: str) -> bool:
-    """Claim the kernel ``name`` in ``folder`` for this process (a file holding its process id, created only where
-    there is none): whether this process got it."""
+def claim(folder: Path, key: str) -> bool:
+    """Claim the compilation ``key`` (:func:`claim_key`) in ``folder`` for this process (a file holding its process
+    id, created only where there is none): whether this process got it."""
     try:
-        descriptor = os.open(folder / name, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        descriptor = os.open(folder / key, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
     except FileExistsError:
         return False
     with os.fdopen(descriptor, "w") as claimed:
@@ -115,7 +115,7 @@ def claim(folder: Path, name: str) -> bool:
 
 def compile_late_kernels(folder: Path | None = None) -> None:
     """Compile (or load) :func:`late_kernels` for their arguments' types, into numba's cache; with a claims
-    ``folder``, only those this process claims first, each marked ``NAME.done`` once cached."""
+    ``folder``, only those this process claims first, each marked ``KEY.done`` once cached."""
     from numba import typeof
 
     for dispatcher, arguments in late_kernels():
