@@ -103,7 +103,7 @@ class LiftedProblem:
         self.kinematics = (
             CompiledDHKinematics(table) if isinstance(table, DHTable) and compiled else _ModelKinematics(problem.model)
         )
-        self._prismatic = np.ascontiguousarray(table.prismatic if self.compiled else [], dtype=np.bool_)
+        self._prismatic = np.ascontiguousarray(table.prismatic if isinstance(table, DHTable) else [], dtype=np.bool_)
         # products of basis entries per instant, (T, m * m), for pulling joint-space matrices back to z
         self._basis_pairs = np.einsum("tk,th->tkh", self.basis, self.basis).reshape(self.n_time, -1)
         active = [term for term in problem.objectives if term.minimized]

@@ -405,12 +405,8 @@ class _Summed:
         return sum(term.value(q) for term in self.terms)
 
     def newton_terms(self, q: np.ndarray, exact: bool) -> tuple[float, np.ndarray, np.ndarray]:
-        parts = [term.newton_terms(q, exact) for term in self.terms]
-        return (
-            sum(value for value, _, _ in parts),
-            sum(gradient for _, gradient, _ in parts),
-            sum(hessian for _, _, hessian in parts),
-        )
+        values, gradients, hessians = zip(*(term.newton_terms(q, exact) for term in self.terms))
+        return float(sum(values)), np.sum(gradients, axis=0), np.sum(hessians, axis=0)
 
 
 def _oriented(model: KinematicModel, q: np.ndarray, orientation: HandOrientation) -> bool:

@@ -79,7 +79,7 @@ def swivel_starts(
     """
     upper_arm = geometry.body.arm[0]
     ends = [upper_arm.start, upper_arm.end]
-    position, _ = geometry.body.points(q[None], ends, jacobian=False)
+    position = geometry.body.point_positions(q[None], ends)
     shoulder, elbow = position[0]
     axis = (target - shoulder) / np.linalg.norm(target - shoulder)
     along = float((elbow - shoulder) @ axis)

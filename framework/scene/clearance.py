@@ -249,7 +249,7 @@ class ClearanceGeometry:
         solids = [*self.obstacle_names, *(capsule.name for capsule in self.body.body)]
         spheres, obstacles = len(self.segment), self.n_obstacles
         q = np.atleast_2d(np.asarray(q, dtype=float))
-        position, _ = self.body.points(q, self._ends, jacobian=False)
+        position = self.body.point_positions(q, self._ends)
         dof = q.shape[1]
         result: dict[str, float | str] = {}
         for key, columns in (("scene", slice(0, obstacles)), ("body", slice(obstacles, len(solids)))):

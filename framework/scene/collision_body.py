@@ -85,18 +85,18 @@ class CollisionBody:
     arm: tuple[Capsule, ...]
     body: tuple[Capsule, ...]
 
-    def points(
-        self, q: np.ndarray, points: list[FramePoint], jacobian: bool = True
-    ) -> tuple[np.ndarray, np.ndarray | None]:
-        """Positions (T, P, 3) cm and Jacobians (T, P, 3, n) of ``points`` at postures ``q`` (T, n); the Jacobians
-        None where ``jacobian`` is False (then from one pass of the chain, :func:`frame_points`)."""
-        if not jacobian:
-            frames = np.array([point.frame for point in points])
-            local = np.array([point.local for point in points])
-            return frame_points(self.table, np.asarray(q, dtype=float), frames, local), None
+    def points(self, q: np.ndarray, points: list[FramePoint]) -> tuple[np.ndarray, np.ndarray]:
+        """Positions (T, P, 3) cm and Jacobians (T, P, 3, n) of ``points`` at postures ``q`` (T, n)."""
         poses = frame_poses(self.table, np.asarray(q, dtype=float))
         position = self.positions(poses, points)
-        return position, (self.jacobians(poses, position, points) if jacobian else None)
+        return position, self.jacobians(poses, position, points)
+
+    def point_positions(self, q: np.ndarray, points: list[FramePoint]) -> np.ndarray:
+        """Positions (T, P, 3) cm of ``points`` at postures ``q`` (T, n), from one pass of the chain
+        (:func:`frame_points`), without the Jacobians of :meth:`points`."""
+        frames = np.array([point.frame for point in points])
+        local = np.array([point.local for point in points])
+        return frame_points(self.table, np.asarray(q, dtype=float), frames, local)
 
     @staticmethod
     def positions(poses: np.ndarray, points: list[FramePoint]) -> np.ndarray:
