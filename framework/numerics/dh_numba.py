@@ -21,20 +21,17 @@ from motionpred.framework.numerics.numba_cache import inner_kernel, kernel  # (s
 
 
 @inner_kernel
-def _chain(
-    theta, d, a, cos_alpha, sin_alpha, prismatic, tool, base, q, axes, origins, hand, rotation, turned
-):  # pragma: no cover - compiled
+def _chain(theta, d, a, cos_alpha, sin_alpha, prismatic, tool, base, q, axes, origins, hand):  # pragma: no cover
     """Joint axes and origins (n, 3) and the hand (3,) of one posture ``q`` (n,), into ``axes``, ``origins`` and
-    ``hand``; ``rotation`` and ``turned`` (3, 3) are work buffers."""
-    n = q.shape[0]
-    for r in range(3):
-        for c in range(3):
-            rotation[r, c] = base[r, c]
-        hand[r] = base[r, 3]  # the origin, until the tool is added
-    for k in range(n):
-        for r in range(3):
-            axes[k, r] = rotation[r, 2]
-            origins[k, r] = hand[r]
+    ``hand``. The rotation is kept as nine scalars (row r, column c: ``r{r}{c}``), each joint's
+    ``Rot_z(angle) Rot_x(alpha)`` applied to them in place."""
+    r00, r01, r02 = base[0, 0], base[0, 1], base[0, 2]
+    r10, r11, r12 = base[1, 0], base[1, 1], base[1, 2]
+    r20, r21, r22 = base[2, 0], base[2, 1], base[2, 2]
+    x0, x1, x2 = base[0, 3], base[1, 3], base[2, 3]  # the origin, until the tool is added
+    for k in range(q.shape[0]):
+        axes[k, 0], axes[k, 1], axes[k, 2] = r02, r12, r22
+        origins[k, 0], origins[k, 1], origins[k, 2] = x0, x1, x2
         angle = theta[k]
         offset = d[k]
         if prismatic[k]:
@@ -42,19 +39,18 @@ def _chain(
         else:
             angle += q[k]
         ct, st = math.cos(angle), math.sin(angle)
-        ca, sa = cos_alpha[k], sin_alpha[k]
-        # local translation (a ct, a st, offset) and rotation Rot_z(angle) Rot_x(alpha)
-        for r in range(3):
-            c0, c1, c2 = rotation[r, 0], rotation[r, 1], rotation[r, 2]
-            hand[r] += c0 * a[k] * ct + c1 * a[k] * st + c2 * offset
-            turned[r, 0] = c0 * ct + c1 * st
-            turned[r, 1] = (-c0 * st + c1 * ct) * ca + c2 * sa
-            turned[r, 2] = -(-c0 * st + c1 * ct) * sa + c2 * ca
-        for r in range(3):
-            for c in range(3):
-                rotation[r, c] = turned[r, c]
-    for r in range(3):
-        hand[r] += rotation[r, 0] * tool[0] + rotation[r, 1] * tool[1] + rotation[r, 2] * tool[2]
+        ca, sa, length = cos_alpha[k], sin_alpha[k], a[k]
+        # local translation (a ct, a st, offset) and rotation Rot_z(angle) Rot_x(alpha), row by row
+        x0 += r00 * length * ct + r01 * length * st + r02 * offset
+        x1 += r10 * length * ct + r11 * length * st + r12 * offset
+        x2 += r20 * length * ct + r21 * length * st + r22 * offset
+        s0, s1, s2 = -r00 * st + r01 * ct, -r10 * st + r11 * ct, -r20 * st + r21 * ct
+        r00, r10, r20 = r00 * ct + r01 * st, r10 * ct + r11 * st, r20 * ct + r21 * st
+        r01, r11, r21 = s0 * ca + r02 * sa, s1 * ca + r12 * sa, s2 * ca + r22 * sa
+        r02, r12, r22 = -s0 * sa + r02 * ca, -s1 * sa + r12 * ca, -s2 * sa + r22 * ca
+    hand[0] = x0 + (r00 * tool[0] + r01 * tool[1] + r02 * tool[2])
+    hand[1] = x1 + (r10 * tool[0] + r11 * tool[1] + r12 * tool[2])
+    hand[2] = x2 + (r20 * tool[0] + r21 * tool[1] + r22 * tool[2])
 
 
 @inner_kernel
@@ -79,12 +75,8 @@ def hand_jacobians(theta, d, a, cos_alpha, sin_alpha, prismatic, tool, base, q):
     jacobian = np.zeros((count, 3, n))
     axes = np.zeros((count, n, 3))
     origins = np.zeros((n, 3))
-    rotation = np.zeros((3, 3))
-    turned = np.zeros((3, 3))
     for t in range(count):
-        _chain(
-            theta, d, a, cos_alpha, sin_alpha, prismatic, tool, base, q[t], axes[t], origins, hand[t], rotation, turned
-        )
+        _chain(theta, d, a, cos_alpha, sin_alpha, prismatic, tool, base, q[t], axes[t], origins, hand[t])
         _columns(prismatic, hand[t], axes[t], origins, jacobian[t])
     return hand, jacobian, axes
 
