@@ -46,3 +46,10 @@ def one_of(field: str, value: Any, accepted: Collection[str]) -> str:
     if value not in accepted:
         raise UserError(f"{field} {value!r} is not known; accepted: {', '.join(accepted)}")
     return value
+
+
+def open_fraction(field: str, value: Any) -> float:
+    """A number strictly between 0 and 1 from a config field."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < 1:
+        raise UserError(f"{field} must be a number between 0 and 1 (exclusive); got {value!r}")
+    return float(value)

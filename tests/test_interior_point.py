@@ -357,3 +357,31 @@ def test_bad_objective_scales_raise_user_error(value, message: str) -> None:
 
     with pytest.raises(UserError, match=message):
         StrategySettings.from_config({"strategy": {"objective_scales": value}})
+
+
+@pytest.mark.parametrize(
+    "field, value, message",
+    [
+        ("kappa_mu", 1.0, r"^solver\.kappa_mu must be a number between 0 and 1 \(exclusive\); got 1\.0$"),
+        ("kappa_mu", 0, r"^solver\.kappa_mu must be a number between 0 and 1 \(exclusive\); got 0$"),
+        ("kappa_eps", -10.0, r"^solver\.kappa_eps must be a number > 0; got -10\.0$"),
+    ],
+)
+def test_bad_barrier_update_options_raise_user_error(field: str, value: float, message: str) -> None:
+    from motionpred.framework.errors import UserError
+    from motionpred.framework.registry import REGISTRY
+
+    with pytest.raises(UserError, match=message):
+        REGISTRY.create("solver", {"name": "interior_point", field: value})
+
+
+def test_barrier_update_options_reach_the_method() -> None:
+    from motionpred.framework.registry import REGISTRY
+
+    solver = REGISTRY.create("solver", {"name": "interior_point", "kappa_mu": 0.1, "kappa_eps": 100.0})
+    assert (solver.options.kappa_mu, solver.options.kappa_eps) == (0.1, 100.0)
+    defaults = REGISTRY.create("solver", {"name": "interior_point"}).options
+    assert (defaults.kappa_mu, defaults.kappa_eps) == (
+        InteriorPointOptions().kappa_mu,
+        InteriorPointOptions().kappa_eps,
+    )

@@ -157,7 +157,11 @@ def test_penalty_weight_is_an_option_of_the_penalty_formulation() -> None:
 @pytest.mark.parametrize(
     "name, option, accepted",
     [
-        ("interior_point", "ftol_rel", "tol, max_iter, acceptable_tol, acceptable_iter, mu_init, bound_push"),
+        (
+            "interior_point",
+            "ftol_rel",
+            "tol, max_iter, acceptable_tol, acceptable_iter, mu_init, bound_push, kappa_mu, kappa_eps",
+        ),
         ("scipy_slsqp", "ftol_rel", "ftol, maxiter"),
         ("nlopt_slsqp", "maxiter", "ftol_rel, xtol_rel, maxeval"),
         ("gauss_newton_sqp", "tol", "ftol_rel, xtol_rel, max_iter"),

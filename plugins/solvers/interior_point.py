@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from motionpred.framework.checks import positive, positive_integer
+from motionpred.framework.checks import open_fraction, positive, positive_integer
 from motionpred.framework.problem import MotionProblem
 from motionpred.framework.registry import register
 from motionpred.framework.solver import IterationCallback, Solver, SolveResult, make_result, start_of
@@ -33,6 +33,12 @@ class InteriorPointSolver(Solver):
         Initial barrier parameter (default 0.1).
     bound_push : float
         How far the start is pushed inside the bounds, relative to ``max(1, |bound|)`` (default 0.01).
+    kappa_mu : float
+        Factor of the barrier parameter's linear decrease, ``mu <- max(tol / 10, min(kappa_mu mu, mu^1.5))``
+        (default 0.2).
+    kappa_eps : float
+        The barrier parameter decreases once the barrier problem's error is at most ``kappa_eps mu``
+        (default 10).
     """
 
     objective_scaling = True
@@ -46,6 +52,8 @@ class InteriorPointSolver(Solver):
         acceptable_iter: int = 15,
         mu_init: float = 0.1,
         bound_push: float = 1e-2,
+        kappa_mu: float = 0.2,
+        kappa_eps: float = 10.0,
     ) -> None:
         from motionpred.framework.numerics.interior_point import InteriorPointOptions
 
@@ -56,6 +64,8 @@ class InteriorPointSolver(Solver):
             acceptable_iter=positive_integer("solver.acceptable_iter", acceptable_iter),
             mu_init=positive("solver.mu_init", mu_init),
             bound_push=positive("solver.bound_push", bound_push),
+            kappa_mu=open_fraction("solver.kappa_mu", kappa_mu),
+            kappa_eps=positive("solver.kappa_eps", kappa_eps),
         )
 
     def solve(
