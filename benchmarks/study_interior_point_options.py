@@ -1,6 +1,6 @@
 """Interior-point option sets against the defaults over many problems: iterations, evaluations and optima.
 
-Each option set (``--set "solver.kappa_mu=0.1 solver.kappa_eps=100"``, repeatable) and the defaults solve the
+Each option set (``--set "solver.mu_linear_decrease_factor=0.1 solver.barrier_tol_factor=100"``, repeatable) and the defaults solve the
 same problems, each once, as a run solves them (the solver with its strategy: retries and fallback where they
 run) from the initial posture: the seed example, ``+experiment=natural``, the seed with ``objective=[torque]``,
 the 27 targets of ``+experiment=sweep_targets`` and the targets of a reach grid of that experiment (``--grid X
@@ -12,7 +12,7 @@ such difference and the largest improvement.
 Run (one BLAS thread)::
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_interior_point_options.py \
-        --set "solver.kappa_mu=0.1 solver.kappa_eps=100" --set "solver.tol=1e-6" [--grid X Y Z]
+        --set "solver.mu_linear_decrease_factor=0.1 solver.barrier_tol_factor=100" --set "solver.tol=1e-6" [--grid X Y Z]
 """
 
 from __future__ import annotations

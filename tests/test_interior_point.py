@@ -362,9 +362,17 @@ def test_bad_objective_scales_raise_user_error(value, message: str) -> None:
 @pytest.mark.parametrize(
     "field, value, message",
     [
-        ("kappa_mu", 1.0, r"^solver\.kappa_mu must be a number between 0 and 1 \(exclusive\); got 1\.0$"),
-        ("kappa_mu", 0, r"^solver\.kappa_mu must be a number between 0 and 1 \(exclusive\); got 0$"),
-        ("kappa_eps", -10.0, r"^solver\.kappa_eps must be a number > 0; got -10\.0$"),
+        (
+            "mu_linear_decrease_factor",
+            1.0,
+            r"^solver\.mu_linear_decrease_factor must be a number between 0 and 1 \(exclusive\); got 1\.0$",
+        ),
+        (
+            "mu_linear_decrease_factor",
+            0,
+            r"^solver\.mu_linear_decrease_factor must be a number between 0 and 1 \(exclusive\); got 0$",
+        ),
+        ("barrier_tol_factor", -10.0, r"^solver\.barrier_tol_factor must be a number > 0; got -10\.0$"),
     ],
 )
 def test_bad_barrier_update_options_raise_user_error(field: str, value: float, message: str) -> None:
@@ -378,7 +386,9 @@ def test_bad_barrier_update_options_raise_user_error(field: str, value: float, m
 def test_barrier_update_options_reach_the_method() -> None:
     from motionpred.framework.registry import REGISTRY
 
-    solver = REGISTRY.create("solver", {"name": "interior_point", "kappa_mu": 0.1, "kappa_eps": 100.0})
+    solver = REGISTRY.create(
+        "solver", {"name": "interior_point", "mu_linear_decrease_factor": 0.1, "barrier_tol_factor": 100.0}
+    )
     assert (solver.options.kappa_mu, solver.options.kappa_eps) == (0.1, 100.0)
     defaults = REGISTRY.create("solver", {"name": "interior_point"}).options
     assert (defaults.kappa_mu, defaults.kappa_eps) == (

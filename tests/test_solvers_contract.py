@@ -160,7 +160,7 @@ def test_penalty_weight_is_an_option_of_the_penalty_formulation() -> None:
         (
             "interior_point",
             "ftol_rel",
-            "tol, max_iter, acceptable_tol, acceptable_iter, mu_init, bound_push, kappa_mu, kappa_eps",
+            "tol, max_iter, acceptable_tol, acceptable_iter, mu_init, bound_push, mu_linear_decrease_factor, barrier_tol_factor",
         ),
         ("scipy_slsqp", "ftol_rel", "ftol, maxiter"),
         ("nlopt_slsqp", "maxiter", "ftol_rel, xtol_rel, maxeval"),

@@ -89,7 +89,7 @@ CASES = [
     # fields that do not exist, overrides that do not parse
     (
         ["+solver.maxiter=5"],
-        r"solver\.interior_point: unknown field\(s\) 'maxiter'; accepted: tol, max_iter, acceptable_tol, acceptable_iter, mu_init, bound_push, kappa_mu, kappa_eps",
+        r"solver\.interior_point: unknown field\(s\) 'maxiter'; accepted: tol, max_iter, acceptable_tol, acceptable_iter, mu_init, bound_push, mu_linear_decrease_factor, barrier_tol_factor",
     ),
     (
         ["n_tme=3"],

@@ -33,11 +33,11 @@ class InteriorPointSolver(Solver):
         Initial barrier parameter (default 0.1).
     bound_push : float
         How far the start is pushed inside the bounds, relative to ``max(1, |bound|)`` (default 0.01).
-    kappa_mu : float
-        Factor of the barrier parameter's linear decrease, ``mu <- max(tol / 10, min(kappa_mu mu, mu^1.5))``
+    mu_linear_decrease_factor : float
+        Factor of the barrier parameter's linear decrease, ``mu <- max(tol / 10, min(mu_linear_decrease_factor mu, mu^1.5))``
         (default 0.2).
-    kappa_eps : float
-        The barrier parameter decreases once the barrier problem's error is at most ``kappa_eps mu``
+    barrier_tol_factor : float
+        The barrier parameter decreases once the barrier problem's error is at most ``barrier_tol_factor mu``
         (default 10).
     """
 
@@ -52,8 +52,8 @@ class InteriorPointSolver(Solver):
         acceptable_iter: int = 15,
         mu_init: float = 0.1,
         bound_push: float = 1e-2,
-        kappa_mu: float = 0.2,
-        kappa_eps: float = 10.0,
+        mu_linear_decrease_factor: float = 0.2,
+        barrier_tol_factor: float = 10.0,
     ) -> None:
         from motionpred.framework.numerics.interior_point import InteriorPointOptions
 
@@ -64,8 +64,8 @@ class InteriorPointSolver(Solver):
             acceptable_iter=positive_integer("solver.acceptable_iter", acceptable_iter),
             mu_init=positive("solver.mu_init", mu_init),
             bound_push=positive("solver.bound_push", bound_push),
-            kappa_mu=open_fraction("solver.kappa_mu", kappa_mu),
-            kappa_eps=positive("solver.kappa_eps", kappa_eps),
+            kappa_mu=open_fraction("solver.mu_linear_decrease_factor", mu_linear_decrease_factor),
+            kappa_eps=positive("solver.barrier_tol_factor", barrier_tol_factor),
         )
 
     def solve(
