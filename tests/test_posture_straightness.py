@@ -7,13 +7,22 @@ import pytest
 from motionpred.framework.config.loading import load_model
 from motionpred.framework.config.settings import Settings
 from motionpred.framework.errors import UserError
+from motionpred.framework.kinematics.body_frames import arm_length, shoulder_centre
 from motionpred.framework.kinematics.dh import DHTable, NumpyKinematics
 from motionpred.framework.kinematics.hand_orientation import HandOrientation, hand_axis
 from motionpred.framework.model import KinematicModel
 from motionpred.framework.results.realism import path_straightness
 from motionpred.framework.run.line_straightness import LINE_FRACTIONS, LineStraightness
 from motionpred.framework.run.pipeline import build_plugins, build_problem
-from motionpred.framework.run.posture import LINE_HELD_PARTS, _Summed, predict_posture, straightened_posture
+from motionpred.framework.run.posture import (
+    FREE_TRUNK_REACH_RATIO,
+    LINE_HELD_PARTS,
+    LINE_LIMIT_MARGIN,
+    _line_bounded,
+    _Summed,
+    predict_posture,
+    straightened_posture,
+)
 from motionpred.framework.testing import composed_config, small_model
 
 #: Link length of the equal-link planar arm, cm.
@@ -43,15 +52,16 @@ def santos21() -> KinematicModel:
     return load_model("santos21")
 
 
-def random_terms(model: KinematicModel, seed: int) -> list[tuple[LineStraightness, np.ndarray]]:
-    """Three (term, end posture) pairs: random initial and end postures inside the limits, a target 40 cm off."""
+def random_terms(model: KinematicModel, seed: int, progress: float = 0.0) -> list[tuple[LineStraightness, np.ndarray]]:
+    """Three (term, end posture) pairs: random initial and end postures inside the limits, a target 40 cm off, the
+    lag along the line weighed by ``progress``."""
     rng = np.random.default_rng(seed)
     span = model.upper - model.lower
     pairs = []
     for _ in range(3):
         q_init, q_end = (model.lower + rng.uniform(0.2, 0.8, (2, model.dof)) * span)[[0, 1]]
         target = model.fk(q_init) + rng.normal(0.0, 1.0, 3) * 40.0 / np.sqrt(3.0)
-        pairs.append((LineStraightness(model, q_init, target, 7.0), q_end))
+        pairs.append((LineStraightness(model, q_init, target, 7.0, progress), q_end))
     return pairs
 
 
@@ -69,10 +79,36 @@ def test_the_value_is_the_sagitta_of_an_arc_over_its_chord():
     assert term.newton_terms(q_end, True)[0] == pytest.approx(expected, rel=1e-12)
 
 
+@pytest.mark.parametrize("progress", [0.25, 1.0])
+def test_the_lag_along_the_chord_of_an_arc_adds_its_share(progress: float):
+    """The last link turned by phi: the hand at s phi is (2 LINK + LINK cos(s phi), LINK sin(s phi)); the point of
+    the straight path at s is p0 + s (g - p0). The term adds ``progress`` times the squared lag along the chord to
+    the squared distance across it."""
+    arm, phi, weight = equal_link_arm((1.0, 1.0, 1.0)), np.radians(80.0), 3.0
+    q_end = np.array([0.0, 0.0, phi])
+    start = np.array([3.0 * LINK, 0.0])
+    goal = np.array([2.0 * LINK + LINK * np.cos(phi), LINK * np.sin(phi)])
+    chord = goal - start
+    axis = chord / np.linalg.norm(chord)
+    hands = np.stack([2.0 * LINK + LINK * np.cos(LINE_FRACTIONS * phi), LINK * np.sin(LINE_FRACTIONS * phi)], axis=1)
+    lag = (hands - start) @ axis - LINE_FRACTIONS * np.linalg.norm(chord)
+    across = (hands - start) @ np.array([-axis[1], axis[0]])
+    expected = weight * np.sum(across**2 + progress * lag**2) / (LINE_FRACTIONS.size * (chord @ chord))
+    term = LineStraightness(arm, np.zeros(3), arm.fk(q_end), weight, progress)
+    assert term.value(q_end) == pytest.approx(expected, rel=1e-12)
+    assert term.value_gradient(q_end)[0] == pytest.approx(expected, rel=1e-12)
+    assert term.newton_terms(q_end, True)[0] == pytest.approx(expected, rel=1e-12)
+    if progress == 1.0:
+        on_path = arm.fk(np.zeros(3)) + LINE_FRACTIONS[:, None] * (arm.fk(q_end) - arm.fk(np.zeros(3)))
+        distances = np.sum((arm.fk(LINE_FRACTIONS[:, None] * q_end) - on_path) ** 2)
+        assert term.value(q_end) == pytest.approx(weight * distances / (LINE_FRACTIONS.size * (chord @ chord)))
+
+
+@pytest.mark.parametrize("progress", [0.0, 0.6])
 @pytest.mark.parametrize("name", ["santos21", "small"])
-def test_the_gradient_equals_central_differences(name: str, santos21: KinematicModel):
+def test_the_gradient_equals_central_differences(name: str, progress: float, santos21: KinematicModel):
     model, step = (santos21 if name == "santos21" else small_model(seed=1)), 1e-6
-    for term, q in random_terms(model, 0):
+    for term, q in random_terms(model, 0, progress):
         value, gradient = term.value_gradient(q)
         assert value == pytest.approx(term.value(q), rel=1e-13)
         differences = np.array(
@@ -82,10 +118,11 @@ def test_the_gradient_equals_central_differences(name: str, santos21: KinematicM
         assert np.allclose(term.newton_terms(q, False)[1], gradient, rtol=1e-13, atol=0.0)
 
 
+@pytest.mark.parametrize("progress", [0.0, 0.6])
 @pytest.mark.parametrize("name", ["santos21", "small"])
-def test_the_newton_hessian_equals_differences_of_the_gradient(name: str, santos21: KinematicModel):
+def test_the_newton_hessian_equals_differences_of_the_gradient(name: str, progress: float, santos21: KinematicModel):
     model, step = (santos21 if name == "santos21" else small_model(seed=2)), 1e-5
-    for term, q in random_terms(model, 1):
+    for term, q in random_terms(model, 1, progress):
         value, gradient, hessian = term.newton_terms(q, True)
         assert value == pytest.approx(term.value(q), rel=1e-13)
         np.testing.assert_allclose(gradient, term.value_gradient(q)[1], rtol=1e-13, atol=1e-15)
@@ -171,6 +208,41 @@ def test_the_predictive_end_posture_bows_the_hand_less_with_the_trunk_held():
     moved = postures[10000] - postures[0]
     assert np.abs(moved[parts == "torso"]).max() < 1e-12
     assert np.abs(moved[parts == "forearm"]).max() <= LINE_HELD_PARTS["forearm"] + 1e-12
+
+
+def test_beyond_reach_the_trunk_is_freed_and_the_hand_path_straightened():
+    """santos21 from rest to (78,-30,50), 1.08 arm lengths from the shoulder: held, the trunk blocks the line (bow
+    0.32); freed, with its weight as regulariser, the trunk moves and the joint line's hand path bows below 0.10
+    with the hand's progress along it near the straight path's (its speed peak mid-movement)."""
+    postures = {}
+    for weight in (0, 10000):
+        config = composed_config(
+            ["+experiment=predictive", "target=[78,-30,50]", f"posture_straightness={weight}", "plots=false"]
+        )
+        problem, target, _ = build_problem(config, build_plugins(config))
+        postures[weight] = problem.context.q_final
+    model, q_init = problem.model, problem.context.q_init
+    assert np.linalg.norm(target - shoulder_centre(model, q_init)) / arm_length(model) > FREE_TRUNK_REACH_RATIO
+    start, points = model.fk(q_init), np.linspace(0.0, 1.0, 201)[:, None]
+    hands = model.fk(q_init + points * (postures[10000] - q_init))
+    assert path_straightness(model.fk(q_init + points * (postures[0] - q_init)), start, target) > 0.3
+    assert path_straightness(hands, start, target) < 0.10
+    along = (hands - start) @ (target - start) / np.sum((target - start) ** 2)
+    assert np.abs(along - points[:, 0]).max() < 0.1
+    torso = np.array(model.parts) == "torso"
+    assert np.abs(postures[10000] - postures[0])[torso].max() > np.radians(2.0)
+    assert np.linalg.norm(model.fk(postures[10000]) - target) ** 2 <= 1e-4
+
+
+def test_the_trunk_is_held_unless_freed():
+    model = load_model("santos21")
+    q = 0.5 * (model.lower + model.upper)
+    torso = np.array(model.parts) == "torso"
+    span = model.upper - model.lower
+    held, free = _line_bounded(model, q), _line_bounded(model, q, free_trunk=True)
+    assert np.array_equal(held.lower[torso], q[torso]) and np.array_equal(held.upper[torso], q[torso])
+    np.testing.assert_allclose(free.lower[torso], (model.lower + LINE_LIMIT_MARGIN * span)[torso])
+    np.testing.assert_allclose(free.upper[torso], (model.upper - LINE_LIMIT_MARGIN * span)[torso])
 
 
 @pytest.mark.parametrize("value", [-1.0, "high", True, float("nan")])

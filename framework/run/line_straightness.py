@@ -37,22 +37,32 @@ class LineStraightness:
         g, the hand's target, cm.
     weight : float
         w > 0, dimensionless (the term is in the units of the weighted displacement, rad^2).
+    progress : float
+        c >= 0: the share of the hand's lag along the line, ``c (a . d_k - s_k |g - p0|)^2``, added to each
+        point's squared distance across it (``d_k = x(q(s_k)) - p0``); at c = 1 the term is the hand's mean squared
+        distance from ``p0 + s_k (g - p0)``, the point of a straight path on the joints' time profile, so the hand's
+        speed along the line follows the joints' (minimum-jerk) profile. 0 by default: the distance across alone.
     """
 
     model: KinematicModel
     q_init: np.ndarray
     target: np.ndarray
     weight: float
+    progress: float = 0.0
 
-    def _geometry(self) -> tuple[np.ndarray, np.ndarray, float]:
-        """The hand's start p0 (3,), the projection P (3, 3) across the line and the scale w / (K |g - p0|^2)."""
+    def _geometry(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+        """The hand's start p0 (3,), the map M = P + sqrt(c) a a^T (3, 3) of the offsets (P across the line),
+        the aims sqrt(c) s_k (g - p0) (K, 3) and the scale w / (K |g - p0|^2): the residuals M d_k - aims_k."""
         start = self.model.fk(self.q_init)
         line = np.asarray(self.target, dtype=float) - start
         length2 = float(line @ line)
         if length2 == 0.0:
-            return start, np.zeros((3, 3)), 0.0
-        across = np.eye(3) - np.outer(line, line) / length2
-        return start, across, self.weight / (LINE_FRACTIONS.size * length2)
+            return start, np.zeros((3, 3)), np.zeros((LINE_FRACTIONS.size, 3)), 0.0
+        along = np.outer(line, line) / length2
+        root = np.sqrt(self.progress)
+        mapping = np.eye(3) - along + root * along
+        aims = root * LINE_FRACTIONS[:, None] * line[None, :]
+        return start, mapping, aims, self.weight / (LINE_FRACTIONS.size * length2)
 
     def _postures(self, q: np.ndarray) -> np.ndarray:
         """The postures q(s_k) of the joint-space line, shape (K, n)."""
@@ -60,37 +70,38 @@ class LineStraightness:
 
     def value(self, q: np.ndarray) -> float:
         """L at end posture ``q`` (n,) (rad^2 equivalent)."""
-        start, across, scale = self._geometry()
-        offsets = (self.model.fk(self._postures(q)) - start) @ across
-        return scale * float(np.sum(offsets**2))
+        start, mapping, aims, scale = self._geometry()
+        residuals = (self.model.fk(self._postures(q)) - start) @ mapping - aims
+        return scale * float(np.sum(residuals**2))
 
     def value_gradient(self, q: np.ndarray) -> tuple[float, np.ndarray]:
-        """L and its gradient (n,) at ``q`` (n,): ``2 scale sum_k s_k J_k^T P d_k``, ``d_k = x(q(s_k)) - p0``."""
-        start, across, scale = self._geometry()
+        """L and its gradient (n,) at ``q`` (n,): ``2 scale sum_k s_k J_k^T M r_k``, ``r_k = M d_k - aims_k``
+        (:meth:`_geometry`; M symmetric)."""
+        start, mapping, aims, scale = self._geometry()
         hands, jacobians = self.model.fk_jacobian(self._postures(q))
-        offsets = (hands - start) @ across  # P d_k (P symmetric)
-        gradient = 2.0 * scale * np.einsum("k,ka,kan->n", LINE_FRACTIONS, offsets, jacobians)
-        return scale * float(np.sum(offsets**2)), gradient
+        residuals = (hands - start) @ mapping - aims
+        gradient = 2.0 * scale * np.einsum("k,ka,kan->n", LINE_FRACTIONS, residuals @ mapping, jacobians)
+        return scale * float(np.sum(residuals**2)), gradient
 
     def newton_terms(self, q: np.ndarray, exact: bool) -> tuple[float, np.ndarray, np.ndarray]:
         """L, its gradient (n,) and its Hessian (n, n) at ``q`` (n,)
         (:class:`motionpred.framework.numerics.posture_newton.PostureTerm`).
 
-        The Hessian is ``2 scale sum_k s_k^2 (J_k^T P J_k + sum_a (P d_k)_a d^2 x_a / dq^2 (q(s_k)))``; with ``exact``
-        false the first (Gauss-Newton, positive semi-definite) part alone.
+        The Hessian is ``2 scale sum_k s_k^2 (J_k^T M^2 J_k + sum_a (M r_k)_a d^2 x_a / dq^2 (q(s_k)))``; with
+        ``exact`` false the first (Gauss-Newton, positive semi-definite) part alone.
         """
-        start, across, scale = self._geometry()
+        start, mapping, aims, scale = self._geometry()
         postures = self._postures(q)
         if exact:
-            offsets = (self.model.fk(postures) - start) @ across
-            hands, jacobians, curvature = self.model.fk_derivatives(postures, offsets)
+            weighed = ((self.model.fk(postures) - start) @ mapping - aims) @ mapping
+            hands, jacobians, curvature = self.model.fk_derivatives(postures, weighed)
         else:
             hands, jacobians = self.model.fk_jacobian(postures)
-        offsets = (hands - start) @ across
-        projected = np.einsum("ab,kbn->kan", across, jacobians)
+        residuals = (hands - start) @ mapping - aims
+        mapped = np.einsum("ab,kbn->kan", mapping @ mapping, jacobians)
         squared = LINE_FRACTIONS**2
-        hessian = 2.0 * scale * np.einsum("k,kam,kan->mn", squared, jacobians, projected)
+        hessian = 2.0 * scale * np.einsum("k,kam,kan->mn", squared, jacobians, mapped)
         if exact:
             hessian += 2.0 * scale * np.einsum("k,kmn->mn", squared, curvature)
-        gradient = 2.0 * scale * np.einsum("k,ka,kan->n", LINE_FRACTIONS, offsets, jacobians)
-        return scale * float(np.sum(offsets**2)), gradient, hessian
+        gradient = 2.0 * scale * np.einsum("k,ka,kan->n", LINE_FRACTIONS, residuals @ mapping, jacobians)
+        return scale * float(np.sum(residuals**2)), gradient, hessian

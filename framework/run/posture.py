@@ -10,6 +10,7 @@ from typing import Sequence
 
 import numpy as np
 from motionpred.framework.errors import UserError
+from motionpred.framework.kinematics.body_frames import arm_length, shoulder_centre
 from motionpred.framework.kinematics.hand_orientation import (
     HandOrientation,
     orientation_constraint,
@@ -28,8 +29,12 @@ BALL_AIM = 0.98
 SCREEN_EVALUATIONS = 300
 #: The straight-line end posture's continuation: Newton's method with the line term at these fractions of its
 #: weight in turn, each from the last posture found (a posture bowing the hand's line less at each, instead of
-#: the nearest local optimum of the full weight).
-LINE_CONTINUATION = (0.1, 1.0)
+#: the nearest local optimum of the full weight), each with the share of the hand's lag along the line it weighs
+#: (:attr:`~motionpred.framework.run.line_straightness.LineStraightness.progress`): the distance across alone,
+#: then the lag as much as the distance (the hand kept near the point of a straight minimum-jerk path, so that its
+#: speed peaks mid-movement at about 1.875 times its mean: without that stage 2.18 at 0.41 of the movement at 95 %
+#: of arm length toward (78,-30,50) on santos21, 1.96 at 0.47 with it; docs/predictive.md).
+LINE_CONTINUATION = ((0.1, 0.0), (1.0, 0.0), (1.0, 1.0))
 #: The straight-line end posture keeps every joint this share of its range from its limits (beyond the realism
 #: criterion's 5 %), unless the least-displacement posture lies nearer already (it then moves no nearer).
 LINE_LIMIT_MARGIN = 0.06
@@ -40,6 +45,11 @@ LINE_STAGE_TOLERANCE = 1e-3
 #: rotation within 30 deg, so that the hand keeps its orientation near the predicted one (free, the forearm
 #: turns the palm up, by 53-85 deg on santos21's reaches from rest; docs/predictive.md).
 LINE_HELD_PARTS = {"torso": 0.0, "forearm": float(np.radians(30.0))}
+#: Beyond arm's reach (the target farther from the shoulder centre at the initial posture than this many arm
+#: lengths, :func:`~motionpred.framework.kinematics.body_frames.arm_length`) the trunk must move: there the
+#: straight-line end posture frees it, the displacement's trunk weight its regulariser (held, the hand bowed by
+#: 0.319 at (78,-30,50) on santos21; docs/predictive.md).
+FREE_TRUNK_REACH_RATIO = 1.0
 
 
 class OutOfReach(UserError):
@@ -328,7 +338,9 @@ def straightened_posture(
     and ``line`` at each weight of :data:`LINE_CONTINUATION` in turn, from the last posture found (the last stage
     to ``1e-6 sqrt(eps)`` cm, those before to :data:`LINE_STAGE_TOLERANCE`), within the limits of
     :func:`_line_bounded` about ``start``: the trunk held, the forearm's rotation within 30 deg, every joint 6 % of
-    its range from its limits.
+    its range from its limits. Beyond arm's reach (the target's distance from the shoulder centre at ``line``'s
+    initial posture over the arm's length above :data:`FREE_TRUNK_REACH_RATIO`) the trunk is free, its weight in
+    ``weights`` its regulariser.
 
     Parameters
     ----------
@@ -359,10 +371,11 @@ def straightened_posture(
     """
     began = time.perf_counter()
     origin = model.neutral if reference is None else np.asarray(reference, dtype=float)
-    bounded = _line_bounded(model, start)
+    reach = np.linalg.norm(np.asarray(target, dtype=float) - shoulder_centre(model, line.q_init)) / arm_length(model)
+    bounded = _line_bounded(model, start, free_trunk=bool(reach > FREE_TRUNK_REACH_RATIO))
     best, evaluations = start, 0
-    for stage, fraction in enumerate(LINE_CONTINUATION, 1):
-        weighed = LineStraightness(line.model, line.q_init, line.target, fraction * line.weight)
+    for stage, (fraction, progress) in enumerate(LINE_CONTINUATION, 1):
+        weighed = LineStraightness(line.model, line.q_init, line.target, fraction * line.weight, progress)
         term: PostureTerm = weighed if effort is None else _Summed((weighed, effort))
         tolerance = 1e-6 * np.sqrt(eps) if stage == len(LINE_CONTINUATION) else LINE_STAGE_TOLERANCE
         point = newton_posture(bounded, target, best, weights, tolerance, reference=origin, term=term)
@@ -381,14 +394,15 @@ def straightened_posture(
     )
 
 
-def _line_bounded(model: KinematicModel, q: np.ndarray) -> KinematicModel:
+def _line_bounded(model: KinematicModel, q: np.ndarray, free_trunk: bool = False) -> KinematicModel:
     """A copy of ``model`` whose limits keep a straight-line end posture human about posture ``q`` (n,): every
     joint :data:`LINE_LIMIT_MARGIN` of its range from the limits, or no nearer than ``q`` where it lies nearer,
-    and those of :data:`LINE_HELD_PARTS` within their freedom of ``q``."""
+    and those of :data:`LINE_HELD_PARTS` within their freedom of ``q`` (the trunk's not, with ``free_trunk``)."""
     span = model.upper - model.lower
     lower = np.minimum(model.lower + LINE_LIMIT_MARGIN * span, q)
     upper = np.maximum(model.upper - LINE_LIMIT_MARGIN * span, q)
-    freedom = np.array([LINE_HELD_PARTS.get(part, np.inf) for part in model.parts])
+    held = {part: freedom for part, freedom in LINE_HELD_PARTS.items() if not (free_trunk and part == "torso")}
+    freedom = np.array([held.get(part, np.inf) for part in model.parts])
     bounded = copy.copy(model)
     bounded.lower = np.maximum(lower, q - freedom)
     bounded.upper = np.minimum(upper, q + freedom)
