@@ -30,9 +30,15 @@
 # * the end posture favours a straight hand (posture_straightness, docs/predictive.md): joint jerk moves
 #   every joint on one time profile, along the straight joint-space line from rest to the end posture, so
 #   the end posture decides how the hand bows. Weighing that bow (1e4 against the posture's weighted
-#   displacement, the trunk held, the forearm's rotation within 30 deg, every joint 6 % from its limits)
-#   brings straightness within 0.10 at 6 of 11 targets (4 without) and every literature criterion at 6
-#   (4 without); posture_straightness=0 gives the end posture of least displacement.
+#   displacement, the trunk held within arm's reach and free beyond it, the forearm's rotation within
+#   30 deg, every joint 6 % from its limits), then the hand's lag along the line as much, brings
+#   straightness within 0.10 at 7 of 11 targets (4 without) and every literature criterion at 7 (4
+#   without; beyond reach (78,-30,50) 0.319 -> 0.084, the hand's speed peak 1.98 times its mean), and
+#   on +experiment=motor_models 56 of 60 criteria (53 without; beyond reach the hand's peak 1.96 and
+#   2.09 times its mean, limit 2.1): `OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py
+#   --models "predictive" "predictive line 0"` and `motionpred -m +experiment=motor_models
+#   motor_model=jerk posture_straightness=0,10000`; posture_straightness=0 gives the end posture of
+#   least displacement.
 #   motionpred +experiment=predictive
 defaults:
   - override /path: free

@@ -65,7 +65,7 @@ def test_above_the_shelf_where_the_local_search_failed_the_end_posture_and_the_m
     stayed in it. From the swivelled starts the end posture is clear by the aim, the hand within eps of the target,
     and the motion to it clear of the board and the body on the 10x grid."""
     predicted, moved, geometry = _end_posture("[65,-45,35]")
-    assert geometry.contacts(predicted[None]).distance.min() == pytest.approx(-3.715, abs=0.01)
+    assert geometry.contacts(predicted[None]).distance.min() == pytest.approx(-3.680, abs=0.01)
     target, eps = np.array([65.0, -45.0, 35.0]), 1e-4 * END_POSTURE_TIGHTENING
     assert np.sum((load_model("santos21").fk(moved) - target) ** 2) <= eps
     assert geometry.contacts(moved[None]).distance.min() >= CLEARANCE_AIM - 1e-5
