@@ -41,7 +41,8 @@ LINE_LIMIT_MARGIN = 0.06
 #: How near (cm) the continuation's stages before the last put the hand to the target (the last: 1e-6 sqrt(eps)).
 LINE_STAGE_TOLERANCE = 1e-3
 #: The straight-line end posture keeps the joints of these body parts within this much (rad) of the posture of
-#: least displacement: the trunk where the displacement leans it (the line reshapes the arm) and the forearm's
+#: least displacement: the trunk where the displacement leans it (within arm's reach, :data:`FREE_TRUNK_REACH_RATIO`;
+#: the line reshapes the arm) and the forearm's
 #: rotation within 30 deg, so that the hand keeps its orientation near the predicted one (free, the forearm
 #: turns the palm up, by 53-85 deg on santos21's reaches from rest; docs/predictive.md).
 LINE_HELD_PARTS = {"torso": 0.0, "forearm": float(np.radians(30.0))}
@@ -366,8 +367,8 @@ def straightened_posture(
     -------
     PostureResult
         The last converged stage's posture (a stage that does not converge is skipped), ``start`` itself where
-        none converges or the result misses ``orientation``; ``objective`` the displacement plus effort plus line
-        term there.
+        none converges or the result misses ``orientation``; ``objective`` the displacement plus effort plus
+        ``line`` (the distance across the line alone) there.
     """
     began = time.perf_counter()
     origin = model.neutral if reference is None else np.asarray(reference, dtype=float)
