@@ -41,10 +41,10 @@ LINE_LIMIT_MARGIN = 0.06
 #: How near (cm) the continuation's stages before the last put the hand to the target (the last: 1e-6 sqrt(eps)).
 LINE_STAGE_TOLERANCE = 1e-3
 #: The straight-line end posture keeps the joints of these body parts within this much (rad) of the posture of
-#: least displacement: the trunk where the displacement leans it (within arm's reach, :data:`FREE_TRUNK_REACH_RATIO`;
-#: the line reshapes the arm) and the forearm's
-#: rotation within 30 deg, so that the hand keeps its orientation near the predicted one (free, the forearm
-#: turns the palm up, by 53-85 deg on santos21's reaches from rest; docs/predictive.md).
+#: least displacement: the trunk where the displacement leans it (within arm's reach,
+#: :data:`FREE_TRUNK_REACH_RATIO`; the line reshapes the arm) and the forearm's rotation within 30 deg, so that
+#: the hand keeps its orientation near the predicted one (free, the forearm turns the palm up, by 53-85 deg on
+#: santos21's reaches from rest; docs/predictive.md).
 LINE_HELD_PARTS = {"torso": 0.0, "forearm": float(np.radians(30.0))}
 #: Beyond arm's reach (the target farther from the shoulder centre at the initial posture than this many arm
 #: lengths, :func:`~motionpred.framework.kinematics.body_frames.arm_length`) the trunk must move: there the
