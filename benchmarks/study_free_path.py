@@ -27,6 +27,10 @@ by it) and prints the criteria that motion meets.
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --targets new
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --line-bound
     OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --start hanging
+    OPENBLAS_NUM_THREADS=1 python benchmarks/study_free_path.py --distances
+
+``--distances`` scores the predictive experiment at targets along :data:`DIRECTIONS` from the shoulder centre at
+the start posture, at :data:`REACH_RATIOS` arm lengths: the trunk's range against the reach ratio (docs/realism.md).
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ from types import SimpleNamespace
 from unittest import mock
 
 import numpy as np
+from motionpred.framework.kinematics.body_frames import arm_length, shoulder_centre
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory
 from motionpred.framework.results.realism import path_straightness
 from motionpred.framework.run.pipeline import run
@@ -127,6 +132,11 @@ LINE_START_SPREAD = 0.5
 LINE_REACH_CM = 1e-3
 #: --line-bound's second search: the forearm rotation within 15 deg (rad) of the predicted end posture's.
 LINE_FOREARM_FREEDOM = np.radians(15.0)
+
+#: --distances: the directions from the shoulder centre (toward (78,-30,50); ahead at shoulder height; 45 deg to
+#: the side, level) and the reach ratios (target distance over arm length) scored along each.
+DIRECTIONS = {"toward (78,-30,50)": None, "ahead": (1.0, 0.0, 0.0), "45 deg side": (1.0, -1.0, 0.0)}
+REACH_RATIOS = (0.7, 0.8, 0.95, 0.99, 1.01, 1.04, 1.08, 1.12, 1.16)
 
 
 def config_of(overrides: tuple[str, ...], target: tuple[int, int, int], start: str) -> dict:
@@ -266,6 +276,33 @@ def line_bound(targets: tuple[tuple[int, int, int], ...], start: str) -> None:
         print(row, flush=True)
 
 
+def distances(start: str) -> None:
+    """Print the predictive experiment's trunk range, straightness, hand speed peak and criteria met at
+    :data:`REACH_RATIOS` along each of :data:`DIRECTIONS`."""
+    probe = run(config_of(PREDICTIVE, (78, -30, 50), start)).problem
+    model, shoulder = probe.model, shoulder_centre(probe.model, probe.context.q_init)
+    print(
+        f"{'direction':20s} {'ratio':>5s} {'target':>20s} {'trunk':>6s} {'straight':>8s} {'peak':>5s} {'t_peak':>6s}  met"
+    )
+    for name, direction in DIRECTIONS.items():
+        axis = np.asarray((78.0, -30.0, 50.0) - shoulder if direction is None else direction, dtype=float)
+        axis /= np.linalg.norm(axis)
+        for ratio in REACH_RATIOS:
+            target = tuple(float(x) for x in np.round(shoulder + ratio * arm_length(model) * axis, 2))
+            solved = run(config_of(PREDICTIVE, target, start))
+            metrics = compute_metrics(solved, dense_trajectory(solved))
+            failed = [
+                k.removeprefix("criterion_") for k, v in metrics.items() if k.startswith("criterion_") and v is False
+            ]
+            print(
+                f"{name:20s} {ratio:5.2f} {str(target):>20s} {metrics['trunk_range_deg']:6.1f} "
+                f"{metrics['hand_path_straightness']:8.3f} {metrics['hand_speed_peak_ratio']:5.2f} "
+                f"{metrics['hand_speed_peak_fraction']:6.2f}  {metrics['criteria_met']}/{metrics['criteria_checked']}"
+                f" {'y' if solved.result.success else 'n'} {','.join(failed) or '-'}",
+                flush=True,
+            )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="joint jerk on poly6 only")
@@ -273,7 +310,11 @@ def main() -> None:
     parser.add_argument("--targets", choices=sorted(TARGET_SETS), default="all", help="the study's, the new or all")
     parser.add_argument("--line-bound", action="store_true", help="the straightest synchronous joint movement")
     parser.add_argument("--start", default="rest", help="initial_posture: rest (default) or hanging")
+    parser.add_argument("--distances", action="store_true", help="predictive along directions at reach ratios")
     args = parser.parse_args()
+    if args.distances:
+        distances(args.start)
+        return
     targets = TARGET_SETS[args.targets]
     if args.line_bound:
         line_bound(targets, args.start)

@@ -11,17 +11,24 @@ from motionpred.framework.kinematics.body_frames import arm_length, shoulder_cen
 from motionpred.framework.kinematics.dh import DHTable, NumpyKinematics
 from motionpred.framework.kinematics.hand_orientation import HandOrientation, hand_axis
 from motionpred.framework.model import KinematicModel
+from motionpred.framework.numerics.posture_newton import newton_posture
 from motionpred.framework.results.realism import path_straightness
 from motionpred.framework.run.line_straightness import LINE_FRACTIONS, LineStraightness
 from motionpred.framework.run.pipeline import build_plugins, build_problem
 from motionpred.framework.run.posture import (
     FREE_TRUNK_REACH_RATIO,
+    LINE_CONTINUATION,
     LINE_HELD_PARTS,
     LINE_LIMIT_MARGIN,
+    LINE_STAGE_TOLERANCE,
+    TRUNK_ANCHOR_POWER,
+    TRUNK_ANCHOR_SCALE,
+    _Anchored,
     _line_bounded,
     _Summed,
     predict_posture,
     straightened_posture,
+    trunk_anchor_weight,
 )
 from motionpred.framework.testing import composed_config, small_model
 
@@ -258,3 +265,50 @@ def test_a_bad_weight_is_one_line_naming_the_field(value):
 def test_the_default_weight_is_zero_and_accepts_integers():
     assert Settings.parse({}).posture_straightness == 0.0
     assert Settings.parse({"posture_straightness": 10000}).posture_straightness == 10000.0
+
+
+def test_the_trunk_anchor_is_infinite_within_reach_and_falls_beyond():
+    """A / (r - 1)^p with A = 30, p = 1.5: 30 / 0.04^1.5 = 3750 at 1.04, 30 / 0.16^1.5 = 468.75 at 1.16; held (inf)
+    up to arm's length; strictly falling beyond, so the trunk's allowance grows with the distance."""
+    assert (TRUNK_ANCHOR_SCALE, TRUNK_ANCHOR_POWER, FREE_TRUNK_REACH_RATIO) == (30.0, 1.5, 1.0)
+    assert trunk_anchor_weight(0.8) == np.inf and trunk_anchor_weight(1.0) == np.inf
+    assert trunk_anchor_weight(1.04) == pytest.approx(3750.0, rel=1e-12)
+    assert trunk_anchor_weight(1.16) == pytest.approx(468.75, rel=1e-12)
+    falling = [trunk_anchor_weight(r) for r in np.linspace(1.001, 1.5, 50)]
+    assert np.all(np.diff(falling) < 0.0)
+
+
+def test_the_anchor_terms_equal_differences_and_scale():
+    rng = np.random.default_rng(3)
+    anchor, weights, q = rng.normal(size=4), rng.uniform(0.0, 5.0, 4), rng.normal(size=4)
+    term = _Anchored(anchor, weights)
+    value, gradient, hessian = term.newton_terms(q, exact=True)
+    assert value == pytest.approx(float(np.sum(weights * (q - anchor) ** 2)), rel=1e-14)
+    step = 1e-6 * np.eye(4)
+    differences = [(term.value(q + h) - term.value(q - h)) / 2e-6 for h in step]
+    np.testing.assert_allclose(gradient, differences, rtol=1e-7)
+    np.testing.assert_allclose(hessian, np.diag(2.0 * weights), rtol=0.0)
+    assert term.scaled(0.5).value(q) == pytest.approx(0.5 * value, rel=1e-14)
+
+
+def test_within_reach_the_posture_is_the_held_continuation_bit_for_bit(santos21: KinematicModel):
+    """0.7 arm lengths toward (78,-30,50) from rest: the straight-line end posture is the held trunk's continuation
+    of :data:`LINE_CONTINUATION` (written out here), to the bit."""
+    config = composed_config(["+experiment=predictive", "posture_straightness=0", "plots=false"])
+    q_init = build_problem(config, build_plugins(config))[0].context.q_init
+    shoulder = shoulder_centre(santos21, q_init)
+    axis = (np.array([78.0, -30.0, 50.0]) - shoulder) / np.linalg.norm(np.array([78.0, -30.0, 50.0]) - shoulder)
+    target = shoulder + 0.7 * arm_length(santos21) * axis
+    eps, weights = 1e-4, santos21.weights
+    start = predict_posture(santos21, target, eps, weights=weights).q
+    line = LineStraightness(santos21, q_init, target, 1e4)
+    found = straightened_posture(santos21, target, eps, start, weights, line).q
+    bounded, expected = _line_bounded(santos21, start), start
+    for stage, (fraction, progress) in enumerate(LINE_CONTINUATION, 1):
+        term = LineStraightness(santos21, q_init, target, fraction * 1e4, progress)
+        tolerance = 1e-6 * np.sqrt(eps) if stage == len(LINE_CONTINUATION) else LINE_STAGE_TOLERANCE
+        point = newton_posture(bounded, target, expected, weights, tolerance, reference=santos21.neutral, term=term)
+        expected = point.q if point.converged else expected
+    assert np.array_equal(found, expected)
+    torso = np.array(santos21.parts) == "torso"
+    assert np.array_equal(found[torso], start[torso])

@@ -48,9 +48,18 @@ LINE_STAGE_TOLERANCE = 1e-3
 LINE_HELD_PARTS = {"torso": 0.0, "forearm": float(np.radians(30.0))}
 #: Beyond arm's reach (the target farther from the shoulder centre at the initial posture than this many arm
 #: lengths, :func:`~motionpred.framework.kinematics.body_frames.arm_length`) the trunk must move: there the
-#: straight-line end posture frees it, the displacement's trunk weight its regulariser (held, the hand bowed by
-#: 0.319 at (78,-30,50) on santos21; docs/predictive.md).
+#: straight-line end posture frees its limits and anchors it to the least-displacement posture's with the weight
+#: of :func:`trunk_anchor_weight` instead (held, the hand bowed by 0.319 at (78,-30,50) on santos21; freed
+#: unanchored, the trunk jumped by 20 deg as the target crossed arm's length; docs/predictive.md).
 FREE_TRUNK_REACH_RATIO = 1.0
+#: The trunk anchor's scale A (rad^-2, in the displacement's units) and power p: each trunk joint's deviation
+#: from the least-displacement posture weighs ``A / (r - 1)^p`` at reach ratio r beyond
+#: :data:`FREE_TRUNK_REACH_RATIO`, so that the trunk's recruitment grows gradually with the distance beyond reach.
+TRUNK_ANCHOR_SCALE = 30.0
+TRUNK_ANCHOR_POWER = 1.5
+#: Beyond reach the continuation runs twice, the second time from the posture a continuation finds with this share
+#: of the anchor's weights: the first alone can keep a basin whose hand bows (0.22 at (78,-30,50) on santos21).
+TRUNK_ANCHOR_DETOUR = 0.01
 
 
 class OutOfReach(UserError):
@@ -340,8 +349,10 @@ def straightened_posture(
     to ``1e-6 sqrt(eps)`` cm, those before to :data:`LINE_STAGE_TOLERANCE`), within the limits of
     :func:`_line_bounded` about ``start``: the trunk held, the forearm's rotation within 30 deg, every joint 6 % of
     its range from its limits. Beyond arm's reach (the target's distance from the shoulder centre at ``line``'s
-    initial posture over the arm's length above :data:`FREE_TRUNK_REACH_RATIO`) the trunk is free, its weight in
-    ``weights`` its regulariser.
+    initial posture over the arm's length, r, above :data:`FREE_TRUNK_REACH_RATIO`) the trunk's limits are freed and
+    its deviation from ``start`` weighed by :func:`trunk_anchor_weight` (r) instead, so that it moves more the
+    farther the target; the continuation then runs a second time from the posture found with
+    :data:`TRUNK_ANCHOR_DETOUR` of that weight, keeping the result of lower objective.
 
     Parameters
     ----------
@@ -373,16 +384,19 @@ def straightened_posture(
     began = time.perf_counter()
     origin = model.neutral if reference is None else np.asarray(reference, dtype=float)
     reach = np.linalg.norm(np.asarray(target, dtype=float) - shoulder_centre(model, line.q_init)) / arm_length(model)
-    bounded = _line_bounded(model, start, free_trunk=bool(reach > FREE_TRUNK_REACH_RATIO))
-    best, evaluations = start, 0
-    for stage, (fraction, progress) in enumerate(LINE_CONTINUATION, 1):
-        weighed = LineStraightness(line.model, line.q_init, line.target, fraction * line.weight, progress)
-        term: PostureTerm = weighed if effort is None else _Summed((weighed, effort))
-        tolerance = 1e-6 * np.sqrt(eps) if stage == len(LINE_CONTINUATION) else LINE_STAGE_TOLERANCE
-        point = newton_posture(bounded, target, best, weights, tolerance, reference=origin, term=term)
-        evaluations += point.evaluations
-        if point.converged:
-            best = point.q
+    anchor = trunk_anchor_weight(float(reach))
+    trunk = None
+    if np.isfinite(anchor):
+        trunk = _Anchored(start, np.where(np.array(model.parts) == "torso", anchor, 0.0))
+    bounded = _line_bounded(model, start, free_trunk=trunk is not None)
+    best, evaluations = _continued(bounded, target, eps, start, weights, origin, line, effort, trunk)
+    if trunk is not None:
+        loose = trunk.scaled(TRUNK_ANCHOR_DETOUR)
+        detour, used = _continued(bounded, target, eps, start, weights, origin, line, effort, loose)
+        other, more = _continued(bounded, target, eps, detour, weights, origin, line, effort, trunk)
+        evaluations += used + more
+        full = _Summed((line, trunk) if effort is None else (line, effort, trunk))
+        best = min((best, other), key=lambda q: _weighted(q, origin, weights) + full.value(q))
     if orientation is not None and not _oriented(model, best, orientation):
         best = start
     held = line.value(best) + (0.0 if effort is None else effort.value(best))
@@ -393,6 +407,64 @@ def straightened_posture(
         evaluations=evaluations,
         seconds=time.perf_counter() - began,
     )
+
+
+def _continued(
+    bounded: KinematicModel,
+    target: np.ndarray,
+    eps: float,
+    start: np.ndarray,
+    weights: np.ndarray,
+    origin: np.ndarray,
+    line: LineStraightness,
+    effort: StaticEffort | None,
+    trunk: _Anchored | None,
+) -> tuple[np.ndarray, int]:
+    """The continuation of :data:`LINE_CONTINUATION` from ``start`` (n,) within ``bounded``'s limits: the last
+    converged stage's posture (``start`` where none converges) and the evaluations. Each stage weighs ``line`` at
+    its fraction of the weight (and its share of the lag), plus ``effort`` and the ``trunk`` anchor at the same
+    fraction of its weights."""
+    best, evaluations = start, 0
+    for stage, (fraction, progress) in enumerate(LINE_CONTINUATION, 1):
+        weighed = LineStraightness(line.model, line.q_init, line.target, fraction * line.weight, progress)
+        extra = (() if effort is None else (effort,)) + (() if trunk is None else (trunk.scaled(fraction),))
+        term: PostureTerm = _Summed((weighed, *extra)) if extra else weighed
+        tolerance = 1e-6 * np.sqrt(eps) if stage == len(LINE_CONTINUATION) else LINE_STAGE_TOLERANCE
+        point = newton_posture(bounded, target, best, weights, tolerance, reference=origin, term=term)
+        evaluations += point.evaluations
+        if point.converged:
+            best = point.q
+    return best, evaluations
+
+
+def trunk_anchor_weight(reach: float) -> float:
+    """The weight (rad^-2, each trunk joint's) of the trunk's deviation from the least-displacement posture in the
+    straight-line end posture at reach ratio ``reach`` (the target's distance from the shoulder centre over the arm's
+    length): ``A / (r - r0)^p`` beyond ``r0`` = :data:`FREE_TRUNK_REACH_RATIO` (``A``, ``p``:
+    :data:`TRUNK_ANCHOR_SCALE`, :data:`TRUNK_ANCHOR_POWER`), falling from infinity (the trunk held) as the target
+    moves beyond reach; ``inf`` (the trunk held by its limits) within ``r0``."""
+    if reach <= FREE_TRUNK_REACH_RATIO:
+        return float("inf")
+    return TRUNK_ANCHOR_SCALE / (reach - FREE_TRUNK_REACH_RATIO) ** TRUNK_ANCHOR_POWER
+
+
+@dataclass(frozen=True)
+class _Anchored:
+    """``sum_i w_i (q_i - a_i)^2``: the weighted deviation of posture q (n,) from ``anchor`` (n,), weights
+    ``weights`` (n,) (rad^-2), as a posture term (:class:`motionpred.framework.numerics.posture_newton.PostureTerm`)."""
+
+    anchor: np.ndarray
+    weights: np.ndarray
+
+    def scaled(self, factor: float) -> _Anchored:
+        """The same anchor with its weights times ``factor``."""
+        return _Anchored(self.anchor, factor * self.weights)
+
+    def value(self, q: np.ndarray) -> float:
+        return _weighted(q, self.anchor, self.weights)
+
+    def newton_terms(self, q: np.ndarray, exact: bool) -> tuple[float, np.ndarray, np.ndarray]:
+        return self.value(q), 2.0 * self.weights * (q - self.anchor), np.diag(2.0 * self.weights)
 
 
 def _line_bounded(model: KinematicModel, q: np.ndarray, free_trunk: bool = False) -> KinematicModel:
@@ -414,7 +486,7 @@ def _line_bounded(model: KinematicModel, q: np.ndarray, free_trunk: bool = False
 class _Summed:
     """The sum of posture terms (:class:`motionpred.framework.numerics.posture_newton.PostureTerm`)."""
 
-    terms: tuple[StaticEffort | LineStraightness, ...]
+    terms: tuple[StaticEffort | LineStraightness | _Anchored, ...]
 
     def value(self, q: np.ndarray) -> float:
         return sum(term.value(q) for term in self.terms)
