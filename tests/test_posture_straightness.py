@@ -219,7 +219,7 @@ def test_the_predictive_end_posture_bows_the_hand_less_with_the_trunk_held():
 
 def test_beyond_reach_the_trunk_is_freed_and_the_hand_path_straightened():
     """santos21 from rest to (78,-30,50), 1.08 arm lengths from the shoulder: held, the trunk blocks the line (bow
-    0.32); freed, with its weight as regulariser, the trunk moves and the joint line's hand path bows below 0.10
+    0.32); freed and anchored (trunk_anchor_weight), the trunk moves and the joint line's hand path bows below 0.10
     with the hand's progress along it near the straight path's (its speed peak mid-movement)."""
     postures = {}
     for weight in (0, 10000):
