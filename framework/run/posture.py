@@ -422,12 +422,13 @@ def _continued(
 ) -> tuple[np.ndarray, int]:
     """The continuation of :data:`LINE_CONTINUATION` from ``start`` (n,) within ``bounded``'s limits: the last
     converged stage's posture (``start`` where none converges) and the evaluations. Each stage weighs ``line`` at
-    its fraction of the weight (and its share of the lag), plus ``effort`` and the ``trunk`` anchor at the same
-    fraction of its weights."""
+    its fraction of the weight (and its share of the lag), plus ``effort`` and the ``trunk`` anchor (whole at every
+    stage: scaled with the line, the detour's continuation too settled where the hand bows, 0.227 at 1.08 arm lengths toward
+    (78,-30,50) on santos21)."""
     best, evaluations = start, 0
     for stage, (fraction, progress) in enumerate(LINE_CONTINUATION, 1):
         weighed = LineStraightness(line.model, line.q_init, line.target, fraction * line.weight, progress)
-        extra = (() if effort is None else (effort,)) + (() if trunk is None else (trunk.scaled(fraction),))
+        extra = (() if effort is None else (effort,)) + (() if trunk is None else (trunk,))
         term: PostureTerm = _Summed((weighed, *extra)) if extra else weighed
         tolerance = 1e-6 * np.sqrt(eps) if stage == len(LINE_CONTINUATION) else LINE_STAGE_TOLERANCE
         point = newton_posture(bounded, target, best, weights, tolerance, reference=origin, term=term)
