@@ -282,7 +282,8 @@ def distances(start: str) -> None:
     probe = run(config_of(PREDICTIVE, (78, -30, 50), start)).problem
     model, shoulder = probe.model, shoulder_centre(probe.model, probe.context.q_init)
     print(
-        f"{'direction':20s} {'ratio':>5s} {'target':>20s} {'trunk':>6s} {'straight':>8s} {'peak':>5s} {'t_peak':>6s}  met"
+        f"{'direction':20s} {'ratio':>5s} {'target':>20s} {'trunk':>6s} {'straight':>8s} "
+        f"{'peak':>5s} {'t_peak':>6s}  met"
     )
     for name, direction in DIRECTIONS.items():
         axis = np.asarray((78.0, -30.0, 50.0) - shoulder if direction is None else direction, dtype=float)

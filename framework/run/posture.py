@@ -352,7 +352,8 @@ def straightened_posture(
     initial posture over the arm's length, r, above :data:`FREE_TRUNK_REACH_RATIO`) the trunk's limits are freed and
     its deviation from ``start`` weighed by :func:`trunk_anchor_weight` (r) instead, so that it moves more the
     farther the target; the continuation then runs a second time from the posture found with
-    :data:`TRUNK_ANCHOR_DETOUR` of that weight, keeping the result of lower objective.
+    :data:`TRUNK_ANCHOR_DETOUR` of that weight, keeping the result of lower objective (the last stage's, with the
+    anchor).
 
     Parameters
     ----------
@@ -395,7 +396,8 @@ def straightened_posture(
         detour, used = _continued(bounded, target, eps, start, weights, origin, line, effort, loose)
         other, more = _continued(bounded, target, eps, detour, weights, origin, line, effort, trunk)
         evaluations += used + more
-        full = _Summed((line, trunk) if effort is None else (line, effort, trunk))
+        last = LineStraightness(line.model, line.q_init, line.target, line.weight, LINE_CONTINUATION[-1][1])
+        full = _Summed((last, trunk) if effort is None else (last, effort, trunk))
         best = min((best, other), key=lambda q: _weighted(q, origin, weights) + full.value(q))
     if orientation is not None and not _oriented(model, best, orientation):
         best = start
@@ -422,9 +424,9 @@ def _continued(
 ) -> tuple[np.ndarray, int]:
     """The continuation of :data:`LINE_CONTINUATION` from ``start`` (n,) within ``bounded``'s limits: the last
     converged stage's posture (``start`` where none converges) and the evaluations. Each stage weighs ``line`` at
-    its fraction of the weight (and its share of the lag), plus ``effort`` and the ``trunk`` anchor (whole at every
-    stage: scaled with the line, the detour's continuation too settled where the hand bows, 0.227 at 1.08 arm lengths toward
-    (78,-30,50) on santos21)."""
+    its fraction of the weight (and its share of the lag), plus ``effort`` and the ``trunk`` anchor, whole at every
+    stage (scaled with the line, the detour's continuation too settled where the hand bows: 0.227 at 1.08 arm
+    lengths toward (78,-30,50) on santos21)."""
     best, evaluations = start, 0
     for stage, (fraction, progress) in enumerate(LINE_CONTINUATION, 1):
         weighed = LineStraightness(line.model, line.q_init, line.target, fraction * line.weight, progress)
