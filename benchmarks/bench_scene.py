@@ -12,8 +12,10 @@ same process, just after: the machine's load drifts over a run) and the ratio.
 With ``--end-postures`` it measures the clear end posture instead (:mod:`motionpred.framework.run.clear_posture`) on
 :data:`END_POSTURE_TARGETS`, shelf and table targets above, below and beside the solids (one inside the shelf's
 board, where none exists): per target the predicted posture's overlap, the end posture's clearance (or the run's
-one-line error), the posture time (prediction and clearing, the least of ``--repeats`` after the run) and the
-motion's clearance on the 10x grid.
+one-line error), the posture measure of the predicted and of the end posture (the weighted displacement from the
+reference, plus the static effort where the prediction weighs one; "-" where no clearing was needed) with the overlap
+of the posture cleared (the least-displacement one, where the straight-line posture overlaps), the posture
+time (prediction and clearing, the least of ``--repeats`` after the run) and the motion's clearance on the 10x grid.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bench_scene.py --end-postures
 """
@@ -22,6 +24,8 @@ from __future__ import annotations
 
 import argparse
 
+import motionpred.framework.run.pipeline as pipeline
+import numpy as np
 import yaml
 from motionpred.framework.config.loading import CONF_DIR
 from motionpred.framework.errors import UserError
@@ -77,8 +81,29 @@ def line(name: str, result, seconds: float, scene: dict) -> str:
     )
 
 
+def measured_clearing(measures: list[tuple[float, float, float]]):
+    """``pipeline.cleared_posture``, appending to ``measures`` at each call the overlap (cm, negative) of the posture
+    it clears and the posture measure of that and of the end posture."""
+    clearing = pipeline.cleared_posture
+
+    def cleared(model, geometry, q, target, eps, weights, reference, effort=None, **options):
+        moved = clearing(model, geometry, q, target, eps, weights, reference, effort=effort, **options)
+        overlap = float(geometry.contacts(q[None]).distance.min())
+        measures.append((overlap, *(_measure(p, weights, reference, effort) for p in (q, moved))))
+        return moved
+
+    return cleared
+
+
+def _measure(p: np.ndarray, weights: np.ndarray, reference: np.ndarray, effort) -> float:
+    """The clear end posture's measure of posture ``p`` (n,)."""
+    return float(np.sum(weights * (p - reference) ** 2)) + (0.0 if effort is None else effort.value(p))
+
+
 def end_postures(repeats: int) -> None:
     """Print the ``--end-postures`` figures (see the module)."""
+    measures: list[tuple[float, float, float]] = []
+    pipeline.cleared_posture = measured_clearing(measures)
     run(composed_config(["+experiment=predictive", "plots=false", "scene=shelf", "target=[50,-30,15]"]))
     cleared, seconds = 0, []
     for scene, target in END_POSTURE_TARGETS:
@@ -94,6 +119,7 @@ def end_postures(repeats: int) -> None:
         geometry = ClearanceGeometry.of_model(plugins.model, config.get("obstacles"))
         predicted = geometry.contacts(build_problem(blind, plugins)[0].context.q_final[None]).distance.min()
         head = f"scene={scene:<5} target {str(list(target)):<14} predicted {predicted:7.3f} cm ->"
+        measures.clear()
         try:
             result = run(config)
         except UserError as error:
@@ -103,10 +129,13 @@ def end_postures(repeats: int) -> None:
         end = geometry.contacts(result.problem.context.q_final[None]).distance.min()
         metrics = compute_metrics(result, dense_trajectory(result))
         worst = min(metrics["clearance_scene_cm"], metrics["clearance_body_cm"])
+        measure = "measure -"
+        if measures:
+            measure = f"cleared from {measures[0][0]:.3f} cm, measure {measures[0][1]:.3f} -> {measures[0][2]:.3f}"
         cleared += end >= 0.0
         seconds.append(min(times))
         print(
-            f"{head} {'clear' if end >= 0.0 else 'OVERLAPS'} {end:7.3f} cm, posture {1000 * min(times):7.1f} "
+            f"{head} {'clear' if end >= 0.0 else 'OVERLAPS'} {end:7.3f} cm, {measure}, posture {1000 * min(times):7.1f} "
             f"ms; motion {'ok ' if result.result.success else 'NOT'} 10x grid {worst:7.3f} cm "
             f"({'no collision' if metrics['collision_free'] else 'COLLISION'}), criteria {metrics['criteria_met']}/"
             f"{metrics['criteria_checked']}"

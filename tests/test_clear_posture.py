@@ -7,6 +7,8 @@ from __future__ import annotations
 import json
 import re
 
+import motionpred.framework.run.clear_posture as clear_posture
+import motionpred.framework.run.pipeline as pipeline
 import numpy as np
 import pytest
 from motionpred.framework.config.loading import load_model
@@ -56,6 +58,87 @@ def _end_posture(target: str, *extra: str) -> tuple[np.ndarray, np.ndarray, Clea
     config = composed_config(overrides)
     problem = build_problem(config, build_plugins(config))[0]
     return predicted, problem.context.q_final, problem.context.clearance
+
+
+def _clearing_call(monkeypatch, scene: str, target: str) -> dict:
+    """The arguments of the run's :func:`cleared_posture` call under ``+experiment=predictive scene=<scene>`` at
+    ``target``, by name."""
+    calls = []
+
+    def recorded(model, geometry, q, target, eps, weights, reference, effort=None):
+        calls.append(dict(model=model, geometry=geometry, q=q, target=target, eps=eps, weights=weights))
+        calls[-1].update(reference=reference, effort=effort)
+        return q
+
+    with monkeypatch.context() as patch:
+        patch.setattr(pipeline, "cleared_posture", recorded)
+        config = composed_config(["+experiment=predictive", f"scene={scene}", f"target={target}", "plots=false"])
+        build_problem(config, build_plugins(config))
+    assert len(calls) == 1
+    return calls[0]
+
+
+def _measure(call: dict, p: np.ndarray) -> float:
+    """The posture measure of the call's prediction at ``p`` (n,): weighted displacement plus static effort."""
+    effort = 0.0 if call["effort"] is None else call["effort"].value(p)
+    return float(np.sum(call["weights"] * (p - call["reference"]) ** 2)) + effort
+
+
+def _counting_swivels(monkeypatch) -> list[int]:
+    """Count the calls of :func:`swivel_starts` from :func:`cleared_posture` (one entry a call)."""
+    counted: list[int] = []
+    swivels = clear_posture.swivel_starts
+
+    def counting(*arguments):
+        counted.append(1)
+        return swivels(*arguments)
+
+    monkeypatch.setattr(clear_posture, "swivel_starts", counting)
+    return counted
+
+
+def test_a_shallow_overlap_is_cleared_from_the_predicted_posture_alone(monkeypatch) -> None:
+    """On the table at (40, -10, 3) the predicted posture's forearm lies 1.98 cm in the table top (shallower than
+    SHALLOW_CM): its own solve ends clear at measure 1.454 (the predicted posture's 1.398), no swivelled start is
+    built, and the search from all 12 starts (forced by SHALLOW_CM = 0) finds no lower measure."""
+    call = _clearing_call(monkeypatch, "table", "[40,-10,3]")
+    geometry, q = call["geometry"], call["q"]
+    assert geometry.contacts(q[None]).distance.min() == pytest.approx(-1.98, abs=0.01)
+    counted = _counting_swivels(monkeypatch)
+    moved = cleared_posture(**call)
+    assert counted == []
+    assert geometry.contacts(moved[None]).distance.min() >= CLEARANCE_AIM - 1e-5
+    assert np.sum((call["model"].fk(moved) - call["target"]) ** 2) <= call["eps"]
+    assert _measure(call, q) == pytest.approx(1.398, abs=2e-3)
+    assert _measure(call, moved) == pytest.approx(1.454, abs=2e-3)
+    monkeypatch.setattr(clear_posture, "SHALLOW_CM", 0.0)
+    searched = cleared_posture(**call)
+    assert counted == [1]
+    assert _measure(call, searched) >= _measure(call, moved) - 1e-3
+
+
+def test_a_deep_overlap_above_the_board_takes_the_swivelled_starts(monkeypatch) -> None:
+    """At (50, -30, 45) the predicted forearm crosses the shelf's board 3.81 cm deep (deeper than SHALLOW_CM): the
+    swivelled starts are built and the end posture measures 3.195; the predicted posture's own solve (forced by
+    SHALLOW_CM and ACCEPTED_RATIO infinite) ends clear too but at 14.42, over ACCEPTED_RATIO times the predicted
+    posture's 2.268."""
+    call = _clearing_call(monkeypatch, "shelf", "[50,-30,45]")
+    geometry, q = call["geometry"], call["q"]
+    assert geometry.contacts(q[None]).distance.min() == pytest.approx(-3.81, abs=0.01)
+    counted = _counting_swivels(monkeypatch)
+    moved = cleared_posture(**call)
+    assert counted == [1]
+    assert geometry.contacts(moved[None]).distance.min() >= CLEARANCE_AIM - 1e-5
+    assert _measure(call, q) == pytest.approx(2.268, abs=2e-3)
+    assert _measure(call, moved) == pytest.approx(3.195, abs=2e-3)
+    ratio = clear_posture.ACCEPTED_RATIO
+    monkeypatch.setattr(clear_posture, "SHALLOW_CM", np.inf)
+    monkeypatch.setattr(clear_posture, "ACCEPTED_RATIO", np.inf)
+    own = cleared_posture(**call)
+    assert counted == [1]
+    assert geometry.contacts(own[None]).distance.min() >= CLEARANCE_AIM - 1e-5
+    assert _measure(call, own) == pytest.approx(14.42, abs=0.01)
+    assert _measure(call, own) > ratio * _measure(call, q)
 
 
 @pytest.mark.slow

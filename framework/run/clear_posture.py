@@ -11,10 +11,13 @@ solid (the obstacles and the body's capsules), the Kreisselmeier-Steinhauser agg
 ``CLEARANCE_AIM - d`` at most 0 (:func:`~motionpred.framework.scene.clearance_constraints.clearance_rows`), so
 every sphere of the arm ends at least :data:`CLEARANCE_AIM` from each solid.
 
-The search is local, so it starts from a fixed set of postures: the predicted one and the
+Where the predicted posture overlaps the obstacles by less than :data:`SHALLOW_CM` (or only the body), its own
+solve is tried first and kept where it ends clear at a measure at most :data:`ACCEPTED_RATIO` times the predicted
+posture's. Otherwise the search, local, starts from a fixed set of postures: the predicted one and the
 :func:`~motionpred.framework.scene.clear_starts.swivel_starts` (the elbow swivelled about the shoulder-target line,
 the hand then led to the target clear of the solids), ranked clear ones first, each group by the posture measure;
-the first start whose solve ends clear gives the posture. Where none does, or where the hand point at the target
+the first start whose solve ends clear gives the posture (the predicted posture's solve, where already done, is
+reused). Where none does, or where the hand point at the target
 lies inside an obstacle, no clear end posture exists that the search can find: :class:`NoClearPosture`, one line
 naming the target and the obstacles.
 """
@@ -36,6 +39,11 @@ CLEARANCE_AIM = 0.1
 CLEARANCE_TOLERANCE_CM = 1e-6
 #: rho (1/cm) of the rows' aggregate: it asks at most log(1 + A) / rho more than the aim for A spheres equally near.
 CLEARANCE_SHARPNESS = 50.0
+#: The deepest overlap with an obstacle (cm) below which the predicted posture's own solve is tried first: above the
+#: shelf's board (3.5 to 3.9 cm deep) the forearm crosses it and that solve ends in it or far from the reference.
+SHALLOW_CM = 3.0
+#: The predicted posture's own solve is kept where its measure is at most this many times the predicted posture's.
+ACCEPTED_RATIO = 2.0
 
 
 class NoClearPosture(UserError):
@@ -97,24 +105,26 @@ def cleared_posture(
     def measure(p: np.ndarray) -> float:
         return float(np.sum(weights * (p - reference) ** 2)) + (0.0 if effort is None else effort.value(p))
 
+    def solve(start: np.ndarray) -> tuple[np.ndarray, float, bool]:
+        """The start's constrained solve, its nearest clearance (cm) and whether the hand reached the target."""
+        moved, _ = least_displacement(
+            model, target, eps, start, weights, max_evaluations, reference, [(clear, CLEARANCE_TOLERANCE_CM)], effort
+        )
+        reached = float(np.sum((model.fk(moved) - target) ** 2)) <= eps
+        return moved, float(geometry.contacts(moved[None]).distance.min()), reached
+
+    own = None
+    if -distance[:, : geometry.n_obstacles].min(initial=0.0) < SHALLOW_CM:
+        own = solve(q)
+        moved, nearest, reached = own
+        if reached and nearest >= 0.0 and measure(moved) <= ACCEPTED_RATIO * measure(q):
+            return moved
     starts = [q, *swivel_starts(model, geometry, q, target, weights)]
     overlap = [geometry.contacts(p[None]).distance.min() < 0.0 for p in starts]
     order = sorted(range(len(starts)), key=lambda i: (overlap[i], measure(starts[i]), i))
     deepest = float("inf")
     for index in order:
-        moved, _ = least_displacement(
-            model,
-            target,
-            eps,
-            starts[index],
-            weights,
-            max_evaluations,
-            reference,
-            [(clear, CLEARANCE_TOLERANCE_CM)],
-            effort,
-        )
-        reached = float(np.sum((model.fk(moved) - target) ** 2)) <= eps
-        nearest = float(geometry.contacts(moved[None]).distance.min())
+        moved, nearest, reached = own if index == 0 and own is not None else solve(starts[index])
         if reached and nearest >= 0.0:
             return moved
         deepest = min(deepest, -nearest) if reached else deepest
