@@ -119,7 +119,8 @@ def test_a_shallow_overlap_is_cleared_from_the_predicted_posture_alone(monkeypat
 
 def test_a_deep_overlap_above_the_board_takes_the_swivelled_starts(monkeypatch) -> None:
     """At (50, -30, 45) the predicted forearm crosses the shelf's board 3.81 cm deep (deeper than SHALLOW_CM): the
-    swivelled starts are built and the end posture measures 3.195; the predicted posture's own solve (forced by
+    swivelled starts are built and the end posture measures 3.195 (the same, bit for bit, where the predicted
+    posture's own solve is tried first and refused: forced by SHALLOW_CM infinite); the predicted posture's own solve (forced by
     SHALLOW_CM and ACCEPTED_RATIO infinite) ends clear too but at 14.42, over ACCEPTED_RATIO times the predicted
     posture's 2.268."""
     call = _clearing_call(monkeypatch, "shelf", "[50,-30,45]")
@@ -133,9 +134,11 @@ def test_a_deep_overlap_above_the_board_takes_the_swivelled_starts(monkeypatch) 
     assert _measure(call, moved) == pytest.approx(3.195, abs=2e-3)
     ratio = clear_posture.ACCEPTED_RATIO
     monkeypatch.setattr(clear_posture, "SHALLOW_CM", np.inf)
+    refused = cleared_posture(**call)
+    assert counted == [1, 1] and refused.tobytes() == moved.tobytes()
     monkeypatch.setattr(clear_posture, "ACCEPTED_RATIO", np.inf)
     own = cleared_posture(**call)
-    assert counted == [1]
+    assert counted == [1, 1]
     assert geometry.contacts(own[None]).distance.min() >= CLEARANCE_AIM - 1e-5
     assert _measure(call, own) == pytest.approx(14.42, abs=0.01)
     assert _measure(call, own) > ratio * _measure(call, q)
