@@ -120,9 +120,8 @@ def test_a_shallow_overlap_is_cleared_from_the_predicted_posture_alone(monkeypat
 def test_a_deep_overlap_above_the_board_takes_the_swivelled_starts(monkeypatch) -> None:
     """At (50, -30, 45) the predicted forearm crosses the shelf's board 3.81 cm deep (deeper than SHALLOW_CM): the
     swivelled starts are built and the end posture measures 3.195 (the same, bit for bit, where the predicted
-    posture's own solve is tried first and refused: forced by SHALLOW_CM infinite); the predicted posture's own solve (forced by
-    SHALLOW_CM and ACCEPTED_RATIO infinite) ends clear too but at 14.42, over ACCEPTED_RATIO times the predicted
-    posture's 2.268."""
+    posture's own solve is tried first and refused: SHALLOW_CM infinite); that own solve (kept with SHALLOW_CM and
+    ACCEPTED_RATIO infinite) ends clear too but at 14.42, over ACCEPTED_RATIO times the predicted posture's 2.268."""
     call = _clearing_call(monkeypatch, "shelf", "[50,-30,45]")
     geometry, q = call["geometry"], call["q"]
     assert geometry.contacts(q[None]).distance.min() == pytest.approx(-3.81, abs=0.01)
