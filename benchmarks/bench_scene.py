@@ -25,11 +25,11 @@ from __future__ import annotations
 import argparse
 
 import motionpred.framework.run.pipeline as pipeline
-import numpy as np
 import yaml
 from motionpred.framework.config.loading import CONF_DIR
 from motionpred.framework.errors import UserError
 from motionpred.framework.results.metrics import compute_metrics, dense_trajectory
+from motionpred.framework.run.clear_posture import posture_measure
 from motionpred.framework.run.pipeline import build_plugins, build_problem, run
 from motionpred.framework.scene.clearance import ClearanceGeometry
 from motionpred.framework.testing import composed_config
@@ -89,15 +89,10 @@ def measured_clearing(measures: list[tuple[float, float, float]]):
     def cleared(model, geometry, q, target, eps, weights, reference, effort=None, **options):
         moved = clearing(model, geometry, q, target, eps, weights, reference, effort=effort, **options)
         overlap = float(geometry.contacts(q[None]).distance.min())
-        measures.append((overlap, *(_measure(p, weights, reference, effort) for p in (q, moved))))
+        measures.append((overlap, *(posture_measure(p, weights, reference, effort) for p in (q, moved))))
         return moved
 
     return cleared
-
-
-def _measure(p: np.ndarray, weights: np.ndarray, reference: np.ndarray, effort) -> float:
-    """The clear end posture's measure of posture ``p`` (n,)."""
-    return float(np.sum(weights * (p - reference) ** 2)) + (0.0 if effort is None else effort.value(p))
 
 
 def end_postures(repeats: int) -> None:

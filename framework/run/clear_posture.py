@@ -103,7 +103,7 @@ def cleared_posture(
         return rows.values[0], rows.gradient[0]
 
     def measure(p: np.ndarray) -> float:
-        return float(np.sum(weights * (p - reference) ** 2)) + (0.0 if effort is None else effort.value(p))
+        return posture_measure(p, weights, reference, effort)
 
     def solve(start: np.ndarray) -> tuple[np.ndarray, float, bool]:
         """The start's constrained solve, its nearest clearance (cm) and whether the hand reached the target."""
@@ -133,6 +133,12 @@ def cleared_posture(
         f"target {target.round(3).tolist()} cm: no end posture of {model.label} found with the hand there and the arm "
         f"clear of {_scene(geometry)} and of the body ({len(starts)} starts; {found}); move the target or the obstacles"
     )
+
+
+def posture_measure(p: np.ndarray, weights: np.ndarray, reference: np.ndarray, effort: StaticEffort | None) -> float:
+    """The measure :func:`cleared_posture` ranks and keeps postures by: ``sum(weights * (p - reference)**2)``, plus
+    the static effort at ``p`` (n,) where ``effort`` is given."""
+    return float(np.sum(weights * (p - reference) ** 2)) + (0.0 if effort is None else effort.value(p))
 
 
 def _check_hand_outside(model: KinematicModel, geometry: ClearanceGeometry, target: np.ndarray, eps: float) -> None:
